@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(levyswarm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(LEVYSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LEVYSWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(LevyswarmWarnings)
+
+# Every dependency comes from a Debian package (README, "Dependencies").
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's BulletConfig.cmake has relative include paths; bullet.pc is correct (FASTDDS-NOTES 8).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(Threads REQUIRED)
+
+add_subdirectory(agents)
+add_subdirectory(world)
+add_subdirectory(config)
+add_subdirectory(deploy)
+if(LEVYSWARM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(LEVYSWARM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,123 @@
+#pragma once
+// The paper's controller (Fig. 4, section IV-A) as a pure function
+// (params, state, sensor frame, rng) -> motion command.
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "levyswarm/agents/potential_field.h"
+#include "levyswarm/agents/rng.h"
+#include "levyswarm/agents/sensor_frame.h"
+#include "levyswarm/agents/step_length.h"
+#include "levyswarm/agents/turning.h"
+
+namespace levyswarm::agents {
+
+/// The states of Fig. 4, plus the pheromone avoidance the paper describes in section V-B.
+enum class Mode : uint8_t {
+  kCollisionAvoidance = 0,  ///< walking a step (L = 1) with IR obstacle avoidance
+  kTurning = 1,             ///< L = 0: turning in place at the Gaussian rate omega
+  kPotentialField = 2,      ///< a neighbour within rho_0: moving along the repulsive force
+  kCatchingTarget = 3,      ///< an unfound target detected: approaching it, then claiming it
+  kAvoidingPheromone = 4,   ///< a found target's repelling signal heard: steering away
+};
+std::string_view to_string(Mode m);
+
+/// Jasmine's six IR sensors, counter-clockwise from forward, in radians.
+inline constexpr std::array<double, kJasmineIrCount> kJasmineIrAnglesRad = {
+    0.0, 1.0471975511965976, 2.0943951023931953, 3.141592653589793, -2.0943951023931953,
+    -1.0471975511965976};
+
+struct AvoidanceParams {
+  /// An IR range below this on a forward-facing sensor ends the step early, in metres.
+  double ir_threshold_m = 0.15;
+  /// Sensors within this angle of forward count as forward-facing, in radians.
+  double forward_half_angle_rad = 1.1;
+  /// Smallest turn rate when turning away from an obstacle, in radians per second.
+  double min_avoid_turn_rate_radps = 1.0;
+};
+
+struct CatchParams {
+  /// Distance at which the robot claims a target, in metres (within the sensing range).
+  double catch_range_m = 0.5;
+  /// Give up an approach after this long, in seconds (e.g. a target behind an obstacle).
+  double approach_timeout_s = 20.0;
+  /// After giving up, ignore that target for this long, in seconds.
+  double ignore_after_timeout_s = 30.0;
+};
+
+struct PheromoneParams {
+  bool enabled = true;
+};
+
+/// Which strategy a parameter set implements (the paper's L+P, L and FL).
+enum class Strategy { kLevyApf, kLevy, kFixed };
+std::string_view to_string(Strategy s);
+/// "levy+apf", "levy" or "fixed"; throws std::invalid_argument naming the allowed values.
+Strategy strategy_from_string(std::string_view name);
+
+struct ControllerParams {
+  double speed_mps = 0.6;             ///< k of eq. 9, in metres per second
+  double max_turn_rate_radps = 3.0;   ///< bound on the commanded yaw rate, in radians per second
+  double max_vertical_mps = 0.3;      ///< bound on the commanded heave (3D), in metres per second
+  double heading_gain_per_s = 3.0;    ///< yaw rate per radian of heading error, in 1/s
+  StepLengthParams steps;
+  TurnParams turn;
+  AvoidanceParams avoidance;
+  PotentialFieldParams potential_field;
+  PheromoneParams pheromone;
+  CatchParams catching;
+  /// Angles of the IR sensors in the order of SensorFrame::ir_ranges_m, in radians.
+  std::vector<double> ir_angles_rad{kJasmineIrAnglesRad.begin(), kJasmineIrAnglesRad.end()};
+};
+
+/// The paper's strategies: L+P (Levy steps, potential field on), L (Levy, field off), FL
+/// (fixed-length steps, field off). All keep the pheromone on, as in the paper's experiments.
+ControllerParams preset(Strategy s);
+
+/// p turned into strategy s: FL switches the generator to fixed; L and L+P keep p's Levy
+/// generator (mantegna when p's is fixed); the potential field is on only for L+P.
+ControllerParams apply_strategy(ControllerParams p, Strategy s);
+
+/// Throws std::invalid_argument naming the field if p is out of range.
+void validate(const ControllerParams& p);
+
+/// Counters for observers and results; never used to decide anything.
+struct ControllerCounters {
+  uint64_t steps_started = 0;     ///< walking phases begun (generator draws)
+  uint64_t steps_cut_short = 0;   ///< walking phases ended early by an obstacle or robot
+  uint64_t turns = 0;             ///< turn phases begun
+  uint64_t field_entries = 0;     ///< entries into the potential-field routine
+  uint64_t pheromone_entries = 0; ///< entries into pheromone avoidance
+  uint64_t claims_sent = 0;       ///< commands that carried a claim
+  uint64_t approaches_abandoned = 0;
+  uint64_t invalid_readings = 0;  ///< NaN, Inf or negative readings dropped from frames
+};
+
+/// Everything the controller remembers between steps; exposed for observers and tests.
+struct ControllerState {
+  Mode mode = Mode::kCollisionAvoidance;
+  SquareWave wave;              ///< L(t)
+  double turn_rate_radps = 0.0; ///< omega of the current turn phase
+  bool started = false;         ///< false until the first step has been drawn
+  int32_t target_id = -1;       ///< target being approached in kCatchingTarget
+  double approach_s = 0.0;      ///< time spent approaching target_id, in seconds
+  double time_s = 0.0;          ///< controller's own clock: sum of dt, in seconds
+  /// Targets ignored after an abandoned approach, with the time until which they are ignored.
+  std::vector<std::pair<int32_t, double>> ignored_until_s;
+  ControllerCounters counters;
+};
+
+/// One control step of duration dt_s. Any frame is accepted: non-finite readings are dropped
+/// (and counted), and the result always satisfies |linear| <= speed_mps (linear >= 0),
+/// |angular| <= max_turn_rate_radps, |vertical| <= max_vertical_mps, all finite.
+MotionCommand step(const ControllerParams& p, ControllerState& s, const SensorFrame& frame,
+                   double dt_s, Rng& rng);
+
+/// Bounds a command to the limits of p, mapping NaN to 0.
+MotionCommand bound_command(MotionCommand c, const ControllerParams& p);
+
+}  // namespace levyswarm::agents

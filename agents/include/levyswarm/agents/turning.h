@@ -1,0 +1,38 @@
+#pragma once
+// The L(t) square-wave oscillator and the Gaussian turn rate of eq. 9.
+//
+// L(t) = 1 while the robot walks a step at speed k, 0 while it turns at rate omega. The length of
+// the on-phase comes from a step-length generator (Levy) or is constant (fixed-length walk).
+
+#include <cstdint>
+
+#include "levyswarm/agents/rng.h"
+
+namespace levyswarm::agents {
+
+struct TurnParams {
+  /// Standard deviation of the turn rate omega drawn for each turn phase, in radians per second.
+  double turn_rate_stddev_radps = 1.5;
+  /// Duration of the L(t) = 0 phase, in seconds.
+  double turn_duration_s = 1.0;
+};
+
+/// State of the square wave L(t).
+struct SquareWave {
+  int level = 1;             ///< L(t): 1 walking, 0 turning
+  double remaining_s = 0.0;  ///< time left in the current phase, in seconds
+};
+
+/// Starts an on-phase (L = 1) that covers step_m metres at speed_mps.
+void start_walk(SquareWave& wave, double step_m, double speed_mps);
+
+/// Starts an off-phase (L = 0) of the given duration.
+void start_turn(SquareWave& wave, double duration_s);
+
+/// Advances the wave by dt_s (clamped at the phase's end); returns true once the phase is over.
+bool advance(SquareWave& wave, double dt_s);
+
+/// omega for one turn phase: N(0, turn_rate_stddev) (eq. 9), clamped to +-max_rate_radps.
+double draw_turn_rate(const TurnParams& p, double max_rate_radps, Rng& rng);
+
+}  // namespace levyswarm::agents

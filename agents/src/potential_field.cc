@@ -1,0 +1,42 @@
+#include "levyswarm/agents/potential_field.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace levyswarm::agents {
+
+double repulsive_potential(double rho_m, const PotentialFieldParams& p) {
+  if (!(rho_m <= p.rho0_m)) return 0.0;
+  const double rho = std::max(rho_m, p.rho_min_m);
+  const double d = 1.0 / rho - 1.0 / p.rho0_m;
+  return 0.5 * p.k_rep * d * d;
+}
+
+Eigen::Vector3d repulsive_force(const Eigen::Vector3d& offset_m, const PotentialFieldParams& p) {
+  const double rho_true = offset_m.norm();
+  if (!(rho_true <= p.rho0_m) || rho_true == 0.0) return Eigen::Vector3d::Zero();
+  const double rho = std::max(rho_true, p.rho_min_m);
+  const double magnitude = p.k_rep * (1.0 / rho - 1.0 / p.rho0_m) / (rho * rho);
+  return magnitude * (offset_m / rho_true);
+}
+
+Eigen::Vector3d offset_from_reading(const NeighbourReading& n) {
+  // The neighbour is at range r along (bearing, elevation); q - q_neighbour points back.
+  const double ce = std::cos(n.elevation_rad);
+  return -n.range_m * Eigen::Vector3d(ce * std::cos(n.bearing_rad), ce * std::sin(n.bearing_rad),
+                                      std::sin(n.elevation_rad));
+}
+
+Eigen::Vector3d total_repulsive_force(std::span<const NeighbourReading> neighbours,
+                                      const PotentialFieldParams& p) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const auto& n : neighbours) {
+    if (!std::isfinite(n.range_m) || !std::isfinite(n.bearing_rad) ||
+        !std::isfinite(n.elevation_rad) || n.range_m < 0.0)
+      continue;
+    total += repulsive_force(offset_from_reading(n), p);
+  }
+  return total;
+}
+
+}  // namespace levyswarm::agents

@@ -1,0 +1,69 @@
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "levyswarm/agents/controller.h"
+
+namespace levyswarm::agents {
+
+std::string_view to_string(Strategy s) {
+  switch (s) {
+    case Strategy::kLevyApf: return "levy+apf";
+    case Strategy::kLevy: return "levy";
+    case Strategy::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+Strategy strategy_from_string(std::string_view name) {
+  if (name == "levy+apf" || name == "L+P") return Strategy::kLevyApf;
+  if (name == "levy" || name == "L") return Strategy::kLevy;
+  if (name == "fixed" || name == "FL") return Strategy::kFixed;
+  throw std::invalid_argument("unknown strategy '" + std::string(name) +
+                              "' (allowed: levy+apf, levy, fixed)");
+}
+
+ControllerParams preset(Strategy s) { return apply_strategy(ControllerParams{}, s); }
+
+ControllerParams apply_strategy(ControllerParams p, Strategy s) {
+  if (s == Strategy::kFixed) {
+    p.steps.generator = StepGenerator::kFixed;
+  } else if (p.steps.generator == StepGenerator::kFixed) {
+    p.steps.generator = StepGenerator::kMantegna;
+  }
+  p.potential_field.enabled = s == Strategy::kLevyApf;
+  return p;
+}
+
+void validate(const ControllerParams& p) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string(name) + " must be a positive finite number");
+  };
+  auto non_negative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string(name) + " must be a finite number >= 0");
+  };
+  positive(p.speed_mps, "speed_mps");
+  positive(p.max_turn_rate_radps, "max_turn_rate_radps");
+  non_negative(p.max_vertical_mps, "max_vertical_mps");
+  positive(p.heading_gain_per_s, "heading_gain_per_s");
+  validate(p.steps);
+  non_negative(p.turn.turn_rate_stddev_radps, "turn.turn_rate_stddev_radps");
+  positive(p.turn.turn_duration_s, "turn.turn_duration_s");
+  non_negative(p.avoidance.ir_threshold_m, "avoidance.ir_threshold_m");
+  positive(p.avoidance.forward_half_angle_rad, "avoidance.forward_half_angle_rad");
+  non_negative(p.avoidance.min_avoid_turn_rate_radps, "avoidance.min_avoid_turn_rate_radps");
+  positive(p.potential_field.k_rep, "potential_field.k_rep");
+  positive(p.potential_field.rho0_m, "potential_field.rho0_m");
+  positive(p.potential_field.rho_min_m, "potential_field.rho_min_m");
+  if (p.potential_field.rho_min_m >= p.potential_field.rho0_m)
+    throw std::invalid_argument("potential_field.rho_min_m must be below rho0_m");
+  positive(p.catching.catch_range_m, "catching.catch_range_m");
+  positive(p.catching.approach_timeout_s, "catching.approach_timeout_s");
+  non_negative(p.catching.ignore_after_timeout_s, "catching.ignore_after_timeout_s");
+  for (double a : p.ir_angles_rad)
+    if (!std::isfinite(a)) throw std::invalid_argument("ir_angles_rad must be finite");
+}
+
+}  // namespace levyswarm::agents

@@ -1,0 +1,31 @@
+#include "levyswarm/agents/turning.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace levyswarm::agents {
+
+void start_walk(SquareWave& wave, double step_m, double speed_mps) {
+  wave.level = 1;
+  wave.remaining_s = speed_mps > 0.0 ? std::max(0.0, step_m) / speed_mps : 0.0;
+}
+
+void start_turn(SquareWave& wave, double duration_s) {
+  wave.level = 0;
+  wave.remaining_s = std::max(0.0, duration_s);
+}
+
+bool advance(SquareWave& wave, double dt_s) {
+  if (dt_s > 0.0) wave.remaining_s -= dt_s;
+  // A sliver left by rounding of repeated dt subtractions would cost a whole extra tick.
+  if (wave.remaining_s > 1e-9) return false;
+  wave.remaining_s = 0.0;
+  return true;
+}
+
+double draw_turn_rate(const TurnParams& p, double max_rate_radps, Rng& rng) {
+  const double omega = rng.normal(0.0, p.turn_rate_stddev_radps);
+  return std::clamp(omega, -max_rate_radps, max_rate_radps);
+}
+
+}  // namespace levyswarm::agents

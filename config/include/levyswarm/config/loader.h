@@ -1,0 +1,50 @@
+#pragma once
+// Scenario files (YAML) into the plain structs of world/ and agents/ (STYLE item 6). The loader
+// is the one place that validates: an unknown key, a wrong type or an out-of-range value is a
+// ConfigError whose message names the file, the line, the key and what is allowed.
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "levyswarm/agents/controller.h"
+#include "levyswarm/world/scenario.h"
+
+namespace levyswarm::config {
+
+/// Bad configuration; what() is one line: "FILE:LINE: KEY: problem (allowed: ...)".
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One run's configuration: the scenario (world side) and the controller (robot side).
+struct RunConfig {
+  std::string source;              ///< file name, for messages and results
+  uint64_t seed = 1;               ///< trial seed
+  world::ScenarioConfig scenario;
+  /// The controller before the strategy is applied (see controller_for).
+  agents::ControllerParams controller;
+  agents::Strategy strategy = agents::Strategy::kLevyApf;
+  /// alpha: auto in the file: the exponent of eqs. 3-5 from the target density and r_v.
+  bool alpha_auto = false;
+};
+
+/// Parses a scenario file. Throws ConfigError.
+RunConfig load_run_config(const std::filesystem::path& file);
+
+/// Parses YAML text; source_name stands for the file in messages. Throws ConfigError.
+RunConfig parse_run_config(std::string_view yaml, std::string_view source_name);
+
+/// The controller every robot of the run uses: the strategy applied, the IR layout taken from
+/// the body, and an auto alpha resolved from target density (targets per arena area) and the
+/// sensing range (agents/auto_exponent.h).
+agents::ControllerParams controller_for(const RunConfig& run);
+
+/// Checks the run as a whole (scenario, controller and the constraints between them); throws
+/// ConfigError naming the keys. Called by load/parse and again after command-line overrides.
+void validate(const RunConfig& run);
+
+}  // namespace levyswarm::config

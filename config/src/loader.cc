@@ -1,0 +1,263 @@
+#include "levyswarm/config/loader.h"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "levyswarm/agents/auto_exponent.h"
+#include "yaml_section.h"
+
+namespace levyswarm::config {
+
+using internal::closed;
+using internal::left_open;
+using internal::non_negative;
+using internal::positive;
+using internal::Range;
+using internal::Section;
+
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+void read_degrees(Section& s, std::string_view key, double& out_rad, const Range& deg_range) {
+  double deg = out_rad / kDegToRad;
+  s.read(key, deg, deg_range);
+  out_rad = deg * kDegToRad;
+}
+
+template <class Fn>
+void for_each_item(Section& parent, std::string_view key, Fn&& fn) {
+  YAML::Node list = parent.raw(key);
+  if (!list) return;
+  if (!list.IsSequence()) parent.fail(key, "expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Section item(list[i], parent.file(), parent.key_path(key) + "[" + std::to_string(i) + "]");
+    fn(item);
+    item.finish();
+  }
+}
+
+void read_placements(Section s, world::ScenarioConfig& sc) {
+  for_each_item(s, "obstacles", [&](Section& o) {
+    world::Obstacle ob;
+    std::string shape = "box";
+    o.read("shape", shape, {"box", "cylinder"});
+    ob.kind = shape == "box" ? world::ShapeKind::kBox : world::ShapeKind::kCylinder;
+    o.read("x_m", ob.x_m, Range{});
+    o.read("y_m", ob.y_m, Range{});
+    read_degrees(o, "yaw_deg", ob.yaw_rad, closed(-360, 360));
+    o.read("half_x_m", ob.half_x_m, positive());
+    o.read("half_y_m", ob.half_y_m, positive());
+    o.read("radius_m", ob.radius_m, positive());
+    sc.explicit_obstacles.push_back(ob);
+  });
+  for_each_item(s, "targets", [&](Section& t) {
+    world::Point3 p;
+    t.read("x_m", p.x_m, Range{});
+    t.read("y_m", p.y_m, Range{});
+    t.read("z_m", p.z_m, Range{});
+    sc.explicit_targets.push_back(p);
+  });
+  for_each_item(s, "robots", [&](Section& r) {
+    world::Pose2 p;
+    r.read("x_m", p.x_m, Range{});
+    r.read("y_m", p.y_m, Range{});
+    read_degrees(r, "yaw_deg", p.yaw_rad, closed(-360, 360));
+    sc.explicit_robots.push_back(p);
+  });
+  s.finish();
+}
+
+void read_scenario(Section& root, world::ScenarioConfig& sc) {
+  root.read("robots", sc.robot_count, closed(1, 100000));
+  root.read("targets", sc.target_count, closed(0, 100000));
+  root.read("dt_s", sc.dt_s, left_open(0.0, 1.0));
+  root.read("max_time_s", sc.max_time_s, positive());
+
+  Section arena = root.child("arena");
+  arena.read("width_m", sc.arena.width_m, left_open(0.0, 10000.0));
+  arena.read("height_m", sc.arena.height_m, left_open(0.0, 10000.0));
+  arena.read("wall_thickness_m", sc.arena.wall_thickness_m, left_open(0.0, 10.0));
+  arena.finish();
+
+  Section obstacles = root.child("obstacles");
+  obstacles.read("count", sc.obstacles.count, closed(0, 100000));
+  obstacles.read("min_size_m", sc.obstacles.min_size_m, positive());
+  obstacles.read("max_size_m", sc.obstacles.max_size_m, positive());
+  obstacles.read("cylinder_fraction", sc.obstacles.cylinder_fraction, closed(0.0, 1.0));
+  obstacles.read("clearance_m", sc.obstacles.clearance_m, non_negative());
+  obstacles.read("max_attempts", sc.obstacles.max_attempts, closed(1, 1000000));
+  obstacles.finish();
+
+  read_placements(root.child("placements"), sc);
+
+  Section robot = root.child("robot");
+  robot.read("radius_m", sc.robot.radius_m, left_open(0.0, 10.0));
+  robot.read("max_speed_mps", sc.robot.max_speed_mps, left_open(0.0, 100.0));
+  robot.read("max_turn_rate_radps", sc.robot.max_turn_rate_radps, left_open(0.0, 100.0));
+  robot.read("wheel_base_m", sc.robot.wheel_base_m, left_open(0.0, 10.0));
+  robot.finish();
+
+  Section sensors = root.child("sensors");
+  Section ir = sensors.child("ir");
+  if (ir.has("angles_deg")) {
+    std::vector<double> deg;
+    ir.read("angles_deg", deg, closed(-360.0, 360.0));
+    if (deg.empty()) ir.fail("angles_deg", "expected at least one sensor angle");
+    sc.ir.angles_rad.clear();
+    for (double d : deg) sc.ir.angles_rad.push_back(d * kDegToRad);
+  } else {
+    ir.raw("angles_deg");
+  }
+  read_degrees(ir, "aperture_deg", sc.ir.aperture_rad, closed(0.0, 360.0));
+  ir.read("rays_per_sensor", sc.ir.rays_per_sensor, closed(1, 64));
+  ir.read("max_range_m", sc.ir.max_range_m, left_open(0.0, 100.0));
+  ir.read("noise_stddev_m", sc.ir.noise_stddev_m, non_negative());
+  ir.finish();
+  Section nb = sensors.child("neighbours");
+  nb.read("range_m", sc.neighbours.range_m, non_negative());
+  nb.read("range_noise_stddev_m", sc.neighbours.range_noise_stddev_m, non_negative());
+  nb.read("bearing_noise_stddev_rad", sc.neighbours.bearing_noise_stddev_rad, non_negative());
+  nb.finish();
+  Section tg = sensors.child("targets");
+  tg.read("sensing_range_m", sc.targets.sensing_range_m, positive());
+  tg.read("pheromone_radius_m", sc.targets.pheromone_radius_m, non_negative());
+  tg.finish();
+  sensors.finish();
+}
+
+void read_controller(Section c, RunConfig& run) {
+  agents::ControllerParams& p = run.controller;
+  c.read("speed_mps", p.speed_mps, left_open(0.0, 100.0));
+  c.read("max_turn_rate_radps", p.max_turn_rate_radps, left_open(0.0, 100.0));
+  c.read("max_vertical_mps", p.max_vertical_mps, non_negative());
+  c.read("heading_gain_per_s", p.heading_gain_per_s, positive());
+
+  Section st = c.child("steps");
+  std::string generator(agents::to_string(p.steps.generator));
+  st.read("generator", generator, {"mantegna", "cms", "power-law"});
+  p.steps.generator = agents::step_generator_from_string(generator);
+  if (st.has("alpha") && st.raw("alpha").IsScalar() && st.raw("alpha").Scalar() == "auto") {
+    run.alpha_auto = true;
+  } else {
+    st.read("alpha", p.steps.alpha, left_open(0.0, 2.0));
+  }
+  st.read("mantegna_n", p.steps.mantegna_n, closed(1, 100000));
+  st.read("mu", p.steps.mu, left_open(1.0, 10.0));
+  st.read("power_law_min", p.steps.power_law_min, positive());
+  st.read("power_law_max", p.steps.power_law_max, positive());
+  st.read("length_unit_m", p.steps.length_unit_m, positive());
+  st.read("max_step_m", p.steps.max_step_m, positive());
+  st.read("fixed_step_m", p.steps.fixed_step_m, positive());
+  st.finish();
+
+  Section turn = c.child("turn");
+  turn.read("turn_rate_stddev_radps", p.turn.turn_rate_stddev_radps, non_negative());
+  turn.read("turn_duration_s", p.turn.turn_duration_s, positive());
+  turn.finish();
+
+  Section av = c.child("avoidance");
+  av.read("ir_threshold_m", p.avoidance.ir_threshold_m, non_negative());
+  read_degrees(av, "forward_half_angle_deg", p.avoidance.forward_half_angle_rad,
+               left_open(0.0, 180.0));
+  av.read("min_avoid_turn_rate_radps", p.avoidance.min_avoid_turn_rate_radps, non_negative());
+  av.finish();
+
+  Section pf = c.child("potential_field");
+  pf.read("k_rep", p.potential_field.k_rep, positive());
+  pf.read("rho0_m", p.potential_field.rho0_m, positive());
+  pf.read("rho_min_m", p.potential_field.rho_min_m, positive());
+  pf.finish();
+
+  Section ph = c.child("pheromone");
+  ph.read("enabled", p.pheromone.enabled);
+  ph.finish();
+
+  Section ca = c.child("catching");
+  ca.read("catch_range_m", p.catching.catch_range_m, positive());
+  ca.read("approach_timeout_s", p.catching.approach_timeout_s, positive());
+  ca.read("ignore_after_timeout_s", p.catching.ignore_after_timeout_s, non_negative());
+  ca.finish();
+  c.finish();
+}
+
+}  // namespace
+
+RunConfig parse_run_config(std::string_view yaml, std::string_view source_name) {
+  auto file = std::make_shared<const std::string>(source_name);
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(*file + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
+                      e.msg);
+  }
+  RunConfig run;
+  run.source = std::string(source_name);
+  Section root(doc, file, "");
+  root.read("seed", run.seed);
+  std::string strategy(agents::to_string(run.strategy));
+  root.read("strategy", strategy, {"levy+apf", "levy", "fixed"});
+  run.strategy = agents::strategy_from_string(strategy);
+  read_scenario(root, run.scenario);
+  read_controller(root.child("controller"), run);
+  root.raw("name");         // free text for people
+  root.raw("description");  // free text for people
+  root.finish();
+  // The body's layout is the truth the brain reads its IR vector against.
+  run.controller.ir_angles_rad = run.scenario.ir.angles_rad;
+  try {
+    validate(run);
+  } catch (const ConfigError& e) {
+    throw ConfigError(*file + ": " + e.what());
+  }
+  return run;
+}
+
+RunConfig load_run_config(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path.string() + ": cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_run_config(text.str(), path.string());
+}
+
+void validate(const RunConfig& run) {
+  try {
+    run.scenario.validate();
+    agents::validate(controller_for(run));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  const auto& c = run.controller;
+  const auto& sc = run.scenario;
+  if (c.catching.catch_range_m > sc.targets.sensing_range_m)
+    throw ConfigError("controller.catching.catch_range_m (" + std::to_string(c.catching.catch_range_m) +
+                      ") must not exceed sensors.targets.sensing_range_m (" +
+                      std::to_string(sc.targets.sensing_range_m) + ")");
+  if (c.potential_field.rho0_m > sc.neighbours.range_m)
+    throw ConfigError("controller.potential_field.rho0_m must not exceed sensors.neighbours.range_m: "
+                      "a neighbour beyond the sensor's range cannot be felt");
+  if (c.speed_mps > sc.robot.max_speed_mps)
+    throw ConfigError("controller.speed_mps must not exceed robot.max_speed_mps");
+  if (c.avoidance.ir_threshold_m > sc.ir.max_range_m)
+    throw ConfigError("controller.avoidance.ir_threshold_m must not exceed sensors.ir.max_range_m");
+}
+
+agents::ControllerParams controller_for(const RunConfig& run) {
+  agents::ControllerParams p = agents::apply_strategy(run.controller, run.strategy);
+  if (run.alpha_auto && p.steps.generator != agents::StepGenerator::kFixed) {
+    const auto& sc = run.scenario;
+    const double density = std::max(sc.target_count, 1) / (sc.arena.width_m * sc.arena.height_m);
+    const double r_v = sc.targets.sensing_range_m;
+    const agents::ExponentChoice choice =
+        agents::optimal_exponent(agents::mean_free_path_2d(density, r_v), r_v);
+    p.steps.alpha = choice.alpha;
+    p.steps.mu = choice.mu;
+  }
+  return p;
+}
+
+}  // namespace levyswarm::config

@@ -1,0 +1,74 @@
+#pragma once
+// A checked view of one YAML mapping: every read names its key, type and range; finish()
+// rejects any key that nothing read. Private to the config target.
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "levyswarm/config/loader.h"
+
+namespace levyswarm::config::internal {
+
+/// Allowed interval of a number; open ends exclude the bound.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  /// "a number in [0, 1]", or with noun "an integer": "an integer >= 1".
+  std::string describe(std::string_view noun = "a number") const;
+  bool contains(double v) const;
+};
+Range positive();                     // (0, inf)
+Range non_negative();                 // [0, inf)
+Range closed(double lo, double hi);   // [lo, hi]
+Range left_open(double lo, double hi);  // (lo, hi]
+
+class Section {
+ public:
+  /// node must be a map (or null: an absent section reads as empty).
+  Section(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+
+  bool has(std::string_view key) const;
+  /// A nested map; absent gives an empty section. Marks the key as read.
+  Section child(std::string_view key);
+  /// The raw node of a key (marked as read); for lists.
+  YAML::Node raw(std::string_view key);
+
+  void read(std::string_view key, double& out, const Range& range);
+  void read(std::string_view key, int& out, const Range& range);
+  void read(std::string_view key, uint64_t& out);
+  void read(std::string_view key, bool& out);
+  void read(std::string_view key, std::string& out, std::initializer_list<std::string_view> allowed);
+  void read(std::string_view key, std::vector<double>& out, const Range& each);
+
+  /// Throws if a key was never read, listing the keys this section accepts.
+  void finish() const;
+
+  /// Throws ConfigError "FILE:LINE: PATH.KEY: message".
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  std::string key_path(std::string_view key) const;
+  const std::shared_ptr<const std::string>& file() const { return file_; }
+
+ private:
+  YAML::Node get(std::string_view key) const;
+  std::optional<YAML::Node> scalar(std::string_view key, const char* what);
+  int line_of(std::string_view key) const;
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+  std::set<std::string, std::less<>> read_;
+};
+
+}  // namespace levyswarm::config::internal

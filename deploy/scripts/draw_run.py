@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""Draws one trial: arena, obstacles, targets (found or not, with their radii) and robot paths.
+
+Usage: draw_run.py SCENE.json OUT.png|OUT.svg   (SCENE.json is written by `levyswarm run`)
+"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches as mpatches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.transforms import Affine2D  # noqa: E402
+
+
+def obstacle_patch(o, ax):
+    if o["shape"] == "cylinder":
+        return mpatches.Circle((o["x_m"], o["y_m"]), o["radius_m"])
+    w, h = 2 * o["half_x_m"], 2 * o["half_y_m"]
+    rect = mpatches.Rectangle((-o["half_x_m"], -o["half_y_m"]), w, h)
+    rect.set_transform(Affine2D().rotate(o["yaw_rad"]).translate(o["x_m"], o["y_m"]) + ax.transData)
+    return rect
+
+
+def main(scene_file, out_file):
+    with open(scene_file) as f:
+        scene = json.load(f)
+    width, height = scene["arena"]["width_m"], scene["arena"]["height_m"]
+    fig, ax = plt.subplots(figsize=(8, 8 * height / width + 0.6))
+    ax.add_patch(mpatches.Rectangle((0, 0), width, height, fill=False, lw=2, color="black"))
+    for o in scene.get("obstacles") or []:
+        p = obstacle_patch(o, ax)
+        p.set_facecolor("#8c8c8c")
+        p.set_edgecolor("#444444")
+        ax.add_patch(p)
+
+    paths = scene.get("paths") or []
+    cmap = plt.get_cmap("tab10" if len(paths) <= 10 else "viridis")
+    for i, path in enumerate(paths):
+        if not path:
+            continue
+        color = cmap(i % 10) if len(paths) <= 10 else cmap(i / max(1, len(paths) - 1))
+        xs, ys = [p[0] for p in path], [p[1] for p in path]
+        ax.plot(xs, ys, lw=0.7, color=color, alpha=0.8)
+        ax.plot(xs[0], ys[0], "o", ms=3, color=color)
+        ax.add_patch(mpatches.Circle((xs[-1], ys[-1]), scene["robot_radius_m"], color=color, zorder=4))
+
+    for i, t in enumerate(scene.get("targets") or []):
+        found = t["found"]
+        color = "#2ca02c" if found else "#d62728"
+        if found:
+            ax.add_patch(mpatches.Circle((t["x_m"], t["y_m"]), scene["pheromone_radius_m"],
+                                         color=color, alpha=0.08, zorder=1))
+        ax.add_patch(mpatches.Circle((t["x_m"], t["y_m"]), scene["sensing_range_m"], fill=False,
+                                     ls="--", lw=0.8, color=color, zorder=2))
+        ax.plot(t["x_m"], t["y_m"], marker="*", ms=14, color=color, mec="black", zorder=5)
+        label = f"{i}: robot {t['found_by']} at {t['found_at_s']:.0f} s" if found else f"{i}: not found"
+        ax.annotate(label, (t["x_m"], t["y_m"]), xytext=(6, 6), textcoords="offset points",
+                    fontsize=7, zorder=6)
+
+    status = (f"all found in {scene['search_time_s']:.1f} s" if scene["all_found"]
+              else f"not all found by {scene['search_time_s']:.0f} s")
+    ax.set_title(f"{scene['title']}: {status}", fontsize=10)
+    ax.set_xlim(-0.5, width + 0.5)
+    ax.set_ylim(-0.5, height + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    legend = [
+        mpatches.Patch(color="#8c8c8c", label="obstacle"),
+        plt.Line2D([], [], marker="*", ls="", color="#2ca02c", mec="black", ms=10, label="target found"),
+        plt.Line2D([], [], marker="*", ls="", color="#d62728", mec="black", ms=10, label="target not found"),
+        plt.Line2D([], [], ls="--", color="gray", label="sensing range"),
+        mpatches.Patch(color="#2ca02c", alpha=0.2, label="pheromone radius"),
+    ]
+    ax.legend(handles=legend, loc="upper center", bbox_to_anchor=(0.5, -0.07), ncol=5, fontsize=7,
+              frameon=False)
+    fig.tight_layout()
+    tmp = out_file + ".tmp" + os.path.splitext(out_file)[1]
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, out_file)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian packages levyswarm needs (only those missing), then configures and builds
+# incrementally. Sourced by deploy/levyswarm and deploy/test; safe to run again and again.
+set -euo pipefail
+
+LEVYSWARM_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+LEVYSWARM_BUILD=${LEVYSWARM_BUILD_DIR:-$LEVYSWARM_ROOT/build}
+export LEVYSWARM_ROOT LEVYSWARM_BUILD
+
+packages=(
+  cmake g++ ninja-build pkg-config
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  libeigen3-dev libbullet-dev libyaml-cpp-dev
+  libgtest-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
+  python3-matplotlib python3-numpy python3-scipy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "levyswarm: installing ${#missing[@]} Debian packages: ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+if [ ! -f "$LEVYSWARM_BUILD/build.ninja" ]; then
+  echo "levyswarm: configuring in $LEVYSWARM_BUILD" >&2
+  cmake -S "$LEVYSWARM_ROOT" -B "$LEVYSWARM_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+# Progress and errors go to stderr so that a command's stdout stays its own (JSON, samples).
+cmake --build "$LEVYSWARM_BUILD" -j "$(nproc)" -- --quiet >&2

@@ -1,0 +1,157 @@
+#include "embedded_run.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "levyswarm/agents/rng.h"
+
+namespace levyswarm::cli {
+
+Trial make_trial(const config::RunConfig& run) {
+  Trial t;
+  t.scenario = world::build_scenario(run.scenario, run.seed);
+  t.controller = config::controller_for(run);
+  t.strategy = std::string(agents::to_string(run.strategy));
+  return t;
+}
+
+agents::SensorFrame to_frame(const world::SensorReadings& r, double ir_max_range_m) {
+  agents::SensorFrame f;
+  f.step = r.step;
+  f.time_s = r.time_s;
+  f.ir_ranges_m = r.ir_ranges_m;
+  f.ir_max_range_m = ir_max_range_m;
+  f.neighbours.reserve(r.neighbours.size());
+  for (const auto& n : r.neighbours) f.neighbours.push_back({n.id, n.range_m, n.bearing_rad, 0.0});
+  f.beacons.reserve(r.beacons.size());
+  for (const auto& b : r.beacons)
+    f.beacons.push_back({b.target_id, b.range_m, b.bearing_rad, 0.0, b.repelling});
+  return f;
+}
+
+world::BodyCommand to_body_command(const agents::MotionCommand& c) {
+  world::BodyCommand b;
+  b.linear_mps = c.linear_mps;
+  b.angular_radps = c.angular_radps;
+  b.vertical_mps = c.vertical_mps;
+  return b;
+}
+
+uint64_t final_hash(const world::WorldState& state, const world::BeaconSet& beacons) {
+  return mix64(world::state_hash(state) ^ mix64(world::beacon_hash(beacons)));
+}
+
+void fill_outcome(const world::BeaconSet& beacons, RunResult& r) {
+  r.outcome.clear();
+  r.all_found = beacons.all_found();
+  double last = 0.0;
+  for (const auto& t : beacons.targets()) {
+    r.outcome.push_back({t.id, t.found, t.found_by, t.found_at_s, t.found_at_step});
+    if (t.found) last = std::max(last, t.found_at_s);
+  }
+  r.search_time_s = r.all_found ? last : r.sim_time_s;
+  r.claims_accepted = beacons.counters().accepted;
+  r.claims_rejected = beacons.counters().too_far + beacons.counters().unknown_target;
+}
+
+RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
+  const world::Scenario& sc = trial.scenario;
+  const auto& cfg = sc.config;
+  const int n = static_cast<int>(sc.robot_starts.size());
+
+  std::vector<world::Target> targets;
+  for (std::size_t i = 0; i < sc.targets.size(); ++i) {
+    world::Target t;
+    t.id = static_cast<int32_t>(i);
+    t.x_m = sc.targets[i].x_m;
+    t.y_m = sc.targets[i].y_m;
+    t.z_m = sc.targets[i].z_m;
+    t.repel_radius_m = cfg.targets.pheromone_radius_m;
+    targets.push_back(t);
+  }
+  world::BeaconSet beacons(targets);
+  world::WorldState state = world::init_state(sc);
+
+  std::vector<agents::ControllerState> brains(n);
+  std::vector<Rng> rngs;
+  rngs.reserve(n);
+  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(sc.seed, static_cast<uint32_t>(i)));
+
+  std::vector<world::SensorReadings> readings;
+  std::vector<world::BodyCommand> commands(n);
+  std::vector<agents::Mode> modes(n, agents::Mode::kCollisionAvoidance);
+  const auto max_steps = static_cast<uint64_t>(std::ceil(cfg.max_time_s / cfg.dt_s - 1e-9));
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (!beacons.all_found() && state.step < max_steps) {
+    if (options.stop_requested && *options.stop_requested) break;
+    // Step k: sense at state k, think, apply claims against the ground truth of step k, move.
+    world::sense_all(sc, state, beacons, readings);
+    for (int i = 0; i < n; ++i) {
+      const agents::SensorFrame frame = to_frame(readings[i], cfg.ir.max_range_m);
+      const agents::MotionCommand cmd =
+          agents::step(trial.controller, brains[i], frame, cfg.dt_s, rngs[i]);
+      commands[i] = to_body_command(cmd);
+      modes[i] = brains[i].mode;
+      if (cmd.claim_target) {
+        const auto& body = state.bodies[i];
+        beacons.claim(i, *cmd.claim_target, body.x_m, body.y_m, state.step, state.time_s,
+                      cfg.targets.sensing_range_m);
+      }
+    }
+    world::step(sc, state, commands);
+    if (options.on_step) options.on_step(state, modes);
+    if (options.on_progress && state.step % options.progress_every == 0)
+      options.on_progress({state.step, state.time_s, cfg.max_time_s, beacons.found_count(),
+                           static_cast<int>(targets.size())});
+  }
+  const auto wall_end = std::chrono::steady_clock::now();
+
+  RunResult r;
+  r.seed = sc.seed;
+  r.robots = n;
+  r.targets = static_cast<int>(targets.size());
+  r.strategy = trial.strategy;
+  r.mode = "embedded";
+  r.steps = state.step;
+  r.sim_time_s = state.time_s;
+  r.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
+  fill_outcome(beacons, r);
+  r.state_hash = final_hash(state, beacons);
+  return r;
+}
+
+std::string to_json_line(const RunResult& r) {
+  nlohmann::ordered_json j;
+  j["seed"] = r.seed;
+  j["robots"] = r.robots;
+  j["targets"] = r.targets;
+  j["strategy"] = r.strategy;
+  j["mode"] = r.mode;
+  j["all_found"] = r.all_found;
+  j["search_time_s"] = r.search_time_s;
+  j["sim_time_s"] = r.sim_time_s;
+  j["steps"] = r.steps;
+  nlohmann::ordered_json found = nlohmann::ordered_json::array();
+  for (const auto& t : r.outcome) {
+    nlohmann::ordered_json e;
+    e["id"] = t.id;
+    e["found"] = t.found;
+    e["found_by"] = t.found_by;
+    e["found_at_s"] = t.found_at_s;
+    found.push_back(e);
+  }
+  j["finds"] = found;
+  j["held_commands"] = r.held_commands;
+  j["claims_accepted"] = r.claims_accepted;
+  j["claims_rejected"] = r.claims_rejected;
+  j["wall_time_s"] = r.wall_time_s;
+  char hash[19];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
+  j["hash"] = hash;
+  return j.dump();
+}
+
+}  // namespace levyswarm::cli

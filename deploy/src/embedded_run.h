@@ -1,0 +1,95 @@
+#pragma once
+// One trial with world, beacons and every controller in one process (the embedded mode). The
+// distributed mode runs the same libraries in separate processes and must give the same result.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "levyswarm/agents/controller.h"
+#include "levyswarm/config/loader.h"
+#include "levyswarm/world/beacon.h"
+#include "levyswarm/world/scenario.h"
+#include "levyswarm/world/sensors.h"
+#include "levyswarm/world/world.h"
+
+namespace levyswarm::cli {
+
+/// A target's outcome in the result.
+struct TargetOutcome {
+  int32_t id = -1;
+  bool found = false;
+  int32_t found_by = -1;     ///< robot id, -1 if not found
+  double found_at_s = -1.0;  ///< simulated time, in seconds, -1 if not found
+  uint64_t found_at_step = 0;
+};
+
+/// What a trial gives; printed as the run's JSON line.
+struct RunResult {
+  uint64_t seed = 0;
+  int robots = 0;
+  int targets = 0;
+  std::string strategy;
+  std::string mode;          ///< "embedded" or "distributed"
+  bool all_found = false;
+  double search_time_s = 0;  ///< time of the last find, or the time limit if not all found
+  double sim_time_s = 0;     ///< simulated time at the end, in seconds
+  uint64_t steps = 0;
+  double wall_time_s = 0;    ///< wall-clock duration of the step loop (reporting only)
+  uint64_t held_commands = 0;  ///< robot-steps held still for a missed deadline
+  uint64_t claims_accepted = 0;
+  uint64_t claims_rejected = 0;
+  uint64_t state_hash = 0;   ///< hash of the final world and beacon state
+  std::vector<TargetOutcome> outcome;
+};
+
+/// Progress of a running trial, for display.
+struct Progress {
+  uint64_t step = 0;
+  double sim_time_s = 0;
+  double max_time_s = 0;
+  int found = 0;
+  int targets = 0;
+};
+
+/// Per-step observer: the world state after a step and every robot's controller mode.
+using StepObserver = std::function<void(const world::WorldState&, const std::vector<agents::Mode>&)>;
+
+struct EmbeddedRunOptions {
+  StepObserver on_step;                          ///< called after every step, if set
+  std::function<void(const Progress&)> on_progress;  ///< called about every progress_every steps
+  uint64_t progress_every = 1000;
+  const std::atomic<bool>* stop_requested = nullptr;  ///< set asynchronously (SIGINT) to stop
+};
+
+/// Everything a trial is built from.
+struct Trial {
+  world::Scenario scenario;
+  agents::ControllerParams controller;
+  std::string strategy;
+};
+
+/// Builds the scenario of (run, run.seed) and the controller every robot uses.
+Trial make_trial(const config::RunConfig& run);
+
+/// The brain's view of one body's readings (the same conversion the DDS adapter makes).
+agents::SensorFrame to_frame(const world::SensorReadings& r, double ir_max_range_m);
+
+/// The body's command from the brain's answer.
+world::BodyCommand to_body_command(const agents::MotionCommand& c);
+
+/// Combined hash of the final world state and the beacons.
+uint64_t final_hash(const world::WorldState& state, const world::BeaconSet& beacons);
+
+/// The outcome of every target and the summary fields of a finished trial.
+void fill_outcome(const world::BeaconSet& beacons, RunResult& result);
+
+/// Runs one trial until every target is found or max_time_s passes.
+RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options = {});
+
+/// The result as one line of JSON.
+std::string to_json_line(const RunResult& r);
+
+}  // namespace levyswarm::cli

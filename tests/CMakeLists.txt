@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# One call adds one GoogleTest executable (STYLE.md, item 11).
+#   levyswarm_add_test(NAME foo_test SOURCES foo_test.cc LIBS levyswarm::agents [LABELS unit])
+function(levyswarm_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  levyswarm_warnings(${ARG_NAME})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+# Independent numerical oracles shared by several tests.
+add_library(levyswarm_test_support STATIC
+  support/stable_cdf.cc
+)
+target_include_directories(levyswarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+levyswarm_warnings(levyswarm_test_support)
+
+add_subdirectory(unit/agents)
+add_subdirectory(unit/config)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/world/CMakeLists.txt)
+  add_subdirectory(unit/world)
+endif()

@@ -1,0 +1,324 @@
+#include "levyswarm/agents/controller.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace levyswarm::agents {
+namespace {
+
+constexpr double kDt = 0.032;
+constexpr double kPi = std::numbers::pi;
+
+SensorFrame clear_frame() {
+  SensorFrame f;
+  f.ir_max_range_m = 0.4;
+  f.ir_ranges_m.assign(kJasmineIrCount, 0.4);
+  return f;
+}
+
+// A controller with a fixed 0.6 m step at 0.6 m/s: one second of walking per step.
+ControllerParams fixed_params() {
+  ControllerParams p = preset(Strategy::kFixed);
+  p.steps.fixed_step_m = 0.6;
+  p.turn.turn_duration_s = 0.5;
+  return p;
+}
+
+struct Dut {
+  explicit Dut(ControllerParams params, uint64_t seed = 7) : p(std::move(params)), rng(seed) {}
+  MotionCommand tick(const SensorFrame& f = clear_frame()) { return step(p, s, f, kDt, rng); }
+  ControllerParams p;
+  ControllerState s;
+  Rng rng;
+};
+
+TEST(Controller, StartsWalkingAStepAtSpeedK) {
+  Dut dut(fixed_params());
+  const MotionCommand c = dut.tick();
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.6);
+  EXPECT_DOUBLE_EQ(c.angular_radps, 0.0);
+  EXPECT_EQ(dut.s.counters.steps_started, 1u);
+  EXPECT_FALSE(c.claim_target.has_value());
+}
+
+TEST(Controller, SquareWaveAlternatesWalkAndTurn) {
+  Dut dut(fixed_params());
+  // 1 s of walking is ceil(1 / 0.032) = 32 ticks with L = 1, then L = 0.
+  int walking = 0;
+  while (dut.tick().linear_mps > 0.0) ++walking;
+  EXPECT_EQ(walking, 32);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  EXPECT_EQ(dut.s.wave.level, 0);
+  EXPECT_EQ(dut.s.counters.turns, 1u);
+  // 0.5 s of turning: the tick that began the turn plus 15 more, all with v = 0 and one omega.
+  const double omega = dut.s.turn_rate_radps;
+  int turning = 1;
+  for (;;) {
+    const MotionCommand c = dut.tick();
+    if (c.linear_mps > 0.0) break;
+    EXPECT_DOUBLE_EQ(c.angular_radps, omega);
+    ++turning;
+  }
+  EXPECT_EQ(turning, 16);
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+  EXPECT_EQ(dut.s.counters.steps_started, 2u);
+}
+
+TEST(Controller, TurnRatesAreGaussianWithConfiguredSpread) {
+  ControllerParams p = fixed_params();
+  p.turn.turn_rate_stddev_radps = 0.8;
+  p.max_turn_rate_radps = 100.0;
+  Dut dut(p);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  uint64_t turns = 0;
+  for (int i = 0; i < 200000; ++i) {
+    dut.tick();
+    if (dut.s.counters.turns != turns) {
+      turns = dut.s.counters.turns;
+      sum += dut.s.turn_rate_radps;
+      sum2 += dut.s.turn_rate_radps * dut.s.turn_rate_radps;
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 3000);
+  const double mean = sum / n;
+  const double sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  EXPECT_NEAR(sd, 0.8, 0.04);
+}
+
+TEST(Controller, ObstacleAheadEndsTheStepAndTurnsAway) {
+  Dut dut(fixed_params());
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.ir_ranges_m[1] = 0.05;  // sensor at +60 deg: obstacle front-left
+  const MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  EXPECT_EQ(dut.s.counters.steps_cut_short, 1u);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.0);
+  EXPECT_LT(c.angular_radps, -0.99) << "turns clockwise, away from the left";
+
+  Dut right(fixed_params());
+  right.tick();
+  f = clear_frame();
+  f.ir_ranges_m[5] = 0.05;  // -60 deg: front-right
+  EXPECT_GT(right.tick(f).angular_radps, 0.99);
+}
+
+TEST(Controller, ObstacleBehindDoesNotInterruptTheStep) {
+  Dut dut(fixed_params());
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.ir_ranges_m[3] = 0.01;  // 180 deg
+  EXPECT_DOUBLE_EQ(dut.tick(f).linear_mps, 0.6);
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+}
+
+TEST(Controller, NeighbourInRangeEntersPotentialFieldAndMovesAway) {
+  Dut dut(preset(Strategy::kLevyApf));
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.neighbours.push_back({4, 0.6, kPi / 2, 0.0});  // to the left
+  const MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kPotentialField);
+  EXPECT_EQ(dut.s.counters.field_entries, 1u);
+  EXPECT_LT(c.angular_radps, 0.0) << "turns right, away from a neighbour on the left";
+  // Neighbour behind: the force points ahead, so the robot drives straight on at full speed.
+  f.neighbours = {{4, 0.6, kPi, 0.0}};
+  const MotionCommand ahead = dut.tick(f);
+  EXPECT_NEAR(ahead.linear_mps, 0.6, 1e-12);
+  EXPECT_NEAR(ahead.angular_radps, 0.0, 1e-9);
+  // Once no neighbour is within rho_0, a fresh Levy step begins.
+  const uint64_t steps = dut.s.counters.steps_started;
+  dut.tick();
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+  EXPECT_EQ(dut.s.counters.steps_started, steps + 1);
+}
+
+TEST(Controller, NeighbourBeyondRho0OrFieldOffIsIgnored) {
+  Dut far(preset(Strategy::kLevyApf));
+  far.tick();
+  SensorFrame f = clear_frame();
+  f.neighbours.push_back({4, far.p.potential_field.rho0_m + 0.1, 0.0, 0.0});
+  far.tick(f);
+  EXPECT_NE(far.s.mode, Mode::kPotentialField);
+
+  Dut levy(preset(Strategy::kLevy));
+  levy.tick();
+  f.neighbours = {{4, 0.3, 0.0, 0.0}};
+  levy.tick(f);
+  EXPECT_NE(levy.s.mode, Mode::kPotentialField);
+  EXPECT_EQ(levy.s.counters.field_entries, 0u);
+}
+
+TEST(Controller, CatchesATargetThenAvoidsItsPheromone) {
+  Dut dut(fixed_params());
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.beacons.push_back({2, 0.9, 0.4, 0.0, false});
+  MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
+  EXPECT_EQ(dut.s.target_id, 2);
+  EXPECT_GT(c.angular_radps, 0.0) << "steers toward a target on the left";
+  EXPECT_GT(c.linear_mps, 0.0);
+  EXPECT_FALSE(c.claim_target.has_value()) << "too far to claim";
+  // Within the catch range it stops and claims, every step until the target is marked found.
+  f.beacons = {{2, 0.3, 0.0, 0.0, false}};
+  c = dut.tick(f);
+  ASSERT_TRUE(c.claim_target.has_value());
+  EXPECT_EQ(*c.claim_target, 2);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.0);
+  EXPECT_TRUE(dut.tick(f).claim_target.has_value());
+  EXPECT_EQ(dut.s.counters.claims_sent, 2u);
+  // Found: the beacon is now repelling. The robot turns to a new direction...
+  f.beacons = {{2, 0.3, 0.0, 0.0, true}};
+  c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  EXPECT_FALSE(c.claim_target.has_value());
+  // ...and once walking again, steers away from the pheromone.
+  for (int i = 0; i < 100 && dut.s.mode == Mode::kTurning; ++i) dut.tick(f);
+  f.beacons = {{2, 1.5, 0.2, 0.0, true}};  // ahead-left
+  c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kAvoidingPheromone);
+  EXPECT_LT(c.angular_radps, 0.0);
+  EXPECT_EQ(dut.s.counters.pheromone_entries, 1u);
+}
+
+TEST(Controller, PheromoneOffIgnoresRepellingBeacons) {
+  ControllerParams p = fixed_params();
+  p.pheromone.enabled = false;
+  Dut dut(p);
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.beacons = {{2, 1.0, 0.0, 0.0, true}};
+  EXPECT_DOUBLE_EQ(dut.tick(f).linear_mps, 0.6);
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+}
+
+TEST(Controller, CatchingHasPriorityOverObstaclesAndNeighbours) {
+  Dut dut(preset(Strategy::kLevyApf));
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.ir_ranges_m[0] = 0.05;
+  f.neighbours = {{1, 0.4, 0.0, 0.0}};
+  f.beacons = {{5, 0.8, 0.0, 0.0, false}};
+  dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
+}
+
+TEST(Controller, AbandonsAnUnreachableTargetAfterTimeout) {
+  ControllerParams p = fixed_params();
+  p.catching.approach_timeout_s = 1.0;
+  p.catching.ignore_after_timeout_s = 2.0;
+  Dut dut(p);
+  SensorFrame f = clear_frame();
+  f.beacons = {{3, 0.9, 0.0, 0.0, false}};
+  int ticks = 0;
+  while (dut.s.counters.approaches_abandoned == 0 && ticks < 1000) {
+    dut.tick(f);
+    ++ticks;
+  }
+  EXPECT_EQ(ticks, 32) << "abandoned on the first tick past 1 s: 32 x 32 ms = 1.024 s";
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  // Ignored for 2 s, then tried again.
+  int until_retry = 0;
+  while (dut.s.mode != Mode::kCatchingTarget && until_retry < 1000) {
+    dut.tick(f);
+    ++until_retry;
+  }
+  EXPECT_NEAR(until_retry * kDt, 2.0, 2 * kDt);
+}
+
+TEST(Controller, SameSeedSameCommandsAndDifferentSeedsDiffer) {
+  auto run = [](uint64_t seed) {
+    Dut dut(preset(Strategy::kLevyApf), seed);
+    std::vector<double> out;
+    for (int i = 0; i < 3000; ++i) {
+      SensorFrame f = clear_frame();
+      if (i % 97 < 5) f.ir_ranges_m[0] = 0.05;
+      const MotionCommand c = dut.tick(f);
+      out.push_back(c.linear_mps);
+      out.push_back(c.angular_radps);
+    }
+    return out;
+  };
+  EXPECT_EQ(run(11), run(11));
+  EXPECT_NE(run(11), run(12));
+}
+
+TEST(Controller, CommandIsBoundedForAnyInput) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double specials[] = {nan, inf, -inf, 1e300, -1e300, 0.0, -0.0, 1e-300, -5.0};
+  for (Strategy strategy : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed}) {
+    Dut dut(preset(strategy), 99);
+    Rng fuzz(1234);
+    auto pick = [&](double lo, double hi) {
+      return fuzz.uniform01() < 0.2 ? specials[fuzz.below(std::size(specials))]
+                                    : fuzz.uniform(lo, hi);
+    };
+    for (int i = 0; i < 20000; ++i) {
+      SensorFrame f;
+      f.ir_max_range_m = pick(0.0, 1.0);
+      const auto n_ir = fuzz.below(9);
+      for (uint64_t k = 0; k < n_ir; ++k) f.ir_ranges_m.push_back(pick(0.0, 0.5));
+      for (uint64_t k = fuzz.below(4); k > 0; --k)
+        f.neighbours.push_back({static_cast<int32_t>(k), pick(0.0, 2.0), pick(-4, 4), pick(-1, 1)});
+      for (uint64_t k = fuzz.below(3); k > 0; --k)
+        f.beacons.push_back({static_cast<int32_t>(fuzz.below(4)), pick(0.0, 3.0), pick(-4, 4),
+                             pick(-1, 1), fuzz.uniform01() < 0.5});
+      const double dt = fuzz.uniform01() < 0.05 ? specials[fuzz.below(std::size(specials))] : kDt;
+      const MotionCommand c = step(dut.p, dut.s, f, dt, dut.rng);
+      ASSERT_TRUE(std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps) &&
+                  std::isfinite(c.vertical_mps))
+          << "tick " << i;
+      ASSERT_GE(c.linear_mps, 0.0);
+      ASSERT_LE(c.linear_mps, dut.p.speed_mps);
+      ASSERT_LE(std::abs(c.angular_radps), dut.p.max_turn_rate_radps);
+      ASSERT_LE(std::abs(c.vertical_mps), dut.p.max_vertical_mps);
+      ASSERT_TRUE(std::isfinite(dut.s.time_s));
+    }
+    EXPECT_GT(dut.s.counters.invalid_readings, 0u);
+  }
+}
+
+TEST(Controller, BoundCommandMapsNanToZero) {
+  const ControllerParams p = preset(Strategy::kLevy);
+  MotionCommand c;
+  c.linear_mps = std::nan("");
+  c.angular_radps = -1e9;
+  c.vertical_mps = 1e9;
+  c = bound_command(c, p);
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_EQ(c.angular_radps, -p.max_turn_rate_radps);
+  EXPECT_EQ(c.vertical_mps, p.max_vertical_mps);
+}
+
+TEST(Controller, PresetsAndStrategyNames) {
+  EXPECT_TRUE(preset(Strategy::kLevyApf).potential_field.enabled);
+  EXPECT_FALSE(preset(Strategy::kLevy).potential_field.enabled);
+  EXPECT_EQ(preset(Strategy::kFixed).steps.generator, StepGenerator::kFixed);
+  EXPECT_EQ(preset(Strategy::kLevy).steps.generator, StepGenerator::kMantegna);
+  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed})
+    EXPECT_EQ(strategy_from_string(to_string(s)), s);
+  EXPECT_THROW(strategy_from_string("brownian"), std::invalid_argument);
+  ControllerParams cms = preset(Strategy::kLevy);
+  cms.steps.generator = StepGenerator::kCms;
+  EXPECT_EQ(apply_strategy(cms, Strategy::kLevyApf).steps.generator, StepGenerator::kCms);
+  EXPECT_TRUE(apply_strategy(cms, Strategy::kLevyApf).potential_field.enabled);
+  EXPECT_EQ(apply_strategy(cms, Strategy::kFixed).steps.generator, StepGenerator::kFixed);
+  EXPECT_EQ(apply_strategy(preset(Strategy::kFixed), Strategy::kLevy).steps.generator,
+            StepGenerator::kMantegna);
+  ControllerParams bad = preset(Strategy::kLevy);
+  bad.speed_mps = -1;
+  EXPECT_THROW(validate(bad), std::invalid_argument);
+  EXPECT_NO_THROW(validate(preset(Strategy::kLevyApf)));
+}
+
+}  // namespace
+}  // namespace levyswarm::agents

@@ -1,0 +1,130 @@
+#include "levyswarm/config/loader.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace levyswarm::config {
+namespace {
+
+// The message of the ConfigError that parsing text gives, or "" if it parses.
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_run_config(yaml, "bad.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Loader, PaperScenarioLoadsWithThePapersValues) {
+  const RunConfig run = load_run_config(LEVYSWARM_CONFIG_DIR "/paper.yaml");
+  EXPECT_EQ(run.scenario.robot_count, 10);
+  EXPECT_EQ(run.scenario.target_count, 8);
+  EXPECT_EQ(run.strategy, agents::Strategy::kLevyApf);
+  EXPECT_DOUBLE_EQ(run.scenario.arena.width_m, 20.0);
+  EXPECT_DOUBLE_EQ(run.scenario.arena.height_m, 20.0);
+  EXPECT_DOUBLE_EQ(run.controller.speed_mps, 0.6);
+  EXPECT_EQ(run.controller.steps.mantegna_n, 100);
+  ASSERT_EQ(run.scenario.ir.angles_rad.size(), 6u);
+  EXPECT_NEAR(run.scenario.ir.angles_rad[1], M_PI / 3, 1e-12);
+  EXPECT_EQ(run.controller.ir_angles_rad, run.scenario.ir.angles_rad);
+  EXPECT_TRUE(controller_for(run).potential_field.enabled);
+}
+
+TEST(Loader, EmptyFileGivesDefaults) {
+  const RunConfig run = parse_run_config("{}", "empty.yaml");
+  EXPECT_EQ(run.scenario.robot_count, world::ScenarioConfig{}.robot_count);
+  EXPECT_EQ(run.seed, 1u);
+}
+
+TEST(Loader, StrategyDecidesGeneratorAndField) {
+  RunConfig run = parse_run_config("strategy: fixed\ncontroller: {steps: {generator: cms}}", "a");
+  EXPECT_EQ(controller_for(run).steps.generator, agents::StepGenerator::kFixed);
+  EXPECT_FALSE(controller_for(run).potential_field.enabled);
+  run.strategy = agents::Strategy::kLevy;
+  EXPECT_EQ(controller_for(run).steps.generator, agents::StepGenerator::kCms);
+}
+
+TEST(Loader, AutoAlphaUsesEquations3To5) {
+  const RunConfig run = parse_run_config(
+      "targets: 8\narena: {width_m: 20, height_m: 20}\nsensors: {targets: {sensing_range_m: 1.0}}\n"
+      "controller: {steps: {alpha: auto}}",
+      "auto.yaml");
+  EXPECT_TRUE(run.alpha_auto);
+  // lambda = 1 / (2 r_v rho) = 25 m; delta = 1 / ln(25)^2; alpha = 1 - delta.
+  const double delta = 1.0 / std::pow(std::log(25.0), 2);
+  EXPECT_NEAR(controller_for(run).steps.alpha, 1.0 - delta, 1e-12);
+}
+
+TEST(Loader, ExplicitPlacements) {
+  const RunConfig run = parse_run_config(R"(
+robots: 2
+targets: 1
+obstacles: {count: 0}
+placements:
+  obstacles: [{shape: cylinder, x_m: 5, y_m: 5, radius_m: 0.5}, {x_m: 10, y_m: 3, half_x_m: 1, half_y_m: 0.2, yaw_deg: 90}]
+  targets: [{x_m: 15, y_m: 15}]
+  robots: [{x_m: 2, y_m: 2, yaw_deg: 45}]
+)",
+                                         "placed.yaml");
+  ASSERT_EQ(run.scenario.explicit_obstacles.size(), 2u);
+  EXPECT_EQ(run.scenario.explicit_obstacles[0].kind, world::ShapeKind::kCylinder);
+  EXPECT_EQ(run.scenario.explicit_obstacles[1].kind, world::ShapeKind::kBox);
+  EXPECT_NEAR(run.scenario.explicit_obstacles[1].yaw_rad, M_PI / 2, 1e-12);
+  ASSERT_EQ(run.scenario.explicit_targets.size(), 1u);
+  EXPECT_DOUBLE_EQ(run.scenario.explicit_targets[0].x_m, 15.0);
+  ASSERT_EQ(run.scenario.explicit_robots.size(), 1u);
+  EXPECT_NEAR(run.scenario.explicit_robots[0].yaw_rad, M_PI / 4, 1e-12);
+}
+
+struct BadCase {
+  const char* yaml;
+  const char* must_contain[3];
+};
+
+TEST(Loader, EachBadFileGivesOneClearLine) {
+  const BadCase cases[] = {
+      {"robots: 10\nrobtos: 3\n", {"bad.yaml:2", "robtos", "unknown key"}},
+      {"robots: ten\n", {"bad.yaml:1", "robots", "an integer in [1, 100000]"}},
+      {"robots: 0\n", {"robots", "an integer in [1, 100000]", "got 0"}},
+      {"robots: 2.5\n", {"robots", "an integer", "2.5"}},
+      {"dt_s: -0.1\n", {"dt_s", "(0, 1]", "-0.1"}},
+      {"arena: {width_m: big}\n", {"arena.width_m", "a number in (0, 10000]", "big"}},
+      {"arena: 20\n", {"arena", "mapping", "bad.yaml:1"}},
+      {"arena: {depth_m: 3}\n", {"arena.depth_m", "unknown key", "width_m"}},
+      {"strategy: brownian\n", {"strategy", "levy+apf, levy, fixed", "brownian"}},
+      {"controller: {steps: {alpha: 2.5}}\n", {"controller.steps.alpha", "(0, 2]", "2.5"}},
+      {"controller: {steps: {generator: gauss}}\n", {"controller.steps.generator", "mantegna", "gauss"}},
+      {"controller: {pheromone: {enabled: maybe}}\n", {"controller.pheromone.enabled", "true or false", "maybe"}},
+      {"sensors: {ir: {angles_deg: [0, x]}}\n", {"sensors.ir.angles_deg", "item 1", "x"}},
+      {"sensors: {ir: {angles_deg: 7}}\n", {"sensors.ir.angles_deg", "list", "bad.yaml:1"}},
+      {"placements: {robots: [{x_m: 1, z_m: 2}]}\n", {"placements.robots[0].z_m", "unknown key", "x_m"}},
+      {"placements: {obstacles: [{shape: cone}]}\n", {"placements.obstacles[0].shape", "box, cylinder", "cone"}},
+      {"robots: [1, 2\n", {"bad.yaml", "not valid YAML", ""}},
+      {"controller: {catching: {catch_range_m: 2}}\nsensors: {targets: {sensing_range_m: 1}}\n",
+       {"bad.yaml", "catch_range_m", "sensing_range_m"}},
+      {"controller: {speed_mps: 5}\n", {"bad.yaml", "speed_mps", "max_speed_mps"}},
+      {"seed: -3\n", {"seed", "non-negative integer", "-3"}},
+  };
+  for (const BadCase& c : cases) {
+    const std::string msg = error_of(c.yaml);
+    ASSERT_FALSE(msg.empty()) << "accepted: " << c.yaml;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+    for (const char* part : c.must_contain)
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
+}
+
+TEST(Loader, MissingFileIsAClearError) {
+  try {
+    load_run_config("/nonexistent/scenario.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace levyswarm::config

@@ -11,6 +11,9 @@ endif()
 option(LEVYSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LEVYSWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+# Every executable lands in one folder so that the launcher finds its siblings.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(LevyswarmWarnings)
 
@@ -24,11 +27,18 @@ find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake has relative include paths; bullet.pc is correct (FASTDDS-NOTES 8).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(config)
 add_subdirectory(deploy)
+# The processes on the bus, each beside the pure library it hosts.
+add_subdirectory(world/node)
+add_subdirectory(world/beacon/node)
+add_subdirectory(agents/node)
 if(LEVYSWARM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

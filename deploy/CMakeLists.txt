@@ -1,17 +1,32 @@
-# Subcommands are small libraries so that tests can call them without spawning a process.
-add_library(levyswarm_cli STATIC
+# A trial's pieces shared by the embedded run and the world process: scenario and controller
+# from a run config, the result and its JSON line, atomic files.
+add_library(levyswarm_trial STATIC
   src/atomic_file.cc
   src/embedded_run.cc
+  src/recording.cc
+)
+add_library(levyswarm::trial ALIAS levyswarm_trial)
+target_include_directories(levyswarm_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(levyswarm_trial
+  PUBLIC levyswarm::agents levyswarm::world levyswarm::config
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(levyswarm_trial PRIVATE
+  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+levyswarm_warnings(levyswarm_trial)
+
+# Subcommands are small libraries so that tests can call them without spawning a process.
+add_library(levyswarm_cli STATIC
+  src/launcher.cc
+  src/process_flags.cc
   src/run_command.cc
   src/sample_steps.cc
 )
 add_library(levyswarm::cli ALIAS levyswarm_cli)
 target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_cli
-  PUBLIC levyswarm::agents levyswarm::world levyswarm::config CLI11::CLI11
+  PUBLIC levyswarm::trial levyswarm::bus CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(levyswarm_cli PRIVATE
-  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 levyswarm_warnings(levyswarm_cli)
 
 # The one front door: `levyswarm <subcommand>`.

@@ -1,5 +1,6 @@
 #include "levyswarm/agents/step_length.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -48,7 +49,8 @@ double sample_mantegna(double alpha, int n, Rng& rng) {
   for (int k = 0; k < n; ++k) {
     const double a = rng.normal();
     double b = std::abs(rng.normal());
-    // b == 0 has probability ~0 but would give inf; the smallest normal keeps v finite.
+    // b == 0 would divide by zero; for alpha < 1 a tiny b can still overflow v to +-inf
+    // (probability ~1e-154 per draw), which sample_step_m caps like any huge step.
     if (b < std::numeric_limits<double>::min()) b = std::numeric_limits<double>::min();
     sum += a / std::pow(b, inv_alpha);  // eq. 10
   }

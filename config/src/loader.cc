@@ -1,11 +1,13 @@
 #include "levyswarm/config/loader.h"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "levyswarm/agents/auto_exponent.h"
+#include "levyswarm/agents/rng.h"
 #include "yaml_section.h"
 
 namespace levyswarm::config {
@@ -196,12 +198,14 @@ RunConfig parse_run_config(std::string_view yaml, std::string_view source_name) 
   }
   RunConfig run;
   run.source = std::string(source_name);
+  run.source_hash = hash_name(yaml);
   Section root(doc, file, "");
   root.read("seed", run.seed);
   std::string strategy(agents::to_string(run.strategy));
   root.read("strategy", strategy, {"levy+apf", "levy", "fixed"});
   run.strategy = agents::strategy_from_string(strategy);
   read_scenario(root, run.scenario);
+  root.read("control_period_steps", run.control_period_steps, closed(1, 1000));
   read_controller(root.child("controller"), run);
   root.raw("name");         // free text for people
   root.raw("description");  // free text for people
@@ -244,6 +248,25 @@ void validate(const RunConfig& run) {
     throw ConfigError("controller.speed_mps must not exceed robot.max_speed_mps");
   if (c.avoidance.ir_threshold_m > sc.ir.max_range_m)
     throw ConfigError("controller.avoidance.ir_threshold_m must not exceed sensors.ir.max_range_m");
+}
+
+uint64_t run_hash(const RunConfig& run) {
+  const auto& sc = run.scenario;
+  uint64_t h = mix64(run.source_hash);
+  auto add = [&h](uint64_t v) { h = mix64(h ^ v); };
+  auto add_double = [&add](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    add(bits);
+  };
+  add(run.seed);
+  add(static_cast<uint64_t>(run.strategy));
+  add(static_cast<uint64_t>(sc.robot_count));
+  add(static_cast<uint64_t>(sc.target_count));
+  add_double(sc.max_time_s);
+  add_double(sc.dt_s);
+  add(static_cast<uint64_t>(run.control_period_steps));
+  return h;
 }
 
 agents::ControllerParams controller_for(const RunConfig& run) {

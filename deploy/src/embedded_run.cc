@@ -14,8 +14,10 @@ Trial make_trial(const config::RunConfig& run) {
   t.scenario = world::build_scenario(run.scenario, run.seed);
   t.controller = config::controller_for(run);
   t.strategy = std::string(agents::to_string(run.strategy));
+  t.control_period_steps = run.control_period_steps;
   return t;
 }
+
 
 agents::SensorFrame to_frame(const world::SensorReadings& r, double ir_max_range_m) {
   agents::SensorFrame f;
@@ -61,17 +63,8 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   const auto& cfg = sc.config;
   const int n = static_cast<int>(sc.robot_starts.size());
 
-  std::vector<world::Target> targets;
-  for (std::size_t i = 0; i < sc.targets.size(); ++i) {
-    world::Target t;
-    t.id = static_cast<int32_t>(i);
-    t.x_m = sc.targets[i].x_m;
-    t.y_m = sc.targets[i].y_m;
-    t.z_m = sc.targets[i].z_m;
-    t.repel_radius_m = cfg.targets.pheromone_radius_m;
-    targets.push_back(t);
-  }
-  world::BeaconSet beacons(targets);
+  world::BeaconSet beacons = world::make_beacons(sc);
+  const int target_count = static_cast<int>(beacons.targets().size());
   world::WorldState state = world::init_state(sc);
 
   std::vector<agents::ControllerState> brains(n);
@@ -84,35 +77,42 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   std::vector<agents::Mode> modes(n, agents::Mode::kCollisionAvoidance);
   const auto max_steps = static_cast<uint64_t>(std::ceil(cfg.max_time_s / cfg.dt_s - 1e-9));
 
+  const int period = trial.control_period_steps;
+  const double control_dt_s = cfg.dt_s * period;
+
   const auto wall_start = std::chrono::steady_clock::now();
+  // The loop the world process runs too (world/node): at a control step k, sense at state k,
+  // think, judge claims against the ground truth of step k; then move. Claims change what is
+  // sensed from the next control step on.
   while (!beacons.all_found() && state.step < max_steps) {
     if (options.stop_requested && *options.stop_requested) break;
-    // Step k: sense at state k, think, apply claims against the ground truth of step k, move.
-    world::sense_all(sc, state, beacons, readings);
-    for (int i = 0; i < n; ++i) {
-      const agents::SensorFrame frame = to_frame(readings[i], cfg.ir.max_range_m);
-      const agents::MotionCommand cmd =
-          agents::step(trial.controller, brains[i], frame, cfg.dt_s, rngs[i]);
-      commands[i] = to_body_command(cmd);
-      modes[i] = brains[i].mode;
-      if (cmd.claim_target) {
-        const auto& body = state.bodies[i];
-        beacons.claim(i, *cmd.claim_target, body.x_m, body.y_m, state.step, state.time_s,
-                      cfg.targets.sensing_range_m);
+    if (is_control_step(state.step, period)) {
+      world::sense_all(sc, state, beacons, readings);
+      for (int i = 0; i < n; ++i) {
+        const agents::SensorFrame frame = to_frame(readings[i], cfg.ir.max_range_m);
+        const agents::MotionCommand cmd =
+            agents::step(trial.controller, brains[i], frame, control_dt_s, rngs[i]);
+        commands[i] = to_body_command(cmd);
+        modes[i] = brains[i].mode;
+        if (cmd.claim_target) {
+          const auto& body = state.bodies[i];
+          beacons.claim(i, *cmd.claim_target, body.x_m, body.y_m, state.step, state.time_s,
+                        cfg.targets.sensing_range_m);
+        }
       }
     }
     world::step(sc, state, commands);
     if (options.on_step) options.on_step(state, modes);
     if (options.on_progress && state.step % options.progress_every == 0)
-      options.on_progress({state.step, state.time_s, cfg.max_time_s, beacons.found_count(),
-                           static_cast<int>(targets.size())});
+      options.on_progress(
+          {state.step, state.time_s, cfg.max_time_s, beacons.found_count(), target_count});
   }
   const auto wall_end = std::chrono::steady_clock::now();
 
   RunResult r;
   r.seed = sc.seed;
   r.robots = n;
-  r.targets = static_cast<int>(targets.size());
+  r.targets = target_count;
   r.strategy = trial.strategy;
   r.mode = "embedded";
   r.steps = state.step;
@@ -145,6 +145,7 @@ std::string to_json_line(const RunResult& r) {
   }
   j["finds"] = found;
   j["held_commands"] = r.held_commands;
+  j["rejected_commands"] = r.rejected_commands;
   j["claims_accepted"] = r.claims_accepted;
   j["claims_rejected"] = r.claims_rejected;
   j["wall_time_s"] = r.wall_time_s;

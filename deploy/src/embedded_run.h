@@ -38,7 +38,8 @@ struct RunResult {
   double sim_time_s = 0;     ///< simulated time at the end, in seconds
   uint64_t steps = 0;
   double wall_time_s = 0;    ///< wall-clock duration of the step loop (reporting only)
-  uint64_t held_commands = 0;  ///< robot-steps held still for a missed deadline
+  uint64_t held_commands = 0;  ///< robot-steps held still for a missed deadline or a lost robot
+  uint64_t rejected_commands = 0;  ///< commands rejected (non-finite, bad stamp), never applied
   uint64_t claims_accepted = 0;
   uint64_t claims_rejected = 0;
   uint64_t state_hash = 0;   ///< hash of the final world and beacon state
@@ -69,7 +70,11 @@ struct Trial {
   world::Scenario scenario;
   agents::ControllerParams controller;
   std::string strategy;
+  int control_period_steps = 1;  ///< physics steps per control step
 };
+
+/// True when step k is a control step (sensors read, commands given).
+inline bool is_control_step(uint64_t k, int period) { return k % static_cast<uint64_t>(period) == 0; }
 
 /// Builds the scenario of (run, run.seed) and the controller every robot uses.
 Trial make_trial(const config::RunConfig& run);

@@ -10,13 +10,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "process_flags.h"
 #include "run_command.h"
 #include "sample_steps.h"
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"levyswarm: multi-robot search with Levy flight and an artificial potential field"};
@@ -30,11 +26,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const auto& stop = levyswarm::cli::install_stop_signals();
   try {
     if (*sample_steps_cmd) levyswarm::cli::run_sample_steps(sample_steps, std::cout);
-    if (*run_cmd) return levyswarm::cli::run_command(run, g_stop);
+    if (*run_cmd) return levyswarm::cli::run_command(run, stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm: %s\n", e.what());
     return EXIT_FAILURE;

@@ -38,7 +38,7 @@ class Rng {
   double uniform01();
   /// Uniform on (0, 1]: safe to take a log of.
   double uniform_open0();
-  /// Uniform on [lo, hi).
+  /// Uniform on [lo, hi) (hi itself only through rounding when |lo| >> hi - lo).
   double uniform(double lo, double hi);
   /// Standard normal by the Box-Muller transform (the paper's choice, section IV-B).
   double normal();

@@ -30,7 +30,16 @@ struct RunConfig {
   agents::Strategy strategy = agents::Strategy::kLevyApf;
   /// alpha: auto in the file: the exponent of eqs. 3-5 from the target density and r_v.
   bool alpha_auto = false;
+  /// Physics steps per control step: sensors are read and commands given every
+  /// control_period_steps x dt_s (like Webots' controller step); 1 = every physics step.
+  int control_period_steps = 1;
+  /// Hash of the file's text, so that processes can check they run the same scenario.
+  uint64_t source_hash = 0;
 };
+
+/// Hash of everything that decides a run (the file's text and every override); processes of
+/// one distributed run compare it to refuse a mismatched configuration.
+uint64_t run_hash(const RunConfig& run);
 
 /// Parses a scenario file. Throws ConfigError.
 RunConfig load_run_config(const std::filesystem::path& file);

@@ -1,0 +1,57 @@
+// levyswarm-agent: one robot's brain (or several, with --ids) on the bus.
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "agent_node.h"
+#include "process_flags.h"
+
+int main(int argc, char** argv) {
+  using namespace levyswarm;
+  CLI::App app{"levyswarm-agent: a robot's controller; subscribes its sensors, publishes its "
+               "commands and claims; cannot tell a simulated body from a real one"};
+  std::string scenario;
+  cli::RunOverrides overrides;
+  agent_node::AgentNodeOptions options;
+  int id = -1;
+  std::string ids;
+  bool quiet = false;
+  app.add_option("scenario", scenario, "scenario YAML (for the controller's parameters)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* id_opt = app.add_option("--id", id, "the robot this process is the brain of")
+                     ->check(CLI::NonNegativeNumber);
+  app.add_option("--ids", ids, "several robots in this one process, e.g. 0-49 or 0-4,7")
+      ->excludes(id_opt);
+  cli::add_override_flags(app, overrides);
+  cli::add_bus_flags(app, options.bus);
+  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  CLI11_PARSE(app, argc, argv);
+  const auto& stop = cli::install_stop_signals();
+  std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
+  try {
+    if (id < 0 && ids.empty()) throw std::invalid_argument("give --id I or --ids LIST");
+    options.robot_ids = id >= 0 ? std::vector<int32_t>{id} : cli::parse_id_list(ids);
+    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
+    for (int32_t r : options.robot_ids)
+      if (r >= run.scenario.robot_count)
+        throw std::invalid_argument("robot " + std::to_string(r) + " does not exist: the run has " +
+                                    std::to_string(run.scenario.robot_count) + " robots");
+    options.seed = run.seed;
+    const auto stats =
+        agent_node::run_agents(config::controller_for(run), config::run_hash(run), options, stop);
+    if (!quiet)
+      std::fprintf(stderr, "levyswarm-agent[%s]: %llu frames answered, %llu claims%s\n", who.c_str(),
+                   static_cast<unsigned long long>(stats.frames),
+                   static_cast<unsigned long long>(stats.claims),
+                   stats.ack_timeouts ? ", some claims never acknowledged" : "");
+    return EXIT_SUCCESS;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
+    return EXIT_FAILURE;
+  }
+}

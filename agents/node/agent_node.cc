@@ -1,0 +1,234 @@
+#include "agent_node.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
+#include "levyswarm/bus/topics.h"
+#include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
+#include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
+#include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
+#include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
+
+namespace levyswarm::agent_node {
+
+namespace dds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+agents::SensorFrame to_frame(const levyswarm_msgs::msg::Sensors& m) {
+  agents::SensorFrame f;
+  f.step = m.step();
+  f.time_s = static_cast<double>(m.header().stamp().sec()) + m.header().stamp().nanosec() * 1e-9;
+  f.ir_ranges_m = m.ir_ranges();
+  f.ir_max_range_m = m.ir_max_range();
+  f.neighbours.reserve(m.neighbours().size());
+  for (const auto& n : m.neighbours())
+    f.neighbours.push_back({n.id(), n.range(), n.bearing(), n.elevation()});
+  f.beacons.reserve(m.beacons().size());
+  for (const auto& b : m.beacons())
+    f.beacons.push_back({b.target_id(), b.range(), b.bearing(), b.elevation(), b.repelling()});
+  f.clearance_below_m = m.clearance_below();
+  f.clearance_above_m = m.clearance_above();
+  return f;
+}
+
+struct Brain {
+  int32_t id = -1;
+  agents::ControllerState state;
+  Rng rng{0};
+  dds::DataReader* sensors = nullptr;
+  dds::DataWriter* cmd = nullptr;
+  bool answered_any = false;
+  uint64_t last_step = 0;
+  // A command held back until the beacon acknowledges this step's claim.
+  std::optional<geometry_msgs::msg::TwistStamped> pending;
+  int32_t pending_target = -1;
+  Clock::time_point pending_since;
+};
+
+class Node : public dds::DataReaderListener {
+ public:
+  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash) {}
+
+  void add(std::unique_ptr<Brain> b) {
+    by_reader_[b->sensors] = b.get();
+    by_id_[b->id] = b.get();
+    brains_.push_back(std::move(b));
+  }
+  void attach(dds::DataWriter* claims, dds::DataReader* acks, dds::DataReader* status) {
+    claims_ = claims;
+    acks_ = acks;
+    status_ = status;
+  }
+
+  void on_data_available(dds::DataReader* r) override {
+    std::lock_guard lock(mutex_);
+    if (r == acks_) return take_acks();
+    if (r == status_) return take_status();
+    auto it = by_reader_.find(r);
+    if (it == by_reader_.end()) return;
+    Brain& b = *it->second;
+    levyswarm_msgs::msg::Sensors m;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      answer(b, m);
+    }
+  }
+
+  // Answers every command whose claim was never acknowledged, after the timeout.
+  void flush_overdue(double timeout_s) {
+    std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    for (auto& b : brains_) {
+      if (b->pending && now - b->pending_since > std::chrono::duration<double>(timeout_s)) {
+        ++stats_.ack_timeouts;
+        b->cmd->write(&*b->pending);
+        b->pending.reset();
+      }
+    }
+  }
+
+  bool wait_done(const std::atomic<bool>& stop, std::chrono::milliseconds period) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, period, [&] { return done_ || stop; });
+    if (!error_.empty()) throw std::runtime_error(error_);
+    return done_;
+  }
+
+  AgentStats stats() {
+    std::lock_guard lock(mutex_);
+    return stats_;
+  }
+
+ private:
+  void answer(Brain& b, const levyswarm_msgs::msg::Sensors& m) {
+    // A frame answers once: computing it again would advance the controller and its stream.
+    if (b.answered_any && m.step() <= b.last_step) {
+      ++stats_.duplicate_frames;
+      return;
+    }
+    b.answered_any = true;
+    b.last_step = m.step();
+    ++stats_.frames;
+    const agents::MotionCommand c =
+        agents::step(params_, b.state, to_frame(m), m.dt(), b.rng);
+    geometry_msgs::msg::TwistStamped t;
+    t.header().stamp(m.header().stamp());
+    t.header().frame_id("robot_" + std::to_string(b.id));
+    t.twist().linear().x(c.linear_mps);
+    t.twist().linear().z(c.vertical_mps);
+    t.twist().angular().z(c.angular_radps);
+    if (c.claim_target) {
+      levyswarm_msgs::msg::Claim claim;
+      claim.header().stamp(m.header().stamp());
+      claim.robot_id(b.id);
+      claim.target_id(*c.claim_target);
+      claim.step(m.step());
+      ++stats_.claims;
+      b.pending = t;
+      b.pending_target = *c.claim_target;
+      b.pending_since = Clock::now();
+      claims_->write(&claim);
+      return;
+    }
+    b.cmd->write(&t);
+  }
+
+  void take_acks() {
+    levyswarm_msgs::msg::ClaimAck a;
+    dds::SampleInfo info;
+    while (acks_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      auto it = by_id_.find(a.robot_id());
+      if (it == by_id_.end()) continue;
+      Brain& b = *it->second;
+      if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
+        b.cmd->write(&*b.pending);
+        b.pending.reset();
+      }
+    }
+  }
+
+  void take_status() {
+    levyswarm_msgs::msg::RunStatus s;
+    dds::SampleInfo info;
+    while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (s.config_hash() != run_hash_)
+        error_ = "the world runs a different configuration (seed " + std::to_string(s.seed()) +
+                 ", " + std::to_string(s.robots()) +
+                 " robots); start every process with the same scenario and flags";
+      const auto phase = static_cast<bus::RunPhase>(s.phase());
+      if (!error_.empty() || phase == bus::RunPhase::kFinished || phase == bus::RunPhase::kFailed)
+        done_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  const agents::ControllerParams params_;
+  const uint64_t run_hash_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<std::unique_ptr<Brain>> brains_;
+  std::unordered_map<dds::DataReader*, Brain*> by_reader_;
+  std::unordered_map<int32_t, Brain*> by_id_;
+  dds::DataWriter* claims_ = nullptr;
+  dds::DataReader* acks_ = nullptr;
+  dds::DataReader* status_ = nullptr;
+  bool done_ = false;
+  std::string error_;
+  AgentStats stats_;
+};
+
+}  // namespace
+
+AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
+                      const AgentNodeOptions& o, const std::atomic<bool>& stop) {
+  if (o.robot_ids.empty()) throw std::runtime_error("no robot ids to host");
+  bus::BusOptions bo = o.bus;
+  if (bo.name.empty())
+    bo.name = "agent_" + std::to_string(o.robot_ids.front()) +
+              (o.robot_ids.size() > 1 ? "-" + std::to_string(o.robot_ids.back()) : "");
+  if (bo.participant_id < 0) bo.participant_id = bus::kFirstAgentParticipantId + o.robot_ids.front();
+  bus::Participant participant(bo);
+
+  Node node(params, run_hash);
+  auto* claims = participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
+  auto* acks = participant.reader<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
+  auto* status = participant.reader<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  node.attach(claims, acks, status);
+  std::vector<dds::DataReader*> readers = {acks, status};
+  for (int32_t id : o.robot_ids) {
+    auto b = std::make_unique<Brain>();
+    b->id = id;
+    b->rng = Rng::for_robot(o.seed, static_cast<uint32_t>(id));
+    b->cmd = participant.writer<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id),
+                                                                           "lockstep");
+    b->sensors = participant.reader<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(id),
+                                                                           "lockstep");
+    readers.push_back(b->sensors);
+    node.add(std::move(b));
+  }
+  // Listeners go on last, so that no callback sees a half-built node.
+  for (auto* r : readers) r->set_listener(&node);
+  for (auto* r : readers) node.on_data_available(r);  // whatever came before the listener
+  while (!node.wait_done(stop, std::chrono::milliseconds(50))) {
+    if (stop) break;
+    node.flush_overdue(o.claim_ack_timeout_s);
+  }
+  for (auto* r : readers) r->set_listener(nullptr);
+  return node.stats();
+}
+
+}  // namespace levyswarm::agent_node

@@ -1,0 +1,36 @@
+#pragma once
+// One or more robots' brains on the bus. Each brain subscribes rt/robot_<id>/sensors, answers
+// every frame with a command on rt/robot_<id>/cmd_motion stamped with the frame's step, and
+// sends claims on rt/swarm/claims. It knows nothing of the world: a real body (hw_bridge) looks
+// the same.
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "levyswarm/agents/controller.h"
+#include "levyswarm/bus/participant.h"
+
+namespace levyswarm::agent_node {
+
+struct AgentNodeOptions {
+  bus::BusOptions bus;
+  std::vector<int32_t> robot_ids;  ///< the robots this process hosts (one by default)
+  uint64_t seed = 1;               ///< trial seed: robot i's stream is (seed, i)
+  /// Wall-clock wait for the beacon's acknowledgement of a claim before answering anyway, in s.
+  double claim_ack_timeout_s = 2.0;
+};
+
+struct AgentStats {
+  uint64_t frames = 0;            ///< sensor frames answered
+  uint64_t duplicate_frames = 0;  ///< frames of a step already answered (ignored)
+  uint64_t claims = 0;
+  uint64_t ack_timeouts = 0;
+};
+
+/// Serves until the world reports the run finished or failed, or stop is set. Throws
+/// std::runtime_error when the world runs another configuration (run_hash differs).
+AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
+                      const AgentNodeOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace levyswarm::agent_node

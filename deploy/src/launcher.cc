@@ -1,0 +1,241 @@
+#include "launcher.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "embedded_run.h"
+#include "levyswarm/bus/topics.h"
+
+extern char** environ;
+
+namespace levyswarm::cli {
+
+#ifndef LEVYSWARM_BIN_DIR
+#define LEVYSWARM_BIN_DIR "."
+#endif
+
+std::string bin_dir() {
+  if (const char* env = std::getenv("LEVYSWARM_BIN_DIR"); env && *env) return env;
+  return LEVYSWARM_BIN_DIR;
+}
+
+int claim_free_domain(int first, int last) {
+  for (int d = first; d <= last; ++d) {
+    const std::string path = "/tmp/levyswarm-domain-" + std::to_string(d) + ".lock";
+    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // the fd stays open: the lock is ours
+    ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain in " + std::to_string(first) + ".." +
+                           std::to_string(last) + " (too many runs on this host?)");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  bool exited = false;
+  int status = 0;
+};
+
+pid_t spawn(const std::vector<std::string>& args, int stdout_fd) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&fa, stdout_fd, STDOUT_FILENO);
+  // Children get default signal handling: Ctrl-C reaches them through the launcher only.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  sigaddset(&def, SIGPIPE);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  posix_spawnattr_setpgroup(&attr, 0);  // own group: a terminal's Ctrl-C goes to us alone
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+bool reap(Child& c) {
+  if (c.exited) return true;
+  int status = 0;
+  if (::waitpid(c.pid, &status, WNOHANG) == c.pid) {
+    c.exited = true;
+    c.status = status;
+  }
+  return c.exited;
+}
+
+std::string describe_exit(const Child& c) {
+  if (WIFEXITED(c.status)) return c.name + " exited with code " + std::to_string(WEXITSTATUS(c.status));
+  if (WIFSIGNALED(c.status)) return c.name + " was killed by signal " + std::to_string(WTERMSIG(c.status));
+  return c.name + " ended";
+}
+
+// Signals every live child, then waits up to grace for them; kills what is left.
+void stop_all(std::vector<Child>& children, int sig, std::chrono::milliseconds grace) {
+  for (auto& c : children)
+    if (!reap(c)) ::kill(c.pid, sig);
+  const auto until = Clock::now() + grace;
+  for (;;) {
+    bool all = true;
+    for (auto& c : children) all = reap(c) && all;
+    if (all) return;
+    if (Clock::now() >= until) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& c : children)
+    if (!reap(c)) ::kill(c.pid, SIGKILL);
+  for (auto& c : children) {
+    if (!c.exited && ::waitpid(c.pid, &c.status, 0) == c.pid) c.exited = true;
+  }
+}
+
+}  // namespace
+
+int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& json_line) {
+  const config::RunConfig run = resolve_run_config(o.scenario_file, o.overrides);
+  const int robots = run.scenario.robot_count;
+  bus::BusOptions bo = o.bus;
+  if (bo.domain < 0) bo.domain = claim_free_domain();
+
+  // A Discovery Server in this process: multicast discovery of 100+ processes takes a minute
+  // or never ends (FASTDDS-NOTES); clients of one server find each other in seconds.
+  std::unique_ptr<bus::Participant> server;
+  if (o.discovery_server && bo.discovery_server.empty()) {
+    const int port = 11811 + bo.domain;
+    bus::BusOptions so = bo;
+    so.name = "discovery_server";
+    so.participant_id = bus::kLauncherParticipantId;
+    server = bus::Participant::discovery_server(so, "127.0.0.1", port);
+    bo.discovery_server = "127.0.0.1:" + std::to_string(port);
+  }
+
+  const std::string dir = bin_dir();
+  std::vector<std::string> common = {o.scenario_file};
+  for (const auto& a : o.overrides.as_args()) common.push_back(a);
+  for (const auto& a : bus_args(bo)) common.push_back(a);
+  auto with = [&](std::vector<std::string> head, std::vector<std::string> tail) {
+    head.insert(head.end(), common.begin(), common.end());
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+
+  int pipe_fds[2];
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot create a pipe");
+  std::vector<Child> children;
+  auto start = [&](const std::string& name, const std::vector<std::string>& args, int out_fd) {
+    children.push_back({name, spawn(args, out_fd)});
+  };
+  try {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", o.discovery_timeout_s);
+    std::vector<std::string> world_tail = {"--discovery-timeout", buf};
+    std::snprintf(buf, sizeof buf, "%.17g", o.step_deadline_s);
+    world_tail.insert(world_tail.end(), {"--step-deadline", buf});
+    if (o.quiet) world_tail.push_back("-q");
+    if (!o.trajectory_file.empty()) world_tail.insert(world_tail.end(), {"--trajectory", o.trajectory_file});
+    if (!o.picture_file.empty()) world_tail.insert(world_tail.end(), {"--picture", o.picture_file});
+    start("the world", with({dir + "/levyswarm-world"}, world_tail), pipe_fds[1]);
+    ::close(pipe_fds[1]);
+    start("the beacon", with({dir + "/levyswarm-beacon"}, {"-q"}), -1);
+    const int group = std::max(1, o.robots_per_agent_process);
+    for (int first = 0; first < robots; first += group) {
+      const int last = std::min(robots, first + group) - 1;
+      std::vector<std::string> tail;
+      if (first == last) tail = {"--id", std::to_string(first)};
+      else tail = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
+      if (!o.verbose_agents) tail.push_back("-q");
+      start("agent " + tail[1], with({dir + "/levyswarm-agent"}, tail), -1);
+    }
+  } catch (...) {
+    stop_all(children, SIGTERM, std::chrono::milliseconds(2000));
+    ::close(pipe_fds[0]);
+    throw;
+  }
+
+  // Collect the world's stdout (its JSON line) while watching every child.
+  std::string out;
+  int code = EXIT_SUCCESS;
+  std::string failure;
+  bool stopping = false;
+  for (;;) {
+    pollfd p{pipe_fds[0], POLLIN, 0};
+    if (::poll(&p, 1, 50) > 0) {
+      char chunk[4096];
+      const ssize_t got = ::read(pipe_fds[0], chunk, sizeof chunk);
+      if (got > 0) out.append(chunk, static_cast<std::size_t>(got));
+    }
+    if (stop && !stopping) {
+      stopping = true;
+      for (auto& c : children)
+        if (!reap(c)) ::kill(c.pid, SIGINT);
+    }
+    if (reap(children[0])) break;
+    for (std::size_t i = 1; i < children.size() && failure.empty(); ++i) {
+      if (reap(children[i]) && !(WIFEXITED(children[i].status) && WEXITSTATUS(children[i].status) == 0))
+        failure = describe_exit(children[i]);
+    }
+    if (!failure.empty() && !stopping) {
+      stopping = true;
+      ::kill(children[0].pid, SIGTERM);
+    }
+  }
+  // Drain what the world wrote last.
+  for (;;) {
+    char chunk[4096];
+    const ssize_t got = ::read(pipe_fds[0], chunk, sizeof chunk);
+    if (got <= 0) break;
+    out.append(chunk, static_cast<std::size_t>(got));
+  }
+  ::close(pipe_fds[0]);
+  // The others stop by themselves on the world's "finished"; whoever has not within 5 s is
+  // stopped.
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  for (bool all = false; !all && Clock::now() < until;) {
+    all = true;
+    for (auto& c : children) all = reap(c) && all;
+    if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop_all(children, SIGTERM, std::chrono::milliseconds(3000));
+  server.reset();
+
+  const auto nl = out.find('\n');
+  json_line = out.substr(0, nl);
+  const Child& world = children[0];
+  if (!failure.empty()) throw std::runtime_error(failure + "; the run was stopped");
+  if (!(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 0)) {
+    if (stop) return 130;
+    code = WIFEXITED(world.status) ? WEXITSTATUS(world.status) : EXIT_FAILURE;
+    if (code == 0) code = EXIT_FAILURE;
+  }
+  return code;
+}
+
+}  // namespace levyswarm::cli

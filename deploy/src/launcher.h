@@ -1,0 +1,38 @@
+#pragma once
+// The distributed run on one machine: a Discovery Server in this process, then the world, the
+// beacon and one agent process per robot (or per group of robots), all stopped on exit.
+
+#include <atomic>
+#include <string>
+
+#include "levyswarm/bus/participant.h"
+#include "process_flags.h"
+
+namespace levyswarm::cli {
+
+struct LaunchOptions {
+  std::string scenario_file;
+  RunOverrides overrides;
+  bus::BusOptions bus;             ///< domain < 0: choose a free one on this host
+  int robots_per_agent_process = 1;  ///< 1 = one process per robot (the default)
+  double discovery_timeout_s = 60.0;
+  double step_deadline_s = 5.0;
+  bool discovery_server = true;    ///< run a Discovery Server here (else multicast discovery)
+  bool quiet = false;
+  bool verbose_agents = false;     ///< let every agent log (noisy with many robots)
+  std::string trajectory_file;     ///< handed to the world process
+  std::string picture_file;        ///< handed to the world process
+};
+
+/// Runs the trial; returns the world's JSON line in json_line and the exit code to give.
+/// Throws std::runtime_error when a process cannot be started.
+int launch(const LaunchOptions& options, const std::atomic<bool>& stop, std::string& json_line);
+
+/// The folder of levyswarm's executables ($LEVYSWARM_BIN_DIR, else the build's bin/).
+std::string bin_dir();
+
+/// Takes a DDS domain that no other levyswarm run on this host holds (a lock file per domain
+/// in /tmp, held until the process ends); returns it.
+int claim_free_domain(int first = 10, int last = 200);
+
+}  // namespace levyswarm::cli

@@ -1,0 +1,109 @@
+#include "recording.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#ifndef LEVYSWARM_SCRIPTS_DIR
+#define LEVYSWARM_SCRIPTS_DIR "deploy/scripts"
+#endif
+
+namespace levyswarm::cli {
+
+namespace {
+
+nlohmann::json obstacle_json(const world::Obstacle& o) {
+  return {{"shape", o.kind == world::ShapeKind::kBox ? "box" : "cylinder"},
+          {"x_m", o.x_m},
+          {"y_m", o.y_m},
+          {"yaw_rad", o.yaw_rad},
+          {"half_x_m", o.half_x_m},
+          {"half_y_m", o.half_y_m},
+          {"radius_m", o.radius_m}};
+}
+
+}  // namespace
+
+void check_picture_name(const std::string& file) {
+  const auto ext = std::filesystem::path(file).extension();
+  if (ext != ".png" && ext != ".svg")
+    throw std::runtime_error("--picture " + file + ": expected a .png or .svg file");
+}
+
+RunRecorder::RunRecorder(const std::string& trajectory_file, const std::string& picture_file,
+                         const world::WorldState& initial)
+    : picture_file_(picture_file) {
+  if (!picture_file.empty()) check_picture_name(picture_file);
+  if (!trajectory_file.empty()) {
+    trajectory_.emplace(trajectory_file);
+    trajectory_->write("step,time_s,robot,x_m,y_m,yaw_rad,mode\n");
+  }
+  for (const auto& b : initial.bodies) {
+    paths_.push_back({{b.x_m, b.y_m}});
+    last_.push_back({b.x_m, b.y_m});
+  }
+}
+
+void RunRecorder::add(const world::WorldState& s, const std::vector<agents::Mode>& modes) {
+  if (trajectory_) {
+    std::FILE* f = trajectory_->stream();
+    for (std::size_t i = 0; i < s.bodies.size(); ++i)
+      std::fprintf(f, "%llu,%.3f,%zu,%.5f,%.5f,%.5f,%s\n", static_cast<unsigned long long>(s.step),
+                   s.time_s, i, s.bodies[i].x_m, s.bodies[i].y_m, s.bodies[i].yaw_rad,
+                   i < modes.size() ? std::string(agents::to_string(modes[i])).c_str() : "");
+  }
+  if (picture_file_.empty()) return;
+  // A point of the path whenever a robot has moved 5 cm.
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    last_[i] = {s.bodies[i].x_m, s.bodies[i].y_m};
+    const auto& p = paths_[i].back();
+    const double dx = last_[i][0] - p[0], dy = last_[i][1] - p[1];
+    if (dx * dx + dy * dy >= 0.0025) paths_[i].push_back(last_[i]);
+  }
+}
+
+void RunRecorder::finish(const Trial& trial, const RunResult& result) {
+  if (trajectory_) trajectory_->commit();
+  if (picture_file_.empty()) return;
+  for (std::size_t i = 0; i < paths_.size(); ++i) paths_[i].push_back(last_[i]);
+  const auto& sc = trial.scenario;
+  nlohmann::json scene;
+  scene["title"] = trial.strategy + ", seed " + std::to_string(result.seed) + ", " +
+                   std::to_string(result.robots) + " robots, " + std::to_string(result.targets) +
+                   " targets";
+  scene["arena"] = {{"width_m", sc.config.arena.width_m}, {"height_m", sc.config.arena.height_m}};
+  scene["obstacles"] = nlohmann::json::array();
+  for (const auto& o : sc.obstacles) scene["obstacles"].push_back(obstacle_json(o));
+  scene["targets"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < sc.targets.size(); ++i) {
+    const auto& t = result.outcome[i];
+    scene["targets"].push_back({{"x_m", sc.targets[i].x_m},
+                                {"y_m", sc.targets[i].y_m},
+                                {"found", t.found},
+                                {"found_by", t.found_by},
+                                {"found_at_s", t.found_at_s}});
+  }
+  scene["sensing_range_m"] = sc.config.targets.sensing_range_m;
+  scene["pheromone_radius_m"] = sc.config.targets.pheromone_radius_m;
+  scene["robot_radius_m"] = sc.config.robot.radius_m;
+  scene["paths"] = paths_;
+  scene["search_time_s"] = result.search_time_s;
+  scene["all_found"] = result.all_found;
+
+  const auto scene_file = std::filesystem::temp_directory_path() /
+                          ("levyswarm-scene-" + std::to_string(::getpid()) + ".json");
+  write_file_atomically(scene_file, scene.dump());
+  const char* dir = std::getenv("LEVYSWARM_SCRIPTS_DIR");
+  const std::string script = std::string(dir ? dir : LEVYSWARM_SCRIPTS_DIR) + "/draw_run.py";
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + scene_file.string() + "' '" +
+                          picture_file_ + "'";
+  const int rc = std::system(cmd.c_str());
+  std::filesystem::remove(scene_file);
+  if (rc != 0) throw std::runtime_error("drawing " + picture_file_ + " failed (" + script + ")");
+}
+
+}  // namespace levyswarm::cli

@@ -1,0 +1,31 @@
+#pragma once
+// Topic names of the bus (DESIGN.md, "Processes and the bus"): ROS 2 conventions, "rt/" prefix,
+// one namespace per robot.
+
+#include <cstdint>
+#include <string>
+
+namespace levyswarm::bus {
+
+inline constexpr const char* kClockTopic = "rt/clock";
+inline constexpr const char* kBeaconsTopic = "rt/swarm/beacons";
+inline constexpr const char* kClaimsTopic = "rt/swarm/claims";
+inline constexpr const char* kClaimAcksTopic = "rt/swarm/claim_acks";
+inline constexpr const char* kGroundTruthTopic = "rt/swarm/ground_truth";
+inline constexpr const char* kStatusTopic = "rt/swarm/status";
+
+/// rt/robot_<id>/sensors: body -> brain.
+std::string sensors_topic(int32_t robot_id);
+/// rt/robot_<id>/cmd_motion: brain -> body.
+std::string cmd_motion_topic(int32_t robot_id);
+
+/// Participant ids (FASTDDS-NOTES trap 2: automatic ids give up near 100 per host and domain).
+inline constexpr int kWorldParticipantId = 0;
+inline constexpr int kBeaconParticipantId = 1;
+inline constexpr int kLauncherParticipantId = 2;
+inline constexpr int kFirstAgentParticipantId = 4;
+
+/// Phases of rt/swarm/status.
+enum class RunPhase : uint8_t { kWaiting = 0, kRunning = 1, kFinished = 2, kFailed = 3 };
+
+}  // namespace levyswarm::bus

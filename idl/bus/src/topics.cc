@@ -1,0 +1,13 @@
+#include "levyswarm/bus/topics.h"
+
+namespace levyswarm::bus {
+
+std::string sensors_topic(int32_t robot_id) {
+  return "rt/robot_" + std::to_string(robot_id) + "/sensors";
+}
+
+std::string cmd_motion_topic(int32_t robot_id) {
+  return "rt/robot_" + std::to_string(robot_id) + "/cmd_motion";
+}
+
+}  // namespace levyswarm::bus

@@ -1,0 +1,7 @@
+levyswarm_add_test(NAME world_beacon_test SOURCES beacon_test.cc LIBS levyswarm::beacon)
+levyswarm_add_test(NAME world_scenario_test SOURCES scenario_test.cc LIBS levyswarm::world)
+levyswarm_add_test(NAME world_physics_test SOURCES physics_test.cc LIBS levyswarm::world)
+levyswarm_add_test(NAME world_sensors_test SOURCES sensors_test.cc LIBS levyswarm::world)
+levyswarm_add_test(NAME world_geometry_test SOURCES geometry_test.cc LIBS levyswarm::world)
+# The geometry test checks internals, so it sees world/src.
+target_include_directories(world_geometry_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../world/src)

@@ -1,0 +1,79 @@
+#include "levyswarm/world/beacon.h"
+
+#include <gtest/gtest.h>
+
+namespace levyswarm::world {
+namespace {
+
+BeaconSet two_targets() {
+  Target a;
+  a.id = 0;
+  a.x_m = 5.0;
+  a.y_m = 5.0;
+  Target b;
+  b.id = 1;
+  b.x_m = 15.0;
+  b.y_m = 15.0;
+  return BeaconSet({a, b});
+}
+
+TEST(BeaconSet, AcceptsAClaimWithinSensingRangeAndRecordsIt) {
+  BeaconSet dut = two_targets();
+  EXPECT_EQ(dut.claim(7, 0, 5.6, 5.8, 120, 3.84, 1.0), ClaimResult::kAccepted);
+  const Target& t = dut.targets()[0];
+  EXPECT_TRUE(t.found);
+  EXPECT_EQ(t.found_by, 7);
+  EXPECT_EQ(t.found_at_step, 120u);
+  EXPECT_DOUBLE_EQ(t.found_at_s, 3.84);
+  EXPECT_EQ(dut.found_count(), 1);
+  EXPECT_FALSE(dut.all_found());
+  EXPECT_EQ(dut.counters().accepted, 1u);
+}
+
+TEST(BeaconSet, RejectsAClaimFromTooFar) {
+  BeaconSet dut = two_targets();
+  EXPECT_EQ(dut.claim(3, 0, 6.01, 5.0, 1, 0.032, 1.0), ClaimResult::kTooFar);
+  EXPECT_FALSE(dut.targets()[0].found);
+  EXPECT_EQ(dut.targets()[0].found_by, -1);
+  EXPECT_EQ(dut.counters().too_far, 1u);
+  // The boundary counts as within range.
+  EXPECT_EQ(dut.claim(3, 0, 6.0, 5.0, 2, 0.064, 1.0), ClaimResult::kAccepted);
+}
+
+TEST(BeaconSet, FirstClaimWinsAndRepeatsAreIdempotent) {
+  BeaconSet dut = two_targets();
+  ASSERT_EQ(dut.claim(1, 1, 15.0, 15.5, 10, 0.32, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(dut.claim(2, 1, 15.0, 15.2, 11, 0.352, 1.0), ClaimResult::kAlreadyFound);
+  EXPECT_EQ(dut.claim(1, 1, 15.0, 15.5, 12, 0.384, 1.0), ClaimResult::kAlreadyFound);
+  EXPECT_EQ(dut.targets()[1].found_by, 1);
+  EXPECT_EQ(dut.targets()[1].found_at_step, 10u);
+  EXPECT_EQ(dut.found_count(), 1);
+  EXPECT_EQ(dut.counters().already_found, 2u);
+}
+
+TEST(BeaconSet, RejectsUnknownTargetsAndCountsThem) {
+  BeaconSet dut = two_targets();
+  EXPECT_EQ(dut.claim(0, 2, 5.0, 5.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
+  EXPECT_EQ(dut.claim(0, -1, 5.0, 5.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
+  EXPECT_EQ(dut.counters().unknown_target, 2u);
+  EXPECT_EQ(dut.found_count(), 0);
+}
+
+TEST(BeaconSet, AllFoundOnceEveryTargetIsClaimed) {
+  BeaconSet dut = two_targets();
+  dut.claim(0, 0, 5.0, 5.0, 0, 0.0, 1.0);
+  EXPECT_FALSE(dut.all_found());
+  const uint64_t before = beacon_hash(dut);
+  dut.claim(0, 1, 15.0, 15.0, 0, 0.0, 1.0);
+  EXPECT_TRUE(dut.all_found());
+  EXPECT_NE(beacon_hash(dut), before);
+}
+
+TEST(BeaconSet, RejectsIdsOutOfOrder) {
+  Target a;
+  a.id = 1;
+  EXPECT_THROW(BeaconSet({a}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace levyswarm::world

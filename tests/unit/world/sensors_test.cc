@@ -1,0 +1,223 @@
+#include "levyswarm/world/sensors.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "levyswarm/agents/rng.h"
+
+namespace levyswarm::world {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTol = 1e-9;
+
+ScenarioConfig crafted(std::vector<Pose2> robots, std::vector<Obstacle> obstacles = {},
+                       std::vector<Point3> targets = {}) {
+  ScenarioConfig c;
+  c.obstacles.count = 0;
+  c.robot_count = static_cast<int>(robots.size());
+  c.target_count = static_cast<int>(targets.size());
+  c.explicit_robots = std::move(robots);
+  c.explicit_obstacles = std::move(obstacles);
+  c.explicit_targets = std::move(targets);
+  return c;
+}
+
+SensorReadings read(const Scenario& sc, const WorldState& state, int i,
+                    const BeaconSet& beacons = BeaconSet()) {
+  std::vector<SensorReadings> all;
+  sense_all(sc, state, beacons, all);
+  return all.at(i);
+}
+
+TEST(IrSensors, FacingAWallReadsTheDistanceFromTheSurface) {
+  // Wall surface at x = 20; centre 0.3 m away: the front sensor reads 0.3 - 0.15.
+  const Scenario sc = build_scenario(crafted({{19.7, 10, 0}}), 1);
+  const SensorReadings r = read(sc, init_state(sc), 0);
+  ASSERT_EQ(r.ir_ranges_m.size(), 6u);
+  EXPECT_NEAR(r.ir_ranges_m[0], 0.15, kTol);
+  // 60 deg sensors: mount at (19.7 + 0.075, 10 +- 0.13), best ray at 60 - 14.3 deg.
+  const double ox = 19.7 + 0.15 * std::cos(kPi / 3);
+  const double expected = (20 - ox) / std::cos(kPi / 3 - 0.25);
+  EXPECT_NEAR(r.ir_ranges_m[1], expected, kTol);
+  EXPECT_NEAR(r.ir_ranges_m[5], expected, kTol);
+  for (int k : {2, 3, 4}) EXPECT_EQ(r.ir_ranges_m[k], 0.4) << "sensor " << k;
+}
+
+TEST(IrSensors, NothingIsSeenBeyondMaxRange) {
+  const Scenario sc = build_scenario(crafted({{19.4, 10, 0}}), 1);  // 0.45 m from the surface
+  const SensorReadings r = read(sc, init_state(sc), 0);
+  for (double range : r.ir_ranges_m) EXPECT_EQ(range, 0.4);
+}
+
+TEST(IrSensors, AnObstacleOnTheLeftIsSeenBy60And120DegreeSensors) {
+  Obstacle wall;  // a long box whose lower face is at y = 10.4
+  wall.kind = ShapeKind::kBox;
+  wall.x_m = 10;
+  wall.y_m = 10.5;
+  wall.half_x_m = 2;
+  wall.half_y_m = 0.1;
+  const Scenario sc = build_scenario(crafted({{10, 10, 0}}, {wall}), 1);
+  const SensorReadings r = read(sc, init_state(sc), 0);
+  const double oy = 10 + 0.15 * std::sin(kPi / 3);
+  const double expected = (10.4 - oy) / std::sin(kPi / 3 + 0.25);
+  EXPECT_NEAR(r.ir_ranges_m[1], expected, kTol);
+  EXPECT_NEAR(r.ir_ranges_m[2], expected, kTol);
+  for (int k : {0, 3, 4, 5}) EXPECT_EQ(r.ir_ranges_m[k], 0.4) << "sensor " << k;
+}
+
+TEST(IrSensors, SeeCylindersAndOtherRobotsButNotTargets) {
+  Obstacle pole;
+  pole.kind = ShapeKind::kCylinder;
+  pole.x_m = 10;
+  pole.y_m = 9.5;  // straight behind a robot facing +y... placed at -y of the robot
+  pole.radius_m = 0.2;
+  const Scenario sc = build_scenario(
+      crafted({{10, 10, kPi / 2}, {10, 10.5, 0}}, {pole}, {{11, 10, 0}}), 1);
+  const SensorReadings r = read(sc, init_state(sc), 0);
+  EXPECT_NEAR(r.ir_ranges_m[0], 0.5 - 0.3, kTol);        // the robot ahead
+  EXPECT_NEAR(r.ir_ranges_m[3], 0.5 - 0.2 - 0.15, kTol); // the pole behind
+  EXPECT_EQ(r.ir_ranges_m[5], 0.4);                      // the target on the right is no body
+}
+
+TEST(NeighbourSensor, ReportsExactRangeAndBearingWithinRange) {
+  const Scenario sc = build_scenario(
+      crafted({{5, 5, kPi / 2}, {6, 5, 0}, {5, 6.4, 0}, {5, 3.4, 0}, {4, 4, 0}}), 1);
+  SensorReadings r = read(sc, init_state(sc), 0);
+  std::sort(r.neighbours.begin(), r.neighbours.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  ASSERT_EQ(r.neighbours.size(), 3u);
+  EXPECT_EQ(r.neighbours[0].id, 1);
+  EXPECT_NEAR(r.neighbours[0].range_m, 1.0, kTol);
+  EXPECT_NEAR(r.neighbours[0].bearing_rad, -kPi / 2, kTol);
+  EXPECT_EQ(r.neighbours[1].id, 2);
+  EXPECT_NEAR(r.neighbours[1].range_m, 1.4, kTol);
+  EXPECT_NEAR(r.neighbours[1].bearing_rad, 0.0, kTol);
+  EXPECT_EQ(r.neighbours[2].id, 4);  // 3 is 1.6 m away, beyond 1.5
+  EXPECT_NEAR(r.neighbours[2].range_m, std::sqrt(2.0), kTol);
+  EXPECT_NEAR(r.neighbours[2].bearing_rad, 3 * kPi / 4, kTol);
+}
+
+TEST(TargetSensor, UnfoundTargetsOnlyWithinSensingRangePheromoneOnlyOnceFound) {
+  // Targets 0.9, 1.2, 2.9 and 3.5 m ahead of robot 0.
+  const Scenario sc = build_scenario(
+      crafted({{5, 5, 0}, {8.4, 8, 0}}, {}, {{5.9, 5, 0}, {6.2, 5, 0}, {7.9, 5, 0}, {8.5, 5, 0}}),
+      1);
+  const WorldState state = init_state(sc);
+  BeaconSet beacons = make_beacons(sc);
+  SensorReadings r = read(sc, state, 0, beacons);
+  ASSERT_EQ(r.beacons.size(), 1u);
+  EXPECT_EQ(r.beacons[0].target_id, 0);
+  EXPECT_FALSE(r.beacons[0].repelling);
+  EXPECT_NEAR(r.beacons[0].range_m, 0.9, kTol);
+  EXPECT_NEAR(r.beacons[0].bearing_rad, 0.0, kTol);
+
+  // Robot 1 finds targets 1, 2 and 3 (it stands within 1 m of none of them, so move the claim).
+  for (int t : {1, 2, 3}) {
+    ASSERT_EQ(beacons.claim(1, t, sc.targets[t].x_m, sc.targets[t].y_m + 0.5, 1, 0.032, 1.0),
+              ClaimResult::kAccepted);
+  }
+  r = read(sc, state, 0, beacons);
+  ASSERT_EQ(r.beacons.size(), 3u);
+  EXPECT_EQ(r.beacons[0].target_id, 0);
+  EXPECT_FALSE(r.beacons[0].repelling);
+  EXPECT_EQ(r.beacons[1].target_id, 1);
+  EXPECT_TRUE(r.beacons[1].repelling);
+  EXPECT_NEAR(r.beacons[1].range_m, 1.2, kTol);
+  EXPECT_EQ(r.beacons[2].target_id, 2);
+  EXPECT_TRUE(r.beacons[2].repelling);  // 2.9 m < 3 m; target 3 at 3.5 m is not heard
+}
+
+ScenarioConfig noisy_crowd() {
+  ScenarioConfig c;
+  c.robot_count = 200;
+  c.ir.noise_stddev_m = 0.01;
+  c.neighbours.range_noise_stddev_m = 0.02;
+  c.neighbours.bearing_noise_stddev_rad = 0.05;
+  return c;
+}
+
+bool equal(const std::vector<SensorReadings>& a, const std::vector<SensorReadings>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].ir_ranges_m != b[i].ir_ranges_m || a[i].neighbours.size() != b[i].neighbours.size() ||
+        a[i].beacons.size() != b[i].beacons.size()) {
+      return false;
+    }
+    for (size_t k = 0; k < a[i].neighbours.size(); ++k) {
+      const auto& p = a[i].neighbours[k];
+      const auto& q = b[i].neighbours[k];
+      if (p.id != q.id || p.range_m != q.range_m || p.bearing_rad != q.bearing_rad) return false;
+    }
+    for (size_t k = 0; k < a[i].beacons.size(); ++k) {
+      const auto& p = a[i].beacons[k];
+      const auto& q = b[i].beacons[k];
+      if (p.target_id != q.target_id || p.range_m != q.range_m ||
+          p.bearing_rad != q.bearing_rad || p.repelling != q.repelling) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+TEST(SenseAll, DoesNotDependOnThreadCountOrOrder) {
+  const Scenario sc = build_scenario(noisy_crowd(), 4);
+  WorldState state = init_state(sc);
+  Rng rng = Rng::for_stream(4, "test/commands");
+  std::vector<BodyCommand> commands(200);
+  for (int k = 0; k < 200; ++k) {
+    for (auto& c : commands) c = {0.6, rng.uniform(-2, 2), 0, false};
+    step(sc, state, commands);
+  }
+  const BeaconSet beacons = make_beacons(sc);
+  std::vector<SensorReadings> one, two, three;
+  sense_all(sc, state, beacons, one, 1);
+  sense_all(sc, state, beacons, two, 2);
+  sense_all(sc, state, beacons, three, 3);
+  EXPECT_TRUE(equal(one, two));
+  EXPECT_TRUE(equal(one, three));
+  // One robot at a time, in reverse order, gives the same readings.
+  std::vector<SensorReadings> single(200);
+  for (int i = 199; i >= 0; --i) sense(sc, state, beacons, i, single[i]);
+  EXPECT_TRUE(equal(one, single));
+  // A copy of the state (a rebuilt broadphase) reads the same.
+  const WorldState copy = state;
+  std::vector<SensorReadings> from_copy;
+  sense_all(sc, copy, beacons, from_copy, 2);
+  EXPECT_TRUE(equal(one, from_copy));
+}
+
+TEST(SenseAll, NoiseComesFromTheSeededStreamAndChangesEachStep) {
+  ScenarioConfig quiet = noisy_crowd();
+  quiet.ir.noise_stddev_m = 0;
+  quiet.neighbours.range_noise_stddev_m = 0;
+  quiet.neighbours.bearing_noise_stddev_rad = 0;
+  const Scenario noisy_sc = build_scenario(noisy_crowd(), 4);
+  const Scenario quiet_sc = build_scenario(quiet, 4);
+  WorldState state = init_state(noisy_sc);
+  const BeaconSet beacons = make_beacons(noisy_sc);
+  std::vector<SensorReadings> noisy, clean, again;
+  sense_all(noisy_sc, state, beacons, noisy);
+  sense_all(quiet_sc, state, beacons, clean);
+  sense_all(noisy_sc, state, beacons, again);
+  EXPECT_TRUE(equal(noisy, again));
+  EXPECT_FALSE(equal(noisy, clean));
+  step(noisy_sc, state, {});  // nobody moves; only the step changes
+  std::vector<SensorReadings> next;
+  sense_all(noisy_sc, state, beacons, next);
+  EXPECT_FALSE(equal(noisy, next));
+  for (const auto& r : noisy) {
+    for (double range : r.ir_ranges_m) {
+      EXPECT_GE(range, 0.0);
+      EXPECT_LE(range, noisy_sc.config.ir.max_range_m);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace levyswarm::world

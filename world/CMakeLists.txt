@@ -1,0 +1,18 @@
+add_subdirectory(beacon)
+
+# Planar physics, scenario generation and sensor models: Bullet, but no DDS or yaml-cpp
+# (STYLE.md, item 1).
+add_library(levyswarm_world STATIC
+  src/geometry.cc
+  src/physics.cc
+  src/placement.cc
+  src/scenario.cc
+  src/sensors.cc
+)
+add_library(levyswarm::world ALIAS levyswarm_world)
+target_include_directories(levyswarm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(levyswarm_world
+  PUBLIC levyswarm::rng levyswarm::beacon
+  PRIVATE PkgConfig::BULLET Threads::Threads)
+levyswarm_warnings(levyswarm_world)

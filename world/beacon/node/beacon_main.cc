@@ -1,0 +1,42 @@
+// levyswarm-beacon: the target-beacon service. Judges claims and broadcasts the pheromone.
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "beacon_node.h"
+#include "embedded_run.h"
+#include "process_flags.h"
+
+int main(int argc, char** argv) {
+  using namespace levyswarm;
+  CLI::App app{"levyswarm-beacon: the targets of a swarm search as beacons on DDS"};
+  std::string scenario;
+  cli::RunOverrides overrides;
+  beacon_node::BeaconNodeOptions options;
+  bool quiet = false;
+  app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  cli::add_override_flags(app, overrides);
+  cli::add_bus_flags(app, options.bus);
+  app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  CLI11_PARSE(app, argc, argv);
+  const auto& stop = cli::install_stop_signals();
+  try {
+    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
+    const cli::Trial trial = cli::make_trial(run);
+    options.control_period_steps = run.control_period_steps;
+    const auto stats = beacon_node::run_beacon(trial.scenario, config::run_hash(run), options, stop);
+    if (!quiet)
+      std::fprintf(stderr, "levyswarm-beacon: %llu claims, %llu accepted, %llu rejected (%llu late)\n",
+                   static_cast<unsigned long long>(stats.claims),
+                   static_cast<unsigned long long>(stats.accepted),
+                   static_cast<unsigned long long>(stats.rejected),
+                   static_cast<unsigned long long>(stats.late));
+    return EXIT_SUCCESS;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
+    return EXIT_FAILURE;
+  }
+}

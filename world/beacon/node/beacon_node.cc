@@ -1,0 +1,248 @@
+#include "beacon_node.h"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "embedded_run.h"
+#include "levyswarm/bus/sim_time.h"
+#include "levyswarm/bus/topics.h"
+#include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
+#include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
+#include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
+#include "levyswarm_msgs/msg/GroundTruthPubSubTypes.h"
+#include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
+#include "rosgraph_msgs/msg/ClockPubSubTypes.h"
+
+namespace levyswarm::beacon_node {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+struct Pose {
+  double x_m, y_m;
+};
+struct StepTruth {
+  double time_s = 0.0;
+  std::vector<Pose> bodies;
+};
+struct PendingClaim {
+  int32_t robot;
+  int32_t target;
+};
+
+class Service : public dds::DataReaderListener {
+ public:
+  Service(const world::Scenario& sc, uint64_t run_hash, int period, int64_t dt_ns)
+      : sc_(sc), run_hash_(run_hash), period_(period), dt_ns_(dt_ns),
+        beacons_(world::make_beacons(sc)) {}
+
+  void attach(dds::DataReader* claims, dds::DataReader* truth, dds::DataReader* clock,
+              dds::DataReader* status, dds::DataWriter* states, dds::DataWriter* acks) {
+    claims_ = claims;
+    truth_ = truth;
+    clock_ = clock;
+    status_ = status;
+    states_ = states;
+    acks_ = acks;
+  }
+
+  void on_data_available(dds::DataReader* r) override {
+    std::lock_guard lock(mutex_);
+    if (r == claims_) take_claims();
+    else if (r == truth_) take_truth();
+    else if (r == clock_) take_clock();
+    else if (r == status_) take_status();
+    close_ready_steps();
+  }
+
+  void publish_state() {
+    levyswarm_msgs::msg::BeaconStates m;
+    m.closed(closed_any_);
+    m.closed_step(closed_step_);
+    m.claims_accepted(stats_.accepted);
+    m.claims_rejected(stats_.rejected);
+    for (const auto& t : beacons_.targets()) {
+      levyswarm_msgs::msg::BeaconState s;
+      s.id(t.id);
+      s.x(t.x_m);
+      s.y(t.y_m);
+      s.z(t.z_m);
+      s.found(t.found);
+      s.found_by(t.found_by);
+      s.found_at(t.found_at_s);
+      s.found_at_step(t.found_at_step);
+      s.repel_radius(t.repel_radius_m);
+      m.targets().push_back(s);
+    }
+    states_->write(&m);
+  }
+
+  bool wait_done(const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex_);
+    while (!done_ && !stop) cv_.wait_for(lock, std::chrono::milliseconds(100));
+    if (!error_.empty()) throw std::runtime_error(error_);
+    return done_;
+  }
+
+  BeaconStats stats() {
+    std::lock_guard lock(mutex_);
+    return stats_;
+  }
+
+ private:
+  void take_claims() {
+    levyswarm_msgs::msg::Claim c;
+    dds::SampleInfo info;
+    while (claims_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++stats_.claims;
+      levyswarm_msgs::msg::ClaimAck ack;
+      ack.robot_id(c.robot_id());
+      ack.target_id(c.target_id());
+      ack.step(c.step());
+      acks_->write(&ack);
+      if (closed_any_ && c.step() <= closed_step_) {
+        ++stats_.late;  // its step is judged already; accepting it now would change history
+        ++stats_.rejected;
+        continue;
+      }
+      pending_[c.step()].push_back({c.robot_id(), c.target_id()});
+    }
+  }
+
+  void take_truth() {
+    levyswarm_msgs::msg::GroundTruth g;
+    dds::SampleInfo info;
+    while (truth_->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      StepTruth t;
+      t.time_s = g.time();
+      for (const auto& b : g.bodies()) {
+        if (b.id() < 0) continue;
+        if (static_cast<std::size_t>(b.id()) >= t.bodies.size()) t.bodies.resize(b.id() + 1, {NAN, NAN});
+        t.bodies[b.id()] = {b.x(), b.y()};
+      }
+      truth_by_step_[g.step()] = std::move(t);
+    }
+  }
+
+  void take_clock() {
+    rosgraph_msgs::msg::Clock c;
+    dds::SampleInfo info;
+    while (clock_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const int64_t ns = bus::stamp_ns(c.clock());
+      if (ns > 0) clock_step_ = std::max<uint64_t>(clock_step_, static_cast<uint64_t>(ns / dt_ns_));
+    }
+  }
+
+  void take_status() {
+    levyswarm_msgs::msg::RunStatus s;
+    dds::SampleInfo info;
+    while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (s.config_hash() != run_hash_)
+        error_ = "the world runs a different configuration (seed " + std::to_string(s.seed()) +
+                 "); start every process with the same scenario and flags";
+      const auto phase = static_cast<bus::RunPhase>(s.phase());
+      if (!error_.empty() || phase == bus::RunPhase::kFinished || phase == bus::RunPhase::kFailed)
+        done_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  // Judges every control step the clock has passed whose ground truth is here.
+  void close_ready_steps() {
+    bool changed = false;
+    while (true) {
+      const uint64_t next = closed_any_ ? closed_step_ + period_ : 0;
+      if (clock_step_ <= next) break;  // the world has not moved past it: commands still coming
+      auto truth = truth_by_step_.find(next);
+      if (truth == truth_by_step_.end()) break;
+      auto claims = pending_.find(next);
+      if (claims != pending_.end()) {
+        auto& list = claims->second;
+        std::stable_sort(list.begin(), list.end(),
+                         [](const PendingClaim& a, const PendingClaim& b) { return a.robot < b.robot; });
+        for (const auto& c : list) {
+          if (c.robot < 0 || static_cast<std::size_t>(c.robot) >= truth->second.bodies.size()) {
+            ++stats_.rejected;
+            continue;
+          }
+          const Pose& p = truth->second.bodies[c.robot];
+          const auto result = beacons_.claim(c.robot, c.target, p.x_m, p.y_m, next,
+                                             truth->second.time_s, sc_.config.targets.sensing_range_m);
+          if (result == world::ClaimResult::kAccepted) ++stats_.accepted;
+          if (result == world::ClaimResult::kTooFar || result == world::ClaimResult::kUnknownTarget)
+            ++stats_.rejected;
+        }
+        pending_.erase(claims);
+      }
+      truth_by_step_.erase(truth_by_step_.begin(), std::next(truth));
+      closed_step_ = next;
+      closed_any_ = true;
+      changed = true;
+    }
+    if (changed) publish_state();
+  }
+
+  const world::Scenario& sc_;
+  const uint64_t run_hash_;
+  const uint64_t period_;
+  const int64_t dt_ns_;
+  world::BeaconSet beacons_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  dds::DataReader* claims_ = nullptr;
+  dds::DataReader* truth_ = nullptr;
+  dds::DataReader* clock_ = nullptr;
+  dds::DataReader* status_ = nullptr;
+  dds::DataWriter* states_ = nullptr;
+  dds::DataWriter* acks_ = nullptr;
+  std::map<uint64_t, std::vector<PendingClaim>> pending_;
+  std::map<uint64_t, StepTruth> truth_by_step_;
+  uint64_t clock_step_ = 0;
+  uint64_t closed_step_ = 0;
+  bool closed_any_ = false;
+  bool done_ = false;
+  std::string error_;
+  BeaconStats stats_;
+};
+
+}  // namespace
+
+BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const BeaconNodeOptions& o,
+                       const std::atomic<bool>& stop) {
+  bus::BusOptions bo = o.bus;
+  bo.name = "beacon";
+  bo.participant_id = bus::kBeaconParticipantId;
+  bus::Participant participant(bo);
+  const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
+  Service service(sc, run_hash, o.control_period_steps, dt_ns);
+
+  auto* states = participant.writer<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
+  auto* acks = participant.writer<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
+  auto* claims = participant.reader<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
+  auto* truth = participant.reader<levyswarm_msgs::msg::GroundTruthPubSubType>(bus::kGroundTruthTopic, "events");
+  auto* clock = participant.reader<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
+  auto* status = participant.reader<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  service.attach(claims, truth, clock, status, states, acks);
+  // The first state (nothing found, nothing closed) tells the world the beacon is up.
+  service.publish_state();
+  for (auto* r : {claims, truth, clock, status}) r->set_listener(&service);
+  for (auto* r : {claims, truth, clock, status}) service.on_data_available(r);  // arrived earlier
+  service.wait_done(stop);
+  for (auto* r : {claims, truth, clock, status}) r->set_listener(nullptr);
+  return service.stats();
+}
+
+}  // namespace levyswarm::beacon_node

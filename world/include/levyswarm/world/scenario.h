@@ -1,0 +1,136 @@
+#pragma once
+// The scenario: plain config structs with defaults (STYLE item 6) and the const description of
+// one trial that build_scenario() derives from (config, seed) (STYLE item 7).
+//
+// Frame: ENU, metres, radians. The arena's free interior is [0, width_m] x [0, height_m]; the
+// walls lie just outside it. A yaw of 0 faces +x; angles grow counter-clockwise.
+
+#include <cstdint>
+#include <vector>
+
+namespace levyswarm::world {
+
+/// The walled rectangle.
+struct ArenaConfig {
+  double width_m = 20.0;           ///< interior extent along x, in metres
+  double height_m = 20.0;          ///< interior extent along y, in metres
+  double wall_thickness_m = 0.1;   ///< thickness of each of the four walls, in metres
+};
+
+/// Shape of a static obstacle.
+enum class ShapeKind { kBox, kCylinder };
+
+/// One static obstacle (also used for the walls). Planar: extruded along z.
+struct Obstacle {
+  ShapeKind kind = ShapeKind::kBox;
+  double x_m = 0.0;           ///< centre x, in metres
+  double y_m = 0.0;           ///< centre y, in metres
+  double yaw_rad = 0.0;       ///< box orientation, in radians (ignored for cylinders)
+  double half_x_m = 0.5;      ///< box half-extent along its own x axis, in metres
+  double half_y_m = 0.5;      ///< box half-extent along its own y axis, in metres
+  double radius_m = 0.5;      ///< cylinder radius, in metres (ignored for boxes)
+};
+
+/// Randomly placed obstacles. Sizes are a box's side or a cylinder's diameter.
+struct ObstacleConfig {
+  int count = 20;                  ///< number of random obstacles, >= 0
+  double min_size_m = 0.4;         ///< smallest side / diameter, in metres
+  double max_size_m = 2.0;         ///< largest side / diameter, in metres
+  double cylinder_fraction = 0.5;  ///< probability that an obstacle is a cylinder, in [0, 1]
+  /// Narrowest corridor the placement keeps open between obstacles and walls, in metres
+  /// (>= 2 x robot radius). Obstacles that would close the free space are redrawn.
+  double clearance_m = 0.6;
+  int max_attempts = 200;          ///< draws per obstacle before giving up, >= 1
+};
+
+/// A two-wheeled differential-drive body (eq. 9 on a real robot).
+struct RobotBodyConfig {
+  double radius_m = 0.15;             ///< body radius, in metres
+  double max_speed_mps = 0.6;         ///< max linear speed and max wheel speed (k), in m/s
+  double max_turn_rate_radps = 3.0;   ///< max commanded turn rate, in rad/s
+  double wheel_base_m = 0.25;         ///< distance between the wheels, in metres
+};
+
+/// Infra-red range sensors in the manner of Webots' DistanceSensor.
+struct IrSensorConfig {
+  /// Mount angles, in radians, counter-clockwise from forward (Jasmine layout by default:
+  /// 0, 60, 120, 180, -120, -60 degrees). The sensor count is the size of this list.
+  std::vector<double> angles_rad = {0.0, 1.0471975511965976, 2.0943951023931953,
+                                    3.141592653589793, -2.0943951023931953,
+                                    -1.0471975511965976};
+  double aperture_rad = 0.5;     ///< full opening angle of a sensor's ray fan, in radians
+  int rays_per_sensor = 3;       ///< rays spread evenly over the aperture, >= 1
+  double max_range_m = 0.4;      ///< reading when nothing is hit, in metres
+  double noise_stddev_m = 0.0;   ///< Gaussian noise on each reading, in metres (0 = none)
+};
+
+/// Range and bearing of other robots (a range-and-bearing board; no positions).
+struct NeighbourSensorConfig {
+  double range_m = 1.5;                  ///< communication range, centre to centre, in metres
+  double range_noise_stddev_m = 0.0;     ///< Gaussian noise on each range, in metres
+  double bearing_noise_stddev_rad = 0.0; ///< Gaussian noise on each bearing, in radians
+};
+
+/// Target beacons as heard by a robot.
+struct TargetSensorConfig {
+  double sensing_range_m = 1.0;     ///< r_v: an unfound target is detected within it, in metres
+  /// A found target's repelling signal is heard within it, in metres (wider than r_v).
+  double pheromone_radius_m = 3.0;
+};
+
+/// A robot's pose in the plane.
+struct Pose2 {
+  double x_m = 0.0;      ///< in metres
+  double y_m = 0.0;      ///< in metres
+  double yaw_rad = 0.0;  ///< heading, in radians, counter-clockwise from +x
+};
+
+/// A target position.
+struct Point3 {
+  double x_m = 0.0;  ///< in metres
+  double y_m = 0.0;  ///< in metres
+  double z_m = 0.0;  ///< in metres (0 in the planar world)
+};
+
+/// Everything that defines a trial apart from the seed.
+struct ScenarioConfig {
+  ArenaConfig arena;
+  ObstacleConfig obstacles;
+  RobotBodyConfig robot;
+  IrSensorConfig ir;
+  NeighbourSensorConfig neighbours;
+  TargetSensorConfig targets;
+  int robot_count = 10;      ///< number of robots, >= 1
+  int target_count = 8;      ///< number of targets, >= 0
+  double dt_s = 0.032;       ///< fixed physics and sensing step, in seconds
+  double max_time_s = 3600;  ///< a run stops after this simulated time, in seconds
+
+  /// Obstacles placed as given, before the random ones (crafted scenes, user layouts).
+  std::vector<Obstacle> explicit_obstacles;
+  /// The first targets, as given; the rest (up to target_count) are drawn at random.
+  std::vector<Point3> explicit_targets;
+  /// The first robots' start poses, as given; the rest (up to robot_count) are drawn.
+  std::vector<Pose2> explicit_robots;
+
+  /// Throws std::invalid_argument naming the field and its allowed range.
+  void validate() const;
+};
+
+/// The const description of one trial: a pure function of (config, seed).
+struct Scenario {
+  ScenarioConfig config;
+  uint64_t seed = 0;
+  std::vector<Obstacle> walls;      ///< the four walls (boxes)
+  std::vector<Obstacle> obstacles;  ///< explicit, then random obstacles
+  std::vector<Point3> targets;      ///< target positions; a target's id is its index
+  std::vector<Pose2> robot_starts;  ///< start poses; a robot's id is its index
+};
+
+/// Builds the scenario of (config, seed): walls, obstacles, targets and start poses.
+/// Obstacles never disconnect the free space (checked by a flood fill, see scenario.cc);
+/// targets and robots lie in the connected free space, robots overlap nothing.
+/// Throws std::invalid_argument for a bad config and std::runtime_error when the arena is too
+/// crowded to place everything.
+Scenario build_scenario(const ScenarioConfig& config, uint64_t seed);
+
+}  // namespace levyswarm::world

@@ -1,0 +1,87 @@
+#pragma once
+// Planar physics of the robots' bodies: a fixed-step step(const Scenario&, WorldState&, ...)
+// (STYLE item 7). Bullet's dynamic AABB trees find candidate contacts; contacts are resolved
+// exactly in 2D (see physics.cc). No Bullet header leaks out of this file.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "levyswarm/world/scenario.h"
+
+namespace levyswarm::world {
+
+namespace internal {
+class Physics;
+}
+
+/// A motion command for one body, as on rt/robot_<id>/cmd_motion.
+struct BodyCommand {
+  double linear_mps = 0.0;     ///< forward speed, in m/s
+  double angular_radps = 0.0;  ///< turn rate, counter-clockwise, in rad/s
+  double vertical_mps = 0.0;   ///< reserved for the 3D world, in m/s (ignored in 2D)
+  bool held = false;           ///< no command arrived for this step: the body stands still
+};
+
+/// One body's kinematic state.
+struct BodyState {
+  double x_m = 0.0;            ///< in metres
+  double y_m = 0.0;            ///< in metres
+  double yaw_rad = 0.0;        ///< in radians, in (-pi, pi]
+  double linear_mps = 0.0;     ///< forward speed of the last step (after wheel limits), in m/s
+  double angular_radps = 0.0;  ///< turn rate applied in the last step, in rad/s
+};
+
+/// Event counters since init_state().
+struct WorldCounters {
+  uint64_t robot_contacts = 0;     ///< robot-robot contacts resolved (per pair and step)
+  uint64_t static_contacts = 0;    ///< robot-obstacle or robot-wall contacts resolved
+  uint64_t blocked_moves = 0;      ///< moves undone because a contact could not be resolved
+  uint64_t rejected_commands = 0;  ///< commands with non-finite values, treated as held
+};
+
+/// Everything that changes during a run. Copyable (the copy rebuilds its own broadphase).
+class WorldState {
+ public:
+  std::vector<BodyState> bodies;  ///< indexed by robot id
+  uint64_t step = 0;              ///< steps taken
+  double time_s = 0.0;            ///< simulated time, in seconds (step * dt)
+  WorldCounters counters;
+
+  WorldState();
+  ~WorldState();
+  WorldState(const WorldState& other);
+  WorldState& operator=(const WorldState& other);
+  WorldState(WorldState&&) noexcept;
+  WorldState& operator=(WorldState&&) noexcept;
+
+  /// True once made by init_state().
+  bool initialised() const { return physics_ != nullptr; }
+  /// The broadphase, internal to the world library; only after init_state().
+  internal::Physics& physics() { return *physics_; }
+  const internal::Physics& physics() const { return *physics_; }
+
+ private:
+  std::unique_ptr<internal::Physics> physics_;
+  friend WorldState init_state(const Scenario& scenario);
+};
+
+/// The state at time 0: every robot at its start pose, at rest.
+WorldState init_state(const Scenario& scenario);
+
+/// Advances the world by one step of scenario.config.dt_s. commands[i] drives robot i; a robot
+/// with no entry, or a held one, does not drive (others can still push it). (v, omega) maps to
+/// wheel speeds v -/+ omega * wheel_base / 2, each clamped to max_speed_mps (eq. 9 on two
+/// wheels). Bodies never pass through walls, obstacles or each other: a move that cannot be
+/// resolved is undone. Non-finite commands are counted and treated as held; step never throws.
+void step(const Scenario& scenario, WorldState& state, std::span<const BodyCommand> commands);
+
+/// Hash of every body's pose and velocity bits, the step count and the time.
+uint64_t state_hash(const WorldState& state);
+
+/// Largest penetration depth between any two bodies or a body and a static shape, in metres
+/// (0 if nothing overlaps). Brute force over all pairs: for tests and checks, not the step loop.
+double max_penetration_m(const Scenario& scenario, const WorldState& state);
+
+}  // namespace levyswarm::world

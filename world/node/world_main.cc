@@ -1,0 +1,67 @@
+// levyswarm-world: the world process. Hosts the physics and sensors of every simulated robot and
+// runs the lockstep; prints the run's JSON line on stdout when it ends.
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "embedded_run.h"
+#include "process_flags.h"
+#include "recording.h"
+#include "world_node.h"
+
+int main(int argc, char** argv) {
+  using namespace levyswarm;
+  CLI::App app{"levyswarm-world: the Bullet world of a distributed swarm search (lockstep on DDS)"};
+  std::string scenario;
+  cli::RunOverrides overrides;
+  world_node::WorldNodeOptions options;
+  bool quiet = false;
+  app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  cli::add_override_flags(app, overrides);
+  cli::add_bus_flags(app, options.bus);
+  app.add_option("--discovery-timeout", options.discovery_timeout_s,
+                 "seconds to wait for every robot and the beacon")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--step-deadline", options.step_deadline_s,
+                 "seconds a robot may take to answer a step before it is held still")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  std::string trajectory_file, picture_file;
+  app.add_option("--trajectory", trajectory_file, "write every body's pose per step to this CSV");
+  app.add_option("--picture", picture_file, "draw the arena and paths to this .png or .svg");
+  app.add_flag("-q,--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  const auto& stop = cli::install_stop_signals();
+  try {
+    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
+    const cli::Trial trial = cli::make_trial(run);
+    if (!quiet) {
+      std::fprintf(stderr, "levyswarm-world: %d robots, %d targets, domain %d; waiting for discovery\n",
+                   run.scenario.robot_count, run.scenario.target_count, options.bus.domain);
+      options.on_progress = [](const cli::Progress& p) {
+        static int last_found = -1;
+        static double last_report = -1e9;
+        if (p.found == last_found && p.sim_time_s - last_report < 60.0) return;
+        last_found = p.found;
+        last_report = p.sim_time_s;
+        std::fprintf(stderr, "levyswarm-world: t = %.1f / %.0f s, %d/%d targets found\n",
+                     p.sim_time_s, p.max_time_s, p.found, p.targets);
+      };
+    }
+    cli::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));
+    if (recorder.wanted())
+      options.on_step = [&recorder](const world::WorldState& s) { recorder.add(s, {}); };
+    const cli::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
+    recorder.finish(trial, r);
+    std::cout << cli::to_json_line(r) << std::endl;
+    return stop ? 130 : EXIT_SUCCESS;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
+    return EXIT_FAILURE;
+  }
+}

@@ -1,0 +1,416 @@
+#include "world_node.h"
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
+#include "levyswarm/bus/sim_time.h"
+#include "levyswarm/bus/topics.h"
+#include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
+#include "levyswarm_msgs/msg/GroundTruthPubSubTypes.h"
+#include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
+#include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
+#include "rosgraph_msgs/msg/ClockPubSubTypes.h"
+
+namespace levyswarm::world_node {
+
+namespace dds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::chrono::nanoseconds seconds(double s) {
+  return std::chrono::nanoseconds(static_cast<int64_t>(s * 1e9));
+}
+
+// Everything the bus's threads hand to the step loop, under one mutex.
+class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
+ public:
+  Inbox(int robots, int64_t dt_ns)
+      : dt_ns_(dt_ns),
+        cmd_matched_(robots, 0),
+        sensors_matched_(robots, 0),
+        have_(robots, false),
+        commands_(robots) {}
+
+  void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
+  void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
+  void set_beacon_reader(dds::DataReader* r) { beacon_reader_ = r; }
+
+  void on_subscription_matched(dds::DataReader* r,
+                               const dds::SubscriptionMatchedStatus& s) override {
+    std::lock_guard lock(mutex_);
+    if (auto it = reader_robot_.find(r); it != reader_robot_.end())
+      cmd_matched_[it->second] = s.current_count;
+    cv_.notify_all();  // also wakes a step waiting for a robot that just left
+  }
+  void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
+    std::lock_guard lock(mutex_);
+    if (auto it = writer_robot_.find(w); it != writer_robot_.end())
+      sensors_matched_[it->second] = s.current_count;
+    cv_.notify_all();
+  }
+
+  void on_data_available(dds::DataReader* r) override {
+    if (r == beacon_reader_) return take_beacons(r);
+    auto it = reader_robot_.find(r);
+    if (it == reader_robot_.end()) return;
+    const int robot = it->second;
+    geometry_msgs::msg::TwistStamped msg;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const int64_t ns = bus::stamp_ns(msg.header().stamp());
+      std::lock_guard lock(mutex_);
+      // A command answers exactly one step: its stamp is k * dt.
+      if (ns < 0 || ns % dt_ns_ != 0) {
+        ++rejected_;
+        continue;
+      }
+      const auto k = static_cast<uint64_t>(ns / dt_ns_);
+      if (k != waiting_step_ || !waiting_ || have_[robot]) {
+        ++stale_;
+        continue;
+      }
+      const auto& t = msg.twist();
+      world::BodyCommand c;
+      c.linear_mps = t.linear().x();
+      c.angular_radps = t.angular().z();
+      c.vertical_mps = t.linear().z();
+      if (!std::isfinite(c.linear_mps) || !std::isfinite(c.angular_radps) ||
+          !std::isfinite(c.vertical_mps)) {
+        ++rejected_;  // never reaches the physics; the robot is held for this step
+        continue;
+      }
+      commands_[robot] = c;
+      have_[robot] = true;
+      cv_.notify_all();
+    }
+  }
+
+  void take_beacons(dds::DataReader* r) {
+    levyswarm_msgs::msg::BeaconStates msg;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex_);
+      beacons_ = msg;
+      have_beacons_ = true;
+      cv_.notify_all();
+    }
+  }
+
+  // Robots whose cmd reader or sensors writer is not matched yet (empty: all present).
+  std::vector<int> missing_robots() {
+    std::lock_guard lock(mutex_);
+    std::vector<int> missing;
+    for (std::size_t i = 0; i < cmd_matched_.size(); ++i)
+      if (cmd_matched_[i] <= 0 || sensors_matched_[i] <= 0) missing.push_back(static_cast<int>(i));
+    return missing;
+  }
+
+  bool wait_discovery(Clock::time_point deadline, const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      bool all = have_beacons_;
+      for (std::size_t i = 0; all && i < cmd_matched_.size(); ++i)
+        all = cmd_matched_[i] > 0 && sensors_matched_[i] > 0;
+      if (all) return true;
+      if (stop || Clock::now() >= deadline) return false;
+      cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+    }
+  }
+
+  bool has_beacons() {
+    std::lock_guard lock(mutex_);
+    return have_beacons_;
+  }
+
+  // Opens step k for commands.
+  void expect(uint64_t k) {
+    std::lock_guard lock(mutex_);
+    waiting_step_ = k;
+    waiting_ = true;
+    std::fill(have_.begin(), have_.end(), false);
+  }
+
+  // Waits for every command of the open step, until deadline; fills out (held where missing).
+  uint64_t collect(Clock::time_point deadline, std::vector<world::BodyCommand>& out,
+                   const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex_);
+    // A robot whose command writer is gone (crashed, stopped) is not waited for.
+    auto complete = [this] {
+      for (std::size_t i = 0; i < have_.size(); ++i)
+        if (!have_[i] && cmd_matched_[i] > 0) return false;
+      return true;
+    };
+    while (!complete() && !stop) {
+      if (cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100))) ==
+              std::cv_status::timeout &&
+          Clock::now() >= deadline)
+        break;
+    }
+    waiting_ = false;
+    uint64_t held = 0;
+    for (std::size_t i = 0; i < have_.size(); ++i) {
+      if (have_[i]) {
+        out[i] = commands_[i];
+      } else {
+        out[i] = world::BodyCommand{};
+        out[i].held = true;
+        ++held;
+      }
+    }
+    return held;
+  }
+
+  // Waits until the beacon has judged every claim of step k; returns its state.
+  bool wait_closed(uint64_t k, Clock::time_point deadline, levyswarm_msgs::msg::BeaconStates& out,
+                   const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex_);
+    while (!(have_beacons_ && beacons_.closed() && beacons_.closed_step() >= k)) {
+      if (stop || Clock::now() >= deadline) return false;
+      cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
+    }
+    out = beacons_;
+    return true;
+  }
+
+  uint64_t stale() {
+    std::lock_guard lock(mutex_);
+    return stale_;
+  }
+  uint64_t rejected() {
+    std::lock_guard lock(mutex_);
+    return rejected_;
+  }
+
+ private:
+  const int64_t dt_ns_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::unordered_map<dds::DataReader*, int> reader_robot_;
+  std::unordered_map<dds::DataWriter*, int> writer_robot_;
+  dds::DataReader* beacon_reader_ = nullptr;
+  std::vector<int> cmd_matched_;
+  std::vector<int> sensors_matched_;
+  std::vector<bool> have_;
+  std::vector<world::BodyCommand> commands_;
+  uint64_t waiting_step_ = 0;
+  bool waiting_ = false;
+  uint64_t stale_ = 0;
+  uint64_t rejected_ = 0;
+  levyswarm_msgs::msg::BeaconStates beacons_;
+  bool have_beacons_ = false;
+};
+
+void fill_sensors(const world::SensorReadings& r, uint64_t k, double dt_s, double control_dt_s,
+                  double ir_max_range_m, levyswarm_msgs::msg::Sensors& m) {
+  m.header().stamp(bus::step_stamp(k, dt_s));
+  m.header().frame_id("robot_" + std::to_string(r.robot_id));
+  m.step(k);
+  m.dt(control_dt_s);
+  m.ir_ranges(r.ir_ranges_m);
+  m.ir_max_range(ir_max_range_m);
+  auto& ns = m.neighbours();
+  ns.resize(r.neighbours.size());
+  for (std::size_t i = 0; i < r.neighbours.size(); ++i) {
+    ns[i].id(r.neighbours[i].id);
+    ns[i].range(r.neighbours[i].range_m);
+    ns[i].bearing(r.neighbours[i].bearing_rad);
+    ns[i].elevation(0.0);
+  }
+  auto& bs = m.beacons();
+  bs.resize(r.beacons.size());
+  for (std::size_t i = 0; i < r.beacons.size(); ++i) {
+    bs[i].target_id(r.beacons[i].target_id);
+    bs[i].range(r.beacons[i].range_m);
+    bs[i].bearing(r.beacons[i].bearing_rad);
+    bs[i].elevation(0.0);
+    bs[i].repelling(r.beacons[i].repelling);
+  }
+  m.clearance_below(1e9);
+  m.clearance_above(1e9);
+}
+
+// The beacon set as the beacon service reports it; ids and positions are the scenario's.
+world::BeaconSet beacons_from(const world::Scenario& sc, const levyswarm_msgs::msg::BeaconStates& m,
+                              uint64_t& accepted, uint64_t& rejected) {
+  world::BeaconSet base = world::make_beacons(sc);
+  std::vector<world::Target> targets = base.targets();
+  for (const auto& s : m.targets()) {
+    if (s.id() < 0 || s.id() >= static_cast<int32_t>(targets.size())) continue;
+    auto& t = targets[s.id()];
+    t.found = s.found();
+    t.found_by = s.found_by();
+    t.found_at_s = s.found_at();
+    t.found_at_step = s.found_at_step();
+  }
+  accepted = m.claims_accepted();
+  rejected = m.claims_rejected();
+  return world::BeaconSet(targets);
+}
+
+}  // namespace
+
+cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
+                         const std::atomic<bool>& stop) {
+  const world::Scenario& sc = trial.scenario;
+  const auto& cfg = sc.config;
+  const int n = static_cast<int>(sc.robot_starts.size());
+  const int period = trial.control_period_steps;
+  const int64_t dt_ns = std::llround(cfg.dt_s * 1e9);
+  if (dt_ns <= 0 || std::abs(static_cast<double>(dt_ns) - cfg.dt_s * 1e9) > 1e-3)
+    throw std::runtime_error("dt_s must be a whole number of nanoseconds on the bus");
+
+  bus::BusOptions bo = o.bus;
+  bo.name = "world";
+  bo.participant_id = bus::kWorldParticipantId;
+  bus::Participant participant(bo);
+
+  Inbox inbox(n, dt_ns);
+  std::vector<dds::DataWriter*> sensors(n);
+  std::vector<dds::DataReader*> commands(n);
+  for (int i = 0; i < n; ++i) {
+    sensors[i] = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(
+        bus::sensors_topic(i), "lockstep", &inbox);
+    inbox.index_writer(sensors[i], i);
+    commands[i] = participant.reader<geometry_msgs::msg::TwistStampedPubSubType>(
+        bus::cmd_motion_topic(i), "lockstep", &inbox);
+    inbox.index_reader(commands[i], i);
+  }
+  dds::DataReader* beacon_reader =
+      participant.reader<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state",
+                                                                      nullptr);
+  inbox.set_beacon_reader(beacon_reader);
+  beacon_reader->set_listener(&inbox);
+  inbox.on_data_available(beacon_reader);  // whatever came before the listener
+  dds::DataWriter* clock = participant.writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
+  dds::DataWriter* truth = participant.writer<levyswarm_msgs::msg::GroundTruthPubSubType>(
+      bus::kGroundTruthTopic, "events");
+  dds::DataWriter* status = participant.writer<levyswarm_msgs::msg::RunStatusPubSubType>(
+      bus::kStatusTopic, "state");
+
+  auto publish_status = [&](bus::RunPhase phase, uint64_t step) {
+    levyswarm_msgs::msg::RunStatus s;
+    s.seed(sc.seed);
+    s.config_hash(run_hash);
+    s.robots(static_cast<uint32_t>(n));
+    s.phase(static_cast<uint8_t>(phase));
+    s.step(step);
+    status->write(&s);
+  };
+  publish_status(bus::RunPhase::kWaiting, 0);
+
+  // Discovery barrier: every robot's two topics matched, and the beacon heard from.
+  if (!inbox.wait_discovery(Clock::now() + seconds(o.discovery_timeout_s), stop)) {
+    publish_status(bus::RunPhase::kFailed, 0);
+    if (stop) throw std::runtime_error("stopped while waiting for discovery");
+    std::string missing;
+    const auto ids = inbox.missing_robots();
+    for (std::size_t i = 0; i < ids.size() && i < 40; ++i)
+      missing += (missing.empty() ? "" : ", ") + std::to_string(ids[i]);
+    if (ids.size() > 40) missing += ", ... (" + std::to_string(ids.size()) + " in all)";
+    std::string what = "after " + std::to_string(static_cast<int>(o.discovery_timeout_s)) +
+                       " s of discovery on domain " + std::to_string(bo.domain) + ", missing: ";
+    if (!ids.empty()) what += "robots " + missing;
+    if (!inbox.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
+    throw std::runtime_error(what);
+  }
+  publish_status(bus::RunPhase::kRunning, 0);
+
+  world::WorldState state = world::init_state(sc);
+  world::BeaconSet beacons = world::make_beacons(sc);
+  uint64_t claims_accepted = 0, claims_rejected = 0;
+  std::vector<world::SensorReadings> readings;
+  std::vector<world::BodyCommand> body_commands(n);
+  levyswarm_msgs::msg::Sensors sensors_msg;
+  levyswarm_msgs::msg::GroundTruth truth_msg;
+  levyswarm_msgs::msg::BeaconStates beacon_msg;
+  rosgraph_msgs::msg::Clock clock_msg;
+  const auto max_steps = static_cast<uint64_t>(std::ceil(cfg.max_time_s / cfg.dt_s - 1e-9));
+  const double control_dt_s = cfg.dt_s * period;
+  uint64_t held = 0;
+  uint64_t last_control = 0;
+  bool any_control = false;
+
+  const auto wall_start = Clock::now();
+  for (;;) {
+    if (stop) break;
+    const uint64_t k = state.step;
+    // The claims of the last control step are judged before anything else depends on them.
+    if (any_control && k == last_control + 1) {
+      if (!inbox.wait_closed(last_control, Clock::now() + seconds(o.beacon_timeout_s), beacon_msg,
+                             stop)) {
+        if (stop) break;
+        publish_status(bus::RunPhase::kFailed, k);
+        throw std::runtime_error("the beacon service did not judge the claims of step " +
+                                 std::to_string(last_control) + " within " +
+                                 std::to_string(o.beacon_timeout_s) + " s");
+      }
+      beacons = beacons_from(sc, beacon_msg, claims_accepted, claims_rejected);
+    }
+    if (beacons.all_found() || k >= max_steps) break;
+
+    if (cli::is_control_step(k, period)) {
+      world::sense_all(sc, state, beacons, readings);
+      inbox.expect(k);
+      truth_msg.step(k);
+      truth_msg.time(state.time_s);
+      truth_msg.header().stamp(bus::step_stamp(k, cfg.dt_s));
+      truth_msg.bodies().resize(n);
+      for (int i = 0; i < n; ++i) {
+        auto& b = truth_msg.bodies()[i];
+        b.id(i);
+        b.x(state.bodies[i].x_m);
+        b.y(state.bodies[i].y_m);
+        b.z(0.0);
+        b.yaw(state.bodies[i].yaw_rad);
+      }
+      truth->write(&truth_msg);
+      for (int i = 0; i < n; ++i) {
+        fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, sensors_msg);
+        sensors[i]->write(&sensors_msg);
+      }
+      held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), body_commands, stop);
+      last_control = k;
+      any_control = true;
+    }
+    world::step(sc, state, body_commands);
+    clock_msg.clock(bus::step_stamp(state.step, cfg.dt_s));
+    clock->write(&clock_msg);
+    if (o.on_step) o.on_step(state);
+    if (o.on_progress && state.step % 250 == 0)
+      o.on_progress({state.step, state.time_s, cfg.max_time_s, beacons.found_count(),
+                     static_cast<int>(beacons.targets().size())});
+  }
+  const auto wall_end = Clock::now();
+  publish_status(bus::RunPhase::kFinished, state.step);
+
+  cli::RunResult r;
+  r.seed = sc.seed;
+  r.robots = n;
+  r.targets = static_cast<int>(beacons.targets().size());
+  r.strategy = trial.strategy;
+  r.mode = "distributed";
+  r.steps = state.step;
+  r.sim_time_s = state.time_s;
+  r.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
+  cli::fill_outcome(beacons, r);
+  r.claims_accepted = claims_accepted;
+  r.claims_rejected = claims_rejected;
+  r.held_commands = held;
+  r.rejected_commands = inbox.rejected();
+  r.state_hash = cli::final_hash(state, beacons);
+  return r;
+}
+
+}  // namespace levyswarm::world_node

@@ -1,0 +1,32 @@
+#pragma once
+// The world process on the bus: hosts the physics and the sensors, and runs the lockstep
+// (DESIGN.md, "Time: lockstep and real time").
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+
+#include "embedded_run.h"
+#include "levyswarm/bus/participant.h"
+
+namespace levyswarm::world_node {
+
+struct WorldNodeOptions {
+  bus::BusOptions bus;
+  /// Wall-clock time to wait for every robot and the beacon to appear, in seconds.
+  double discovery_timeout_s = 60.0;
+  /// Wall-clock time a robot may take to answer a step before it is held still, in seconds.
+  double step_deadline_s = 5.0;
+  /// Wall-clock time to wait for the beacon to judge a step's claims, in seconds.
+  double beacon_timeout_s = 10.0;
+  std::function<void(const cli::Progress&)> on_progress;
+  std::function<void(const world::WorldState&)> on_step;  ///< after every physics step, if set
+};
+
+/// Runs one trial as the world process. Returns the same result as cli::run_embedded for the
+/// same trial when every robot answers in time. Throws bus::BusError (or std::runtime_error)
+/// with one line when a robot or the beacon never appears, naming them.
+cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const WorldNodeOptions& options,
+                         const std::atomic<bool>& stop_requested);
+
+}  // namespace levyswarm::world_node

@@ -1,0 +1,95 @@
+#pragma once
+// The broadphase behind WorldState: Bullet's dynamic AABB trees (btDbvt, the structure inside
+// btDbvtBroadphase) over the static shapes and over the robots' discs. Queries are exact-box
+// filters on top of the trees; narrow phase is exact 2D geometry (geometry.h). Internal.
+
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry.h"
+#include "levyswarm/world/world.h"
+
+namespace levyswarm::world::internal {
+
+/// Visits the leaves of `tree` whose box meets [min, max]; `visit(int index)` is called with the
+/// index stored in the leaf. `stack` is scratch space (one per thread).
+template <class Visit>
+void query_tree(const btDbvt& tree, const Aabb2& box, std::vector<const btDbvtNode*>& stack,
+                Visit&& visit) {
+  if (tree.m_root == nullptr) return;
+  const float min_x = static_cast<float>(box.min_x);
+  const float min_y = static_cast<float>(box.min_y);
+  const float max_x = static_cast<float>(box.max_x);
+  const float max_y = static_cast<float>(box.max_y);
+  stack.clear();
+  stack.push_back(tree.m_root);
+  while (!stack.empty()) {
+    const btDbvtNode* n = stack.back();
+    stack.pop_back();
+    const btVector3& lo = n->volume.Mins();
+    const btVector3& hi = n->volume.Maxs();
+    if (lo.x() > max_x || hi.x() < min_x || lo.y() > max_y || hi.y() < min_y) continue;
+    if (n->isinternal()) {
+      stack.push_back(n->childs[0]);
+      stack.push_back(n->childs[1]);
+    } else {
+      visit(n->dataAsInt);
+    }
+  }
+}
+
+class Physics {
+ public:
+  Physics(const Scenario& scenario, const std::vector<BodyState>& bodies);
+  /// A fresh broadphase over the same statics for `bodies` (copying a WorldState).
+  Physics(const Physics& other, const std::vector<BodyState>& bodies);
+  ~Physics();
+  Physics(const Physics&) = delete;
+  Physics& operator=(const Physics&) = delete;
+
+  const std::vector<StaticShape>& statics() const { return statics_; }
+  const btDbvt& static_tree() const { return static_tree_; }
+  const btDbvt& robot_tree() const { return robot_tree_; }
+
+  /// Makes robot i's leaf hold `box` (grown by a margin when it has to move).
+  void hold(int i, const Aabb2& box);
+  /// Makes every leaf hold its body's disc again if a pose changed outside step().
+  void sync(const std::vector<BodyState>& bodies);
+  /// Records that leaves hold these bodies (after step()).
+  void mark_synced(const std::vector<BodyState>& bodies);
+  /// Keeps the robot tree balanced; call once per step.
+  void tidy(uint64_t step);
+
+  double radius() const { return radius_; }
+
+  // Scratch space of step(), kept to avoid allocations.
+  std::vector<const btDbvtNode*> stack;
+  std::vector<double> old_x, old_y, new_x, new_y;
+  std::vector<Aabb2> swept;
+  std::vector<std::pair<int, int>> robot_pairs, static_pairs;
+  std::vector<uint8_t> reverted;
+
+ private:
+  void build(const std::vector<BodyState>& bodies);
+
+  double radius_;
+  double leaf_margin_;
+  std::vector<StaticShape> statics_;
+  btDbvt static_tree_;
+  btDbvt robot_tree_;
+  std::vector<btDbvtNode*> leaves_;
+  std::vector<double> synced_x_, synced_y_;
+};
+
+/// Box of a disc, grown by `pad`.
+inline Aabb2 disc_box(double x, double y, double r, double pad) {
+  return {x - r - pad, y - r - pad, x + r + pad, y + r + pad};
+}
+
+inline bool boxes_meet(const Aabb2& a, const Aabb2& b) {
+  return a.min_x <= b.max_x && b.min_x <= a.max_x && a.min_y <= b.max_y && b.min_y <= a.max_y;
+}
+
+}  // namespace levyswarm::world::internal

@@ -1,0 +1,35 @@
+#pragma once
+// Occupancy grid of the arena inflated by a distance, used to keep the free space connected
+// while obstacles are drawn and to pick reachable spawn points. Internal.
+
+#include <cstdint>
+#include <vector>
+
+#include "geometry.h"
+
+namespace levyswarm::world::internal {
+
+/// Cells of an arena [0, width] x [0, height]. A cell is blocked when its centre lies within
+/// inflation + half a cell diagonal of a shape or a wall: then every point of a free cell is
+/// farther than `inflation` from everything, and a 4-connected path of free cells is a real
+/// path for a disc of radius `inflation`. The grid is thus conservative: "connected" is never
+/// claimed for a space that is not.
+class OccupancyGrid {
+ public:
+  OccupancyGrid(double width_m, double height_m, double cell_m, double inflation_m);
+
+  void block(const StaticShape& shape);
+  /// True if the free cells form one 4-connected component (and there is at least one).
+  bool connected() const;
+  /// True if the cell holding (x, y) is free.
+  bool free_at(double x_m, double y_m) const;
+
+  int free_count() const;
+
+ private:
+  int nx_, ny_;
+  double cell_, inflation_;
+  std::vector<uint8_t> blocked_;
+};
+
+}  // namespace levyswarm::world::internal

@@ -1,0 +1,363 @@
+#include "levyswarm/world/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "geometry.h"
+#include "levyswarm/agents/rng.h"
+#include "placement.h"
+
+namespace levyswarm::world {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Cell of the connectivity grid: fine enough for 0.3 m corridors, at most ~1000 cells a side.
+constexpr double kMinGridCell_m = 0.05;
+constexpr int kMaxGridCells = 1000;
+// Gap kept between spawned robots, so that no contact exists at time 0.
+constexpr double kSpawnGap_m = 0.01;
+constexpr int kSpawnAttempts = 2000;
+
+[[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
+  std::ostringstream out;
+  out << "scenario config: " << field << " = " << value << " is out of range: " << allowed;
+  throw std::invalid_argument(out.str());
+}
+
+void require(bool ok, const std::string& field, double value, const std::string& allowed) {
+  if (!ok) fail(field, value, allowed);
+}
+
+void validate_obstacle(const Obstacle& o, const std::string& name) {
+  require(std::isfinite(o.x_m), name + ".x_m", o.x_m, "must be finite");
+  require(std::isfinite(o.y_m), name + ".y_m", o.y_m, "must be finite");
+  require(std::isfinite(o.yaw_rad), name + ".yaw_rad", o.yaw_rad, "must be finite");
+  if (o.kind == ShapeKind::kCylinder) {
+    require(o.radius_m > 0.0, name + ".radius_m", o.radius_m, "must be > 0");
+  } else {
+    require(o.half_x_m > 0.0, name + ".half_x_m", o.half_x_m, "must be > 0");
+    require(o.half_y_m > 0.0, name + ".half_y_m", o.half_y_m, "must be > 0");
+  }
+}
+
+std::string num(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+void ScenarioConfig::validate() const {
+  require(arena.width_m > 0.0 && arena.width_m <= 10000.0, "arena.width_m", arena.width_m,
+          "must be in (0, 10000]");
+  require(arena.height_m > 0.0 && arena.height_m <= 10000.0, "arena.height_m", arena.height_m,
+          "must be in (0, 10000]");
+  require(arena.wall_thickness_m > 0.0 && arena.wall_thickness_m <= 100.0,
+          "arena.wall_thickness_m", arena.wall_thickness_m, "must be in (0, 100]");
+
+  require(robot.radius_m > 0.0 && robot.radius_m <= 10.0, "robot.radius_m", robot.radius_m,
+          "must be in (0, 10]");
+  require(robot.max_speed_mps > 0.0 && std::isfinite(robot.max_speed_mps), "robot.max_speed_mps",
+          robot.max_speed_mps, "must be > 0 and finite");
+  require(robot.max_turn_rate_radps > 0.0 && std::isfinite(robot.max_turn_rate_radps),
+          "robot.max_turn_rate_radps", robot.max_turn_rate_radps, "must be > 0 and finite");
+  require(robot.wheel_base_m > 0.0 && robot.wheel_base_m <= 10.0, "robot.wheel_base_m",
+          robot.wheel_base_m, "must be in (0, 10]");
+  require(dt_s > 0.0 && dt_s <= 1.0, "dt_s", dt_s, "must be in (0, 1]");
+  // A body that moves at most its radius per step cannot tunnel through another body.
+  require(robot.max_speed_mps * dt_s <= robot.radius_m, "robot.max_speed_mps",
+          robot.max_speed_mps,
+          "must be <= robot.radius_m / dt_s = " + num(robot.radius_m / dt_s) +
+              " m/s (no tunnelling)");
+  require(max_time_s > 0.0 && std::isfinite(max_time_s), "max_time_s", max_time_s,
+          "must be > 0 and finite");
+
+  require(obstacles.count >= 0 && obstacles.count <= 100000, "obstacles.count", obstacles.count,
+          "must be in [0, 100000]");
+  require(obstacles.min_size_m > 0.0, "obstacles.min_size_m", obstacles.min_size_m, "must be > 0");
+  require(obstacles.max_size_m >= obstacles.min_size_m &&
+              obstacles.max_size_m < std::min(arena.width_m, arena.height_m),
+          "obstacles.max_size_m", obstacles.max_size_m,
+          "must be in [obstacles.min_size_m, min(arena.width_m, arena.height_m))");
+  require(obstacles.cylinder_fraction >= 0.0 && obstacles.cylinder_fraction <= 1.0,
+          "obstacles.cylinder_fraction", obstacles.cylinder_fraction, "must be in [0, 1]");
+  require(obstacles.clearance_m >= 2.0 * robot.radius_m, "obstacles.clearance_m",
+          obstacles.clearance_m,
+          "must be >= 2 * robot.radius_m = " + num(2.0 * robot.radius_m));
+  require(obstacles.max_attempts >= 1, "obstacles.max_attempts", obstacles.max_attempts,
+          "must be >= 1");
+
+  require(!ir.angles_rad.empty() && ir.angles_rad.size() <= 64, "ir.angles_rad (size)",
+          static_cast<double>(ir.angles_rad.size()), "must have 1 to 64 entries");
+  for (size_t i = 0; i < ir.angles_rad.size(); ++i) {
+    require(std::isfinite(ir.angles_rad[i]), "ir.angles_rad[" + std::to_string(i) + "]",
+            ir.angles_rad[i], "must be finite");
+  }
+  require(ir.aperture_rad >= 0.0 && ir.aperture_rad < 2.0 * kPi, "ir.aperture_rad",
+          ir.aperture_rad, "must be in [0, 2 pi)");
+  require(ir.rays_per_sensor >= 1 && ir.rays_per_sensor <= 64, "ir.rays_per_sensor",
+          ir.rays_per_sensor, "must be in [1, 64]");
+  require(ir.max_range_m > 0.0 && ir.max_range_m <= 100.0, "ir.max_range_m", ir.max_range_m,
+          "must be in (0, 100]");
+  require(ir.noise_stddev_m >= 0.0 && std::isfinite(ir.noise_stddev_m), "ir.noise_stddev_m",
+          ir.noise_stddev_m, "must be >= 0");
+
+  require(neighbours.range_m >= 0.0 && neighbours.range_m <= 1000.0, "neighbours.range_m",
+          neighbours.range_m, "must be in [0, 1000]");
+  require(neighbours.range_noise_stddev_m >= 0.0, "neighbours.range_noise_stddev_m",
+          neighbours.range_noise_stddev_m, "must be >= 0");
+  require(neighbours.bearing_noise_stddev_rad >= 0.0, "neighbours.bearing_noise_stddev_rad",
+          neighbours.bearing_noise_stddev_rad, "must be >= 0");
+  require(targets.sensing_range_m > 0.0 && targets.sensing_range_m <= 1000.0,
+          "targets.sensing_range_m", targets.sensing_range_m, "must be in (0, 1000]");
+  require(targets.pheromone_radius_m >= 0.0 && targets.pheromone_radius_m <= 10000.0,
+          "targets.pheromone_radius_m", targets.pheromone_radius_m, "must be in [0, 10000]");
+
+  require(robot_count >= 1 && robot_count <= 1000000, "robot_count", robot_count,
+          "must be in [1, 1000000]");
+  require(target_count >= 0 && target_count <= 100000, "target_count", target_count,
+          "must be in [0, 100000]");
+  require(explicit_robots.size() <= static_cast<size_t>(robot_count), "explicit_robots (size)",
+          static_cast<double>(explicit_robots.size()), "must be <= robot_count");
+  require(explicit_targets.size() <= static_cast<size_t>(target_count), "explicit_targets (size)",
+          static_cast<double>(explicit_targets.size()), "must be <= target_count");
+  for (size_t i = 0; i < explicit_obstacles.size(); ++i) {
+    validate_obstacle(explicit_obstacles[i], "explicit_obstacles[" + std::to_string(i) + "]");
+  }
+  for (size_t i = 0; i < explicit_targets.size(); ++i) {
+    const Point3& t = explicit_targets[i];
+    const std::string name = "explicit_targets[" + std::to_string(i) + "]";
+    require(t.x_m >= 0.0 && t.x_m <= arena.width_m, name + ".x_m", t.x_m,
+            "must be in [0, arena.width_m]");
+    require(t.y_m >= 0.0 && t.y_m <= arena.height_m, name + ".y_m", t.y_m,
+            "must be in [0, arena.height_m]");
+    require(std::isfinite(t.z_m), name + ".z_m", t.z_m, "must be finite");
+  }
+  for (size_t i = 0; i < explicit_robots.size(); ++i) {
+    const Pose2& p = explicit_robots[i];
+    const std::string name = "explicit_robots[" + std::to_string(i) + "]";
+    require(p.x_m >= robot.radius_m && p.x_m <= arena.width_m - robot.radius_m, name + ".x_m",
+            p.x_m, "must be in [robot.radius_m, arena.width_m - robot.radius_m]");
+    require(p.y_m >= robot.radius_m && p.y_m <= arena.height_m - robot.radius_m, name + ".y_m",
+            p.y_m, "must be in [robot.radius_m, arena.height_m - robot.radius_m]");
+    require(std::isfinite(p.yaw_rad), name + ".yaw_rad", p.yaw_rad, "must be finite");
+  }
+}
+
+namespace {
+
+std::vector<Obstacle> make_walls(const ArenaConfig& a) {
+  const double t = a.wall_thickness_m;
+  auto box = [](double x, double y, double hx, double hy) {
+    Obstacle o;
+    o.kind = ShapeKind::kBox;
+    o.x_m = x;
+    o.y_m = y;
+    o.half_x_m = hx;
+    o.half_y_m = hy;
+    return o;
+  };
+  // Each wall spans the corners so the enclosure has no gaps.
+  return {box(a.width_m / 2, -t / 2, a.width_m / 2 + t, t / 2),
+          box(a.width_m / 2, a.height_m + t / 2, a.width_m / 2 + t, t / 2),
+          box(-t / 2, a.height_m / 2, t / 2, a.height_m / 2 + t),
+          box(a.width_m + t / 2, a.height_m / 2, t / 2, a.height_m / 2 + t)};
+}
+
+Obstacle draw_obstacle(const ScenarioConfig& c, Rng& rng) {
+  Obstacle o;
+  const ObstacleConfig& oc = c.obstacles;
+  double extent;  // bounding radius
+  if (rng.uniform01() < oc.cylinder_fraction) {
+    o.kind = ShapeKind::kCylinder;
+    o.radius_m = rng.uniform(oc.min_size_m, oc.max_size_m) / 2.0;
+    extent = o.radius_m;
+  } else {
+    o.kind = ShapeKind::kBox;
+    o.half_x_m = rng.uniform(oc.min_size_m, oc.max_size_m) / 2.0;
+    o.half_y_m = rng.uniform(oc.min_size_m, oc.max_size_m) / 2.0;
+    o.yaw_rad = rng.uniform(-kPi / 2, kPi / 2);
+    extent = std::hypot(o.half_x_m, o.half_y_m);
+  }
+  // Fully inside the arena, so every obstacle is seen whole.
+  const double ex = std::min(extent, c.arena.width_m / 2);
+  const double ey = std::min(extent, c.arena.height_m / 2);
+  o.x_m = rng.uniform(ex, c.arena.width_m - ex);
+  o.y_m = rng.uniform(ey, c.arena.height_m - ey);
+  return o;
+}
+
+double grid_cell(const ArenaConfig& a) {
+  return std::max(kMinGridCell_m, std::max(a.width_m, a.height_m) / kMaxGridCells);
+}
+
+// Robots are discs of one radius: a uniform hash of cell >= diameter finds overlaps locally.
+class SpawnHash {
+ public:
+  SpawnHash(double width, double height, double cell)
+      : cell_(cell),
+        nx_(static_cast<int>(width / cell) + 1),
+        ny_(static_cast<int>(height / cell) + 1),
+        cells_(static_cast<size_t>(nx_) * ny_) {}
+
+  bool clear(double x, double y, double min_distance, const std::vector<Pose2>& placed) const {
+    const int ci = cell_of(x, nx_);
+    const int cj = cell_of(y, ny_);
+    for (int j = std::max(0, cj - 1); j <= std::min(ny_ - 1, cj + 1); ++j) {
+      for (int i = std::max(0, ci - 1); i <= std::min(nx_ - 1, ci + 1); ++i) {
+        for (int k : cells_[static_cast<size_t>(j) * nx_ + i]) {
+          if (std::hypot(placed[k].x_m - x, placed[k].y_m - y) < min_distance) return false;
+        }
+      }
+    }
+    return true;
+  }
+  void add(double x, double y, int index) {
+    cells_[static_cast<size_t>(cell_of(y, ny_)) * nx_ + cell_of(x, nx_)].push_back(index);
+  }
+
+ private:
+  int cell_of(double v, int n) const {
+    return std::clamp(static_cast<int>(v / cell_), 0, n - 1);
+  }
+  double cell_;
+  int nx_, ny_;
+  std::vector<std::vector<int>> cells_;
+};
+
+double min_static_distance(const std::vector<internal::StaticShape>& shapes, double x, double y) {
+  double d = internal::kInf;
+  for (const auto& s : shapes) d = std::min(d, internal::signed_distance(s, x, y));
+  return d;
+}
+
+}  // namespace
+
+Scenario build_scenario(const ScenarioConfig& config, uint64_t seed) {
+  config.validate();
+  Scenario sc;
+  sc.config = config;
+  sc.seed = seed;
+  sc.walls = make_walls(config.arena);
+
+  const ArenaConfig& a = config.arena;
+  const double r = config.robot.radius_m;
+  const double cell = grid_cell(a);
+  // Two grids: one keeps a corridor of clearance_m open, one checks that no pocket a robot
+  // could occupy is cut off (a pocket narrower than the clearance could still hold a robot).
+  internal::OccupancyGrid corridor(a.width_m, a.height_m, cell, config.obstacles.clearance_m / 2);
+  internal::OccupancyGrid body(a.width_m, a.height_m, cell, r);
+  std::vector<internal::StaticShape> shapes;
+  for (const Obstacle& o : sc.walls) shapes.push_back(internal::make_static_shape(o));
+  for (const Obstacle& o : config.explicit_obstacles) {
+    sc.obstacles.push_back(o);
+    const auto s = internal::make_static_shape(o);
+    shapes.push_back(s);
+    corridor.block(s);
+    body.block(s);
+  }
+  if (config.obstacles.count > 0 && !(corridor.connected() && body.connected())) {
+    throw std::invalid_argument(
+        "scenario config: explicit_obstacles already disconnect the free space (or leave a "
+        "corridor narrower than obstacles.clearance_m); random obstacles need a connected arena");
+  }
+
+  Rng obstacle_rng = Rng::for_stream(seed, "world/obstacles");
+  for (int k = 0; k < config.obstacles.count; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < config.obstacles.max_attempts && !placed; ++attempt) {
+      const Obstacle o = draw_obstacle(config, obstacle_rng);
+      const auto s = internal::make_static_shape(o);
+      internal::OccupancyGrid corridor_try = corridor;
+      corridor_try.block(s);
+      if (!corridor_try.connected()) continue;
+      internal::OccupancyGrid body_try = body;
+      body_try.block(s);
+      if (!body_try.connected()) continue;
+      corridor = std::move(corridor_try);
+      body = std::move(body_try);
+      sc.obstacles.push_back(o);
+      shapes.push_back(s);
+      placed = true;
+    }
+    if (!placed) {
+      throw std::runtime_error("build_scenario: could not place obstacle " + std::to_string(k) +
+                               " of " + std::to_string(config.obstacles.count) + " in " +
+                               std::to_string(config.obstacles.max_attempts) +
+                               " draws without disconnecting the free space (seed " +
+                               std::to_string(seed) + ")");
+    }
+  }
+
+  // Targets: in the connected free space, where a robot's centre can be.
+  for (const Point3& t : config.explicit_targets) {
+    if (min_static_distance(shapes, t.x_m, t.y_m) < 0.0) {
+      throw std::invalid_argument("scenario config: explicit target at (" + num(t.x_m) + ", " +
+                                  num(t.y_m) + ") is inside an obstacle");
+    }
+    sc.targets.push_back(t);
+  }
+  Rng target_rng = Rng::for_stream(seed, "world/targets");
+  while (static_cast<int>(sc.targets.size()) < config.target_count) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kSpawnAttempts && !placed; ++attempt) {
+      const double x = target_rng.uniform(0.0, a.width_m);
+      const double y = target_rng.uniform(0.0, a.height_m);
+      if (!body.free_at(x, y)) continue;
+      sc.targets.push_back({x, y, 0.0});
+      placed = true;
+    }
+    if (!placed) {
+      throw std::runtime_error("build_scenario: no free space for target " +
+                               std::to_string(sc.targets.size()));
+    }
+  }
+
+  // Robots: discs at least kSpawnGap_m apart and from every static shape.
+  SpawnHash hash(a.width_m, a.height_m, 2 * r + kSpawnGap_m);
+  const double min_distance = 2 * r + kSpawnGap_m;
+  for (const Pose2& p : config.explicit_robots) {
+    const int index = static_cast<int>(sc.robot_starts.size());
+    if (min_static_distance(shapes, p.x_m, p.y_m) < r) {
+      throw std::invalid_argument("scenario config: explicit_robots[" + std::to_string(index) +
+                                  "] at (" + num(p.x_m) + ", " + num(p.y_m) +
+                                  ") overlaps an obstacle or a wall");
+    }
+    if (!hash.clear(p.x_m, p.y_m, 2 * r, sc.robot_starts)) {
+      throw std::invalid_argument("scenario config: explicit_robots[" + std::to_string(index) +
+                                  "] at (" + num(p.x_m) + ", " + num(p.y_m) +
+                                  ") overlaps another robot");
+    }
+    hash.add(p.x_m, p.y_m, index);
+    sc.robot_starts.push_back(p);
+  }
+  Rng robot_rng = Rng::for_stream(seed, "world/robots");
+  while (static_cast<int>(sc.robot_starts.size()) < config.robot_count) {
+    const int index = static_cast<int>(sc.robot_starts.size());
+    bool placed = false;
+    for (int attempt = 0; attempt < kSpawnAttempts && !placed; ++attempt) {
+      const double x = robot_rng.uniform(r, a.width_m - r);
+      const double y = robot_rng.uniform(r, a.height_m - r);
+      const double yaw = robot_rng.uniform(-kPi, kPi);
+      if (!body.free_at(x, y) || !hash.clear(x, y, min_distance, sc.robot_starts)) continue;
+      hash.add(x, y, index);
+      sc.robot_starts.push_back({x, y, yaw});
+      placed = true;
+    }
+    if (!placed) {
+      throw std::runtime_error(
+          "build_scenario: could not place robot " + std::to_string(index) + " of " +
+          std::to_string(config.robot_count) + " without overlap in " +
+          std::to_string(kSpawnAttempts) + " draws: the arena is too crowded for random " +
+          "placement (robots of radius " + num(r) + " m, seed " + std::to_string(seed) + ")");
+    }
+  }
+  return sc;
+}
+
+}  // namespace levyswarm::world

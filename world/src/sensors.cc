@@ -1,0 +1,286 @@
+// Sensor models. Other robots come from a cell grid rebuilt per call (a counting sort, O(N));
+// walls and obstacles from Bullet's static AABB tree. IR rays, ranges and bearings are then
+// exact 2D geometry. Cost per robot grows with the number of bodies in its sensing disc, not
+// with the swarm's size. (The grid replaced a btDbvt query per robot over its 3 m sensing box,
+// whose node traversal led the profile at 1000 robots.)
+
+#include "levyswarm/world/sensors.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <thread>
+
+#include "levyswarm/agents/rng.h"
+#include "physics.h"
+
+namespace levyswarm::world {
+namespace {
+
+using internal::Aabb2;
+using internal::kInf;
+
+// Ray directions in the body frame, and each sensor's mount direction.
+struct IrLayout {
+  std::vector<double> mount_cos, mount_sin;  // per sensor
+  std::vector<double> ray_cos, ray_sin;      // per sensor x ray
+  int rays = 1;
+};
+
+IrLayout make_layout(const IrSensorConfig& ir) {
+  IrLayout l;
+  l.rays = ir.rays_per_sensor;
+  for (double a : ir.angles_rad) {
+    l.mount_cos.push_back(std::cos(a));
+    l.mount_sin.push_back(std::sin(a));
+    for (int k = 0; k < l.rays; ++k) {
+      const double offset =
+          l.rays == 1 ? 0.0 : ir.aperture_rad * (static_cast<double>(k) / (l.rays - 1) - 0.5);
+      l.ray_cos.push_back(std::cos(a + offset));
+      l.ray_sin.push_back(std::sin(a + offset));
+    }
+  }
+  return l;
+}
+
+// Half-extent of a robot's sensing box: neighbours, or rays reaching another body.
+double query_reach(const ScenarioConfig& c) {
+  return std::max(c.neighbours.range_m, 2.0 * c.robot.radius_m + c.ir.max_range_m);
+}
+
+bool has_noise(const ScenarioConfig& c) {
+  return c.ir.noise_stddev_m > 0.0 || c.neighbours.range_noise_stddev_m > 0.0 ||
+         c.neighbours.bearing_noise_stddev_rad > 0.0;
+}
+
+// The noise stream of (trial seed, robot, step): independent of evaluation order.
+Rng noise_rng(uint64_t seed, int robot, uint64_t step) {
+  return Rng(robot_stream_seed(named_stream_seed(seed, "world/sensor_noise") ^ mix64(step),
+                               static_cast<uint32_t>(robot)));
+}
+
+// Robots bucketed by cell (a counting sort by cell, ids ascending in each cell), with their
+// positions copied in that order: neighbour scans read contiguous memory. Built once per
+// sense_all; exact, since every candidate is then tested by distance.
+struct CellGrid {
+  double cell = 1.0;
+  int nx = 1, ny = 1;
+  std::vector<int> start;  // cell c holds order[start[c] .. start[c + 1])
+  std::vector<int> order;
+  std::vector<double> xs, ys;
+
+  int column(double x) const { return std::clamp(static_cast<int>(x / cell), 0, nx - 1); }
+  int row(double y) const { return std::clamp(static_cast<int>(y / cell), 0, ny - 1); }
+};
+
+CellGrid make_grid(const Scenario& sc, const WorldState& state, double reach) {
+  CellGrid g;
+  const double w = sc.config.arena.width_m;
+  const double h = sc.config.arena.height_m;
+  const int n = static_cast<int>(state.bodies.size());
+  // Half the query reach per cell: a query visits ~5 x 5 cells, 30 % less area than 3 x 3.
+  g.cell = std::max({reach / 2.0, w / 2048.0, h / 2048.0, 1e-3});
+  g.nx = static_cast<int>(w / g.cell) + 1;
+  g.ny = static_cast<int>(h / g.cell) + 1;
+  std::vector<int> cell_of(n);
+  g.start.assign(static_cast<size_t>(g.nx) * g.ny + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    cell_of[i] = g.row(state.bodies[i].y_m) * g.nx + g.column(state.bodies[i].x_m);
+    ++g.start[cell_of[i] + 1];
+  }
+  for (size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  g.order.resize(n);
+  g.xs.resize(n);
+  g.ys.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const int k = fill[cell_of[i]]++;
+    g.order[k] = i;
+    g.xs[k] = state.bodies[i].x_m;
+    g.ys[k] = state.bodies[i].y_m;
+  }
+  return g;
+}
+
+struct Scratch {
+  std::vector<const btDbvtNode*> stack;
+  std::vector<int> candidates;
+  std::vector<double> ray_ox, ray_oy, ray_dx, ray_dy;
+};
+
+void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
+               const IrLayout& layout, const CellGrid& grid, int i, Scratch& s,
+               SensorReadings& out) {
+  const ScenarioConfig& c = sc.config;
+  const internal::Physics& ph = state.physics();
+  const BodyState& me = state.bodies[i];
+  const double r = c.robot.radius_m;
+  const double max_range = c.ir.max_range_m;
+  const double cy = std::cos(me.yaw_rad);
+  const double sy = std::sin(me.yaw_rad);
+
+  out.robot_id = i;
+  out.step = state.step;
+  out.time_s = state.time_s;
+  out.neighbours.clear();
+  out.beacons.clear();
+  const int sensors = static_cast<int>(layout.mount_cos.size());
+  out.ir_ranges_m.assign(sensors, max_range);
+
+  // Rays start on the body's surface at their sensor's mount point.
+  const int rays = sensors * layout.rays;
+  s.ray_ox.resize(rays);
+  s.ray_oy.resize(rays);
+  s.ray_dx.resize(rays);
+  s.ray_dy.resize(rays);
+  for (int k = 0; k < sensors; ++k) {
+    const double mx = cy * layout.mount_cos[k] - sy * layout.mount_sin[k];
+    const double my = sy * layout.mount_cos[k] + cy * layout.mount_sin[k];
+    for (int q = 0; q < layout.rays; ++q) {
+      const int ray = k * layout.rays + q;
+      s.ray_ox[ray] = me.x_m + r * mx;
+      s.ray_oy[ray] = me.y_m + r * my;
+      s.ray_dx[ray] = cy * layout.ray_cos[ray] - sy * layout.ray_sin[ray];
+      s.ray_dy[ray] = sy * layout.ray_cos[ray] + cy * layout.ray_sin[ray];
+    }
+  }
+  auto cast_all = [&](auto&& hit_distance) {
+    for (int k = 0; k < sensors; ++k) {
+      double best = out.ir_ranges_m[k];
+      for (int q = 0; q < layout.rays; ++q) {
+        const int ray = k * layout.rays + q;
+        best = std::min(best, hit_distance(s.ray_ox[ray], s.ray_oy[ray], s.ray_dx[ray],
+                                           s.ray_dy[ray]));
+      }
+      out.ir_ranges_m[k] = best;
+    }
+  };
+
+  // Other robots: neighbours within range, IR hits within reach.
+  const double ir_reach = r + max_range;       // from our centre to the farthest ray end
+  const double ir_centre_reach = ir_reach + r; // centre to centre for an IR hit on a robot
+  const double nb_range = c.neighbours.range_m;
+  const double q = query_reach(c);
+  // Candidates within the reach: neighbours, and robots the rays may hit.
+  const double reach2 = std::max(nb_range * nb_range, ir_centre_reach * ir_centre_reach);
+  s.candidates.clear();
+  const int i0 = grid.column(me.x_m - q);
+  const int i1 = grid.column(me.x_m + q);
+  for (int row = grid.row(me.y_m - q); row <= grid.row(me.y_m + q); ++row) {
+    const int begin = grid.start[row * grid.nx + i0];
+    const int end = grid.start[row * grid.nx + i1 + 1];
+    for (int k = begin; k < end; ++k) {
+      const double dx = grid.xs[k] - me.x_m;
+      const double dy = grid.ys[k] - me.y_m;
+      if (dx * dx + dy * dy <= reach2) s.candidates.push_back(grid.order[k]);
+    }
+  }
+  // Candidates come in grid order (cell, then id): deterministic, and no sort needed.
+  for (int j : s.candidates) {
+    if (j == i) continue;
+    const BodyState& other = state.bodies[j];
+    const double dx = other.x_m - me.x_m;
+    const double dy = other.y_m - me.y_m;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 <= nb_range * nb_range) {
+      // Bearing of the offset turned into the body frame: already in (-pi, pi].
+      const double bx = cy * dx + sy * dy;
+      const double by = cy * dy - sy * dx;
+      out.neighbours.push_back({j, std::sqrt(d2), internal::fast_atan2(by, bx)});
+    }
+    if (d2 <= ir_centre_reach * ir_centre_reach) {
+      cast_all([&](double ox, double oy, double rdx, double rdy) {
+        return internal::ray_circle(other.x_m, other.y_m, r, ox, oy, rdx, rdy);
+      });
+    }
+  }
+
+  // Walls and obstacles.
+  query_tree(ph.static_tree(),
+             Aabb2{me.x_m - ir_reach, me.y_m - ir_reach, me.x_m + ir_reach, me.y_m + ir_reach},
+             s.stack, [&](int k) {
+               const internal::StaticShape& shape = ph.statics()[k];
+               // One distance test spares the rays of a shape whose box is near but not it.
+               if (internal::signed_distance(shape, me.x_m, me.y_m) > ir_reach) return;
+               cast_all([&](double ox, double oy, double rdx, double rdy) {
+                 return internal::ray_cast(shape, ox, oy, rdx, rdy);
+               });
+             });
+
+  // Beacons: unfound ones within the sensing range, found ones within their pheromone radius.
+  const double sensing = c.targets.sensing_range_m;
+  for (const Target& t : beacons.targets()) {
+    const double dx = t.x_m - me.x_m;
+    const double dy = t.y_m - me.y_m;
+    const double d2 = dx * dx + dy * dy;
+    const double radius = t.found ? t.repel_radius_m : sensing;
+    if (d2 > radius * radius) continue;
+    out.beacons.push_back(
+        {t.id, std::sqrt(d2), internal::fast_atan2(cy * dy - sy * dx, cy * dx + sy * dy), t.found});
+  }
+
+  if (has_noise(c)) {
+    Rng rng = noise_rng(sc.seed, i, state.step);
+    for (double& range : out.ir_ranges_m) {
+      range = std::clamp(range + c.ir.noise_stddev_m * rng.normal(), 0.0, max_range);
+    }
+    for (NeighbourReading& nb : out.neighbours) {
+      nb.range_m = std::max(0.0, nb.range_m + c.neighbours.range_noise_stddev_m * rng.normal());
+      const double bearing_noise = c.neighbours.bearing_noise_stddev_rad * rng.normal();
+      nb.bearing_rad = internal::wrap_angle(nb.bearing_rad + bearing_noise);
+    }
+  }
+}
+
+}  // namespace
+
+void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+               std::vector<SensorReadings>& out, int thread_count) {
+  assert(thread_count >= 1);
+  const IrLayout layout = make_layout(scenario.config.ir);
+  const CellGrid grid = make_grid(scenario, state, query_reach(scenario.config));
+  const int n = static_cast<int>(state.bodies.size());
+  out.resize(n);
+  auto run = [&](int begin, int end) {
+    Scratch scratch;
+    for (int i = begin; i < end; ++i) {
+      sense_one(scenario, state, beacons, layout, grid, i, scratch, out[i]);
+    }
+  };
+  const int threads = std::clamp(thread_count, 1, std::max(1, n));
+  if (threads == 1) {
+    run(0, n);
+    return;
+  }
+  // Contiguous chunks; each robot's readings depend only on the state, so any split agrees.
+  std::vector<std::jthread> workers;
+  for (int t = 1; t < threads; ++t) {
+    workers.emplace_back(run, n * t / threads, n * (t + 1) / threads);
+  }
+  run(0, n / threads);
+}
+
+void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+           int robot_index, SensorReadings& out) {
+  assert(robot_index >= 0 && robot_index < static_cast<int>(state.bodies.size()));
+  const IrLayout layout = make_layout(scenario.config.ir);
+  const CellGrid grid = make_grid(scenario, state, query_reach(scenario.config));
+  Scratch scratch;
+  sense_one(scenario, state, beacons, layout, grid, robot_index, scratch, out);
+}
+
+BeaconSet make_beacons(const Scenario& scenario) {
+  std::vector<Target> targets;
+  for (size_t k = 0; k < scenario.targets.size(); ++k) {
+    Target t;
+    t.id = static_cast<int32_t>(k);
+    t.x_m = scenario.targets[k].x_m;
+    t.y_m = scenario.targets[k].y_m;
+    t.z_m = scenario.targets[k].z_m;
+    t.repel_radius_m = scenario.config.targets.pheromone_radius_m;
+    targets.push_back(t);
+  }
+  return BeaconSet(targets);
+}
+
+}  // namespace levyswarm::world

@@ -206,6 +206,11 @@ RunConfig parse_run_config(std::string_view yaml, std::string_view source_name) 
   run.strategy = agents::strategy_from_string(strategy);
   read_scenario(root, run.scenario);
   root.read("control_period_steps", run.control_period_steps, closed(1, 1000));
+  Section lock = root.child("lockstep");
+  lock.read("discovery_timeout_s", run.lockstep.discovery_timeout_s, left_open(0.0, 86400.0));
+  lock.read("step_deadline_s", run.lockstep.step_deadline_s, left_open(0.0, 3600.0));
+  lock.read("beacon_timeout_s", run.lockstep.beacon_timeout_s, left_open(0.0, 3600.0));
+  lock.finish();
   read_controller(root.child("controller"), run);
   root.raw("name");         // free text for people
   root.raw("description");  // free text for people

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -23,14 +24,13 @@ int main(int argc, char** argv) {
   app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
   cli::add_override_flags(app, overrides);
   cli::add_bus_flags(app, options.bus);
-  app.add_option("--discovery-timeout", options.discovery_timeout_s,
-                 "seconds to wait for every robot and the beacon")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--step-deadline", options.step_deadline_s,
+  std::optional<double> discovery_timeout, step_deadline;
+  app.add_option("--discovery-timeout", discovery_timeout,
+                 "seconds to wait for every robot and the beacon (default: lockstep in the file)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--step-deadline", step_deadline,
                  "seconds a robot may take to answer a step before it is held still")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+      ->check(CLI::PositiveNumber);
   std::string trajectory_file, picture_file;
   app.add_option("--trajectory", trajectory_file, "write every body's pose per step to this CSV");
   app.add_option("--picture", picture_file, "draw the arena and paths to this .png or .svg");
@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   try {
     const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
     const cli::Trial trial = cli::make_trial(run);
+    options.discovery_timeout_s = discovery_timeout.value_or(run.lockstep.discovery_timeout_s);
+    options.step_deadline_s = step_deadline.value_or(run.lockstep.step_deadline_s);
+    options.beacon_timeout_s = run.lockstep.beacon_timeout_s;
     if (!quiet) {
       std::fprintf(stderr, "levyswarm-world: %d robots, %d targets, domain %d; waiting for discovery\n",
                    run.scenario.robot_count, run.scenario.target_count, options.bus.domain);
@@ -51,6 +54,15 @@ int main(int argc, char** argv) {
         last_report = p.sim_time_s;
         std::fprintf(stderr, "levyswarm-world: t = %.1f / %.0f s, %d/%d targets found\n",
                      p.sim_time_s, p.max_time_s, p.found, p.targets);
+      };
+      // One line for people and for bench/distributed_bench.sh, which parses it.
+      options.on_timing = [](const world_node::StepTiming& t) {
+        std::fprintf(stderr,
+                     "levyswarm-world: timing: discovery %.3f s, first step %.3f s (unix %.3f), "
+                     "%llu steps in %.3f s, %.3f ms per step (median %.3f, p99 %.3f)\n",
+                     t.discovery_s, t.first_step_s, t.first_step_unix_s,
+                     static_cast<unsigned long long>(t.steps), t.loop_s,
+                     t.steps ? 1e3 * t.loop_s / t.steps : 0.0, t.step_ms_median, t.step_ms_p99);
       };
     }
     cli::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));

@@ -1,5 +1,6 @@
 #include "world_node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -92,7 +93,9 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
       }
       commands_[robot] = c;
       have_[robot] = true;
-      cv_.notify_all();
+      // Wake the step loop once per step, not once per command: with 100 robots that is 99
+      // context switches fewer on a machine whose cores are busy with the agents.
+      if (--outstanding_ == 0) cv_.notify_all();
     }
   }
 
@@ -140,6 +143,7 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
     waiting_step_ = k;
     waiting_ = true;
     std::fill(have_.begin(), have_.end(), false);
+    outstanding_ = have_.size();
   }
 
   // Waits for every command of the open step, until deadline; fills out (held where missing).
@@ -203,6 +207,7 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
   std::vector<int> cmd_matched_;
   std::vector<int> sensors_matched_;
   std::vector<bool> have_;
+  std::size_t outstanding_ = 0;  // commands of the open step not yet here
   std::vector<world::BodyCommand> commands_;
   uint64_t waiting_step_ = 0;
   bool waiting_ = false;
@@ -213,9 +218,9 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
 };
 
 void fill_sensors(const world::SensorReadings& r, uint64_t k, double dt_s, double control_dt_s,
-                  double ir_max_range_m, levyswarm_msgs::msg::Sensors& m) {
+                  double ir_max_range_m, const std::string& frame_id, levyswarm_msgs::msg::Sensors& m) {
   m.header().stamp(bus::step_stamp(k, dt_s));
-  m.header().frame_id("robot_" + std::to_string(r.robot_id));
+  m.header().frame_id(frame_id);
   m.step(k);
   m.dt(control_dt_s);
   m.ir_ranges(r.ir_ranges_m);
@@ -263,6 +268,7 @@ world::BeaconSet beacons_from(const world::Scenario& sc, const levyswarm_msgs::m
 
 cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
                          const std::atomic<bool>& stop) {
+  const auto node_start = Clock::now();
   const world::Scenario& sc = trial.scenario;
   const auto& cfg = sc.config;
   const int n = static_cast<int>(sc.robot_starts.size());
@@ -279,7 +285,9 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   Inbox inbox(n, dt_ns);
   std::vector<dds::DataWriter*> sensors(n);
   std::vector<dds::DataReader*> commands(n);
+  std::vector<std::string> frame_ids(n);
   for (int i = 0; i < n; ++i) {
+    frame_ids[i] = "robot_" + std::to_string(i);
     sensors[i] = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(
         bus::sensors_topic(i), "lockstep", &inbox);
     inbox.index_writer(sensors[i], i);
@@ -326,6 +334,10 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
     throw std::runtime_error(what);
   }
   publish_status(bus::RunPhase::kRunning, 0);
+  StepTiming timing;
+  timing.discovery_s = std::chrono::duration<double>(Clock::now() - node_start).count();
+  std::vector<double> cycle_ms;  // wall time of each control cycle, per physics step
+  Clock::time_point cycle_start;
 
   world::WorldState state = world::init_state(sc);
   world::BeaconSet beacons = world::make_beacons(sc);
@@ -361,6 +373,9 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
     if (beacons.all_found() || k >= max_steps) break;
 
     if (cli::is_control_step(k, period)) {
+      const auto now = Clock::now();
+      if (k > 0) cycle_ms.push_back(std::chrono::duration<double, std::milli>(now - cycle_start).count() / period);
+      cycle_start = now;
       world::sense_all(sc, state, beacons, readings);
       inbox.expect(k);
       truth_msg.step(k);
@@ -377,7 +392,8 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
       }
       truth->write(&truth_msg);
       for (int i = 0; i < n; ++i) {
-        fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, sensors_msg);
+        fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, frame_ids[i],
+                     sensors_msg);
         sensors[i]->write(&sensors_msg);
       }
       held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), body_commands, stop);
@@ -385,6 +401,11 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
       any_control = true;
     }
     world::step(sc, state, body_commands);
+    if (state.step == 1) {
+      timing.first_step_s = std::chrono::duration<double>(Clock::now() - node_start).count();
+      timing.first_step_unix_s =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    }
     clock_msg.clock(bus::step_stamp(state.step, cfg.dt_s));
     clock->write(&clock_msg);
     if (o.on_step) o.on_step(state);
@@ -394,6 +415,16 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   }
   const auto wall_end = Clock::now();
   publish_status(bus::RunPhase::kFinished, state.step);
+  if (o.on_timing) {
+    timing.steps = state.step;
+    timing.loop_s = std::chrono::duration<double>(wall_end - wall_start).count();
+    if (!cycle_ms.empty()) {
+      std::sort(cycle_ms.begin(), cycle_ms.end());
+      timing.step_ms_median = cycle_ms[cycle_ms.size() / 2];
+      timing.step_ms_p99 = cycle_ms[std::min(cycle_ms.size() - 1, cycle_ms.size() * 99 / 100)];
+    }
+    o.on_timing(timing);
+  }
 
   cli::RunResult r;
   r.seed = sc.seed;

@@ -11,6 +11,17 @@
 
 namespace levyswarm::world_node {
 
+/// Wall-clock timing of one run of the world, for benchmarks (never part of the result).
+struct StepTiming {
+  double discovery_s = 0;        ///< from run_world's start to the discovery barrier's end
+  double first_step_s = 0;       ///< from run_world's start to the end of the first step
+  double first_step_unix_s = 0;  ///< the same moment as Unix time (to compare with a launcher)
+  uint64_t steps = 0;            ///< physics steps done
+  double loop_s = 0;             ///< wall time of the step loop
+  double step_ms_median = 0;     ///< per physics step, over control cycles (cycle / period)
+  double step_ms_p99 = 0;
+};
+
 struct WorldNodeOptions {
   bus::BusOptions bus;
   /// Wall-clock time to wait for every robot and the beacon to appear, in seconds.
@@ -21,6 +32,7 @@ struct WorldNodeOptions {
   double beacon_timeout_s = 10.0;
   std::function<void(const cli::Progress&)> on_progress;
   std::function<void(const world::WorldState&)> on_step;  ///< after every physics step, if set
+  std::function<void(const StepTiming&)> on_timing;       ///< once at the end, if set
 };
 
 /// Runs one trial as the world process. Returns the same result as cli::run_embedded for the

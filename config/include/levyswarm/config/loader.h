@@ -20,6 +20,14 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Wall-clock limits of the distributed lockstep (they never change a result that completes;
+/// a robot that misses a deadline is held still for that step and counted).
+struct LockstepConfig {
+  double discovery_timeout_s = 60.0;  ///< wait for every robot and the beacon, in seconds
+  double step_deadline_s = 5.0;       ///< a robot's time to answer one step, in seconds
+  double beacon_timeout_s = 10.0;     ///< the beacon's time to judge a step's claims, in seconds
+};
+
 /// One run's configuration: the scenario (world side) and the controller (robot side).
 struct RunConfig {
   std::string source;              ///< file name, for messages and results
@@ -33,6 +41,7 @@ struct RunConfig {
   /// Physics steps per control step: sensors are read and commands given every
   /// control_period_steps x dt_s (like Webots' controller step); 1 = every physics step.
   int control_period_steps = 1;
+  LockstepConfig lockstep;
   /// Hash of the file's text, so that processes can check they run the same scenario.
   uint64_t source_hash = 0;
 };

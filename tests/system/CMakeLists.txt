@@ -1,0 +1,19 @@
+# System tests: the executables as a user runs them. DDS tests hold the "dds" lock so that their
+# checks of /dev/shm and of leftover processes see only their own.
+set(levyswarm_system_tests
+  embedded_determinism
+  distributed_equals_embedded
+  distributed_levers
+  discovery_barrier_names_the_missing
+  interrupt_stops_everything
+  cli_errors_are_one_line
+  picture_and_trajectory
+)
+set(domain 150)
+foreach(t ${levyswarm_system_tests})
+  add_test(NAME system.${t}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system_tests.py ${t}
+                   --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
+  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
+  math(EXPR domain "${domain} + 2")
+endforeach()

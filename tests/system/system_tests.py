@@ -1,0 +1,250 @@
+#!/usr/bin/python3
+"""System tests of levyswarm's executables, one per subcommand; ctest runs each.
+
+Every test starts processes, stops them by pid whatever happens, and checks that it leaves no
+process and no shared-memory segment behind. DDS tests take a domain of their own.
+"""
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PAPER = os.path.join(ROOT, "config", "paper.yaml")
+# Fields that legitimately differ between an embedded and a distributed run of one trial.
+RUN_LOCAL_FIELDS = ("mode", "wall_time_s")
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+def shm_segments():
+    try:
+        return set(f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fast_datasharing" in f)
+    except FileNotFoundError:
+        return set()
+
+
+def our_processes(marker):
+    """pids of levyswarm processes whose command line holds marker."""
+    pids = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if "levyswarm" in cmd and marker in cmd and "system_tests.py" not in cmd:
+            pids.append(int(pid))
+    return pids
+
+
+class Runner:
+    def __init__(self, bin_dir, domain):
+        self.bin = bin_dir
+        self.domain = domain
+        self.started = []
+
+    def exe(self, name):
+        return os.path.join(self.bin, name)
+
+    def run(self, args, timeout=300, check_rc=True):
+        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.started.append(p)
+        try:
+            out, err = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out, err = p.communicate()
+            raise Failure(f"timed out after {timeout} s: {' '.join(args)}\n{err[-2000:]}")
+        if check_rc and p.returncode != 0:
+            raise Failure(f"exit {p.returncode}: {' '.join(args)}\n{err[-3000:]}")
+        return p.returncode, out, err
+
+    def run_json(self, args, timeout=300):
+        _, out, err = self.run(args, timeout)
+        lines = [l for l in out.splitlines() if l.startswith("{")]
+        check(len(lines) == 1, f"expected one JSON line, got {out!r}\n{err[-2000:]}")
+        return json.loads(lines[0])
+
+    def cleanup(self):
+        for p in self.started:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        # Anything our launcher started for this domain and left running is a failure.
+        leftovers = our_processes(f"--domain {self.domain}")
+        for pid in leftovers:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        return leftovers
+
+
+def comparable(result):
+    return {k: v for k, v in result.items() if k not in RUN_LOCAL_FIELDS}
+
+
+def test_embedded_determinism(r):
+    """The same seed gives the same hash across processes; other seeds differ."""
+    base = [r.exe("levyswarm"), "run", PAPER, "--embedded", "-q", "--max-time", "120"]
+    a = r.run_json(base + ["--seed", "5"])
+    b = r.run_json(base + ["--seed", "5"])
+    c = r.run_json(base + ["--seed", "6"])
+    check(comparable(a) == comparable(b), f"same seed, different results:\n{a}\n{b}")
+    check(a["hash"] != c["hash"], "seeds 5 and 6 gave the same hash")
+    check(a["mode"] == "embedded", "mode")
+    return 3
+
+
+def test_distributed_equals_embedded(r):
+    """For several seeds and all three strategies, the multi-process run equals the embedded one."""
+    n = 0
+    for strategy in ("levy+apf", "levy", "fixed"):
+        for seed in (1, 2, 3):
+            common = [PAPER, "--seed", str(seed), "--strategy", strategy, "--max-time", "40", "-q"]
+            emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded"])
+            dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain)],
+                              timeout=240)
+            check(dist["mode"] == "distributed", "mode")
+            check(comparable(emb) == comparable(dist),
+                  f"{strategy} seed {seed}: distributed differs from embedded:\n{emb}\n{dist}")
+            check(dist["held_commands"] == 0, f"{strategy} seed {seed}: held commands")
+            n += 1
+    return n
+
+
+def test_distributed_levers(r):
+    """Several robots per agent process and a longer control period keep the equality."""
+    common = [PAPER, "--seed", "4", "--robots", "12", "--max-time", "40", "-q", "--control-period", "2"]
+    emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded"])
+    dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain),
+                       "--robots-per-process", "5"], timeout=240)
+    check(comparable(emb) == comparable(dist), f"levers: distributed differs:\n{emb}\n{dist}")
+    one = r.run_json([r.exe("levyswarm"), "run", PAPER, "--seed", "4", "--robots", "12",
+                      "--max-time", "40", "-q", "--embedded"])
+    check(one["hash"] != emb["hash"], "the control period changed nothing")
+    return 2
+
+
+def test_discovery_barrier_names_the_missing(r):
+    """A world alone waits for its robots, then names them and exits non-zero."""
+    t0 = time.monotonic()
+    rc, out, err = r.run([r.exe("levyswarm-world"), PAPER, "--robots", "3", "--domain", str(r.domain),
+                          "--discovery-timeout", "2", "-q"], timeout=60, check_rc=False)
+    check(rc != 0, "the world succeeded without robots")
+    lines = [l for l in err.splitlines() if l.startswith("levyswarm-world:")]
+    check(any("robots 0, 1, 2" in l and "beacon" in l for l in lines), f"missing not named: {err}")
+    check(time.monotonic() - t0 < 30, "the barrier did not time out")
+    check(out.strip() == "", "a failed world printed a result")
+    return 1
+
+
+def test_interrupt_stops_everything(r):
+    """Ctrl-C of a distributed run stops every child and leaves nothing behind."""
+    p = subprocess.Popen([r.exe("levyswarm"), "run", PAPER, "--domain", str(r.domain), "-q"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    r.started.append(p)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and len(our_processes(f"--domain {r.domain}")) < 12:
+        time.sleep(0.1)
+    check(len(our_processes(f"--domain {r.domain}")) >= 12, "the run did not start its processes")
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    try:
+        p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        raise Failure("the launcher did not stop within 30 s of SIGINT")
+    check(p.returncode == 130, f"exit code {p.returncode}, expected 130")
+    time.sleep(0.2)
+    check(our_processes(f"--domain {r.domain}") == [], "children still running after SIGINT")
+    return 1
+
+
+def test_cli_errors_are_one_line(r):
+    """Bad config and bad flags give one clear line and a non-zero exit."""
+    with tempfile.TemporaryDirectory() as d:
+        bad = os.path.join(d, "bad.yaml")
+        with open(bad, "w") as f:
+            f.write("robots: 10\nrobtos: 3\n")
+        rc, out, err = r.run([r.exe("levyswarm"), "run", bad, "--embedded"], check_rc=False)
+        check(rc == 1, f"exit {rc}")
+        check(err.strip().count("\n") == 0 and "bad.yaml:2" in err and "robtos" in err, err)
+        rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--embedded", "--picture", "x.gif"],
+                           check_rc=False)
+        check(rc == 1 and ".png or .svg" in err and err.strip().count("\n") == 0, err)
+        rc, _, err = r.run([r.exe("levyswarm-agent"), PAPER, "--id", "99", "--domain", str(r.domain)],
+                           check_rc=False)
+        check(rc == 1 and "robot 99" in err and err.strip().count("\n") == 0, err)
+        rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--robots", "0"], check_rc=False)
+        check(rc != 0 and "--robots" in err, err)
+    return 4
+
+
+def test_picture_and_trajectory(r):
+    """--picture draws a PNG and --trajectory writes every pose, in both modes."""
+    with tempfile.TemporaryDirectory() as d:
+        for mode in ("--embedded", None):
+            png, csv = os.path.join(d, "run.png"), os.path.join(d, "run.csv")
+            args = [r.exe("levyswarm"), "run", PAPER, "-q", "--max-time", "20", "--picture", png,
+                    "--trajectory", csv]
+            args += [mode] if mode else ["--domain", str(r.domain)]
+            res = r.run_json(args)
+            with open(png, "rb") as f:
+                check(f.read(8) == b"\x89PNG\r\n\x1a\n", "not a PNG")
+            with open(csv) as f:
+                lines = f.read().splitlines()
+            check(lines[0].startswith("step,time_s,robot,x_m,y_m"), "csv header")
+            check(len(lines) == 1 + res["steps"] * res["robots"], f"{len(lines)} csv lines")
+            check(not [f for f in os.listdir(d) if ".tmp" in f], "temporary files left")
+            os.remove(png)
+            os.remove(csv)
+    return 2
+
+
+TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("test", choices=sorted(TESTS))
+    ap.add_argument("--bin", required=True, help="folder of the levyswarm executables")
+    ap.add_argument("--domain", type=int, default=120, help="DDS domain of this test")
+    a = ap.parse_args()
+    r = Runner(a.bin, a.domain)
+    shm_before = shm_segments()
+    passed = failed = 0
+    try:
+        passed = TESTS[a.test](r)
+    except Failure as e:
+        print(f"FAIL {a.test}: {e}")
+        failed = 1
+    finally:
+        leftovers = r.cleanup()
+    if leftovers:
+        print(f"FAIL {a.test}: processes left behind: {leftovers}")
+        failed += 1
+    time.sleep(0.2)
+    new_shm = shm_segments() - shm_before
+    if new_shm:
+        print(f"FAIL {a.test}: shared-memory segments left behind: {sorted(new_shm)[:5]}")
+        failed += 1
+    print(f"{a.test}: {passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()

@@ -11,6 +11,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -33,6 +34,14 @@ def shm_segments():
         return set(f for f in os.listdir("/dev/shm") if "fastrtps" in f or "fast_datasharing" in f)
     except FileNotFoundError:
         return set()
+
+
+def argv_of(pid):
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
+    except OSError:
+        return []
 
 
 def our_processes(marker):
@@ -171,6 +180,42 @@ def test_interrupt_stops_everything(r):
     check(p.returncode == 130, f"exit code {p.returncode}, expected 130")
     time.sleep(0.2)
     check(our_processes(f"--domain {r.domain}") == [], "children still running after SIGINT")
+    return 1
+
+
+def test_missed_deadline_holds_the_robot(r):
+    """A brain that stops answering is held still for those steps, counted, and the run goes on."""
+    p = subprocess.Popen([r.exe("levyswarm"), "run", PAPER, "--domain", str(r.domain),
+                          "--max-time", "60", "--step-deadline", "0.3"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    r.started.append(p)
+    # The world's first progress line says the lockstep is stepping.
+    stepping = threading.Event()
+    err_lines = []
+
+    def read_err():
+        for line in p.stderr:
+            err_lines.append(line)
+            if "levyswarm-world: t =" in line:
+                stepping.set()
+
+    reader = threading.Thread(target=read_err, daemon=True)
+    reader.start()
+    check(stepping.wait(120), "the run never started stepping: " + "".join(err_lines[-5:]))
+    agent = [pid for pid in our_processes(f"--domain {r.domain}")
+             if argv_of(pid)[:1] and argv_of(pid)[0].endswith("levyswarm-agent")
+             and "--id" in argv_of(pid) and argv_of(pid)[argv_of(pid).index("--id") + 1] == "3"]
+    check(agent, "agent 3 is not running")
+    os.kill(agent[0], signal.SIGSTOP)
+    time.sleep(1.5)
+    os.kill(agent[0], signal.SIGCONT)
+    out = p.stdout.read()
+    p.wait(timeout=240)
+    reader.join(5)
+    check(p.returncode == 0, f"exit {p.returncode}: {''.join(err_lines[-5:])}")
+    res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+    check(res["held_commands"] >= 2, f"held_commands = {res['held_commands']}")
+    check(res["sim_time_s"] >= 59.9 or res["all_found"], "the run did not go on")
     return 1
 
 

@@ -6,6 +6,7 @@ set(levyswarm_system_tests
   distributed_levers
   discovery_barrier_names_the_missing
   interrupt_stops_everything
+  missed_deadline_holds_the_robot
   cli_errors_are_one_line
   picture_and_trajectory
 )

@@ -44,6 +44,7 @@ agents::SensorFrame to_frame(const levyswarm_msgs::msg::Sensors& m) {
 
 struct Brain {
   int32_t id = -1;
+  std::string frame_id;  ///< "robot_<id>", built once
   agents::ControllerState state;
   Rng rng{0};
   dds::DataReader* sensors = nullptr;
@@ -78,11 +79,12 @@ class Node : public dds::DataReaderListener {
     auto it = by_reader_.find(r);
     if (it == by_reader_.end()) return;
     Brain& b = *it->second;
-    levyswarm_msgs::msg::Sensors m;
     dds::SampleInfo info;
-    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    // One sample buffer for the node (under mutex_): its sequences keep their capacity, so a
+    // step allocates nothing here.
+    while (r->take_next_sample(&sensors_msg_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      answer(b, m);
+      answer(b, sensors_msg_);
     }
   }
 
@@ -125,7 +127,7 @@ class Node : public dds::DataReaderListener {
         agents::step(params_, b.state, to_frame(m), m.dt(), b.rng);
     geometry_msgs::msg::TwistStamped t;
     t.header().stamp(m.header().stamp());
-    t.header().frame_id("robot_" + std::to_string(b.id));
+    t.header().frame_id(b.frame_id);
     t.twist().linear().x(c.linear_mps);
     t.twist().linear().z(c.vertical_mps);
     t.twist().angular().z(c.angular_radps);
@@ -189,6 +191,7 @@ class Node : public dds::DataReaderListener {
   bool done_ = false;
   std::string error_;
   AgentStats stats_;
+  levyswarm_msgs::msg::Sensors sensors_msg_;
 };
 
 }  // namespace
@@ -212,6 +215,7 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
   for (int32_t id : o.robot_ids) {
     auto b = std::make_unique<Brain>();
     b->id = id;
+    b->frame_id = "robot_" + std::to_string(id);
     b->rng = Rng::for_robot(o.seed, static_cast<uint32_t>(id));
     b->cmd = participant.writer<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id),
                                                                            "lockstep");

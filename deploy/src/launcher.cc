@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,16 +34,32 @@ std::string bin_dir() {
   return LEVYSWARM_BIN_DIR;
 }
 
-int claim_free_domain(int first, int last) {
-  for (int d = first; d <= last; ++d) {
-    const std::string path = "/tmp/levyswarm-domain-" + std::to_string(d) + ".lock";
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // the fd stays open: the lock is ours
-    ::close(fd);
+int claim_free_domain(int first, int last, int span) {
+  span = std::max(1, span);
+  for (int d = first; d + span - 1 <= last; ++d) {
+    std::vector<int> fds;
+    for (int s = d; s < d + span; ++s) {
+      const std::string path = "/tmp/levyswarm-domain-" + std::to_string(s) + ".lock";
+      const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+      if (fd < 0) break;
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd);
+        break;
+      }
+      fds.push_back(fd);
+    }
+    if (static_cast<int>(fds.size()) == span) return d;  // the fds stay open: the locks are ours
+    for (int fd : fds) ::close(fd);
   }
-  throw std::runtime_error("no free DDS domain in " + std::to_string(first) + ".." +
-                           std::to_string(last) + " (too many runs on this host?)");
+  throw std::runtime_error("no " + std::to_string(span) + " free DDS domain(s) in a row in " +
+                           std::to_string(first) + ".." + std::to_string(last) +
+                           " (too many runs on this host?)");
+}
+
+int domains_spanned(int max_participant_id) {
+  // RTPS ports of domain d, participant p: 7400 + 250 d + {0, 1, 10 + 2 p, 11 + 2 p}; past
+  // p = 119 they fall into domain d + 1's range (FASTDDS-NOTES trap 2).
+  return (11 + 2 * std::max(0, max_participant_id)) / 250 + 1;
 }
 
 namespace {
@@ -123,7 +140,10 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const config::RunConfig run = resolve_run_config(o.scenario_file, o.overrides);
   const int robots = run.scenario.robot_count;
   bus::BusOptions bo = o.bus;
-  if (bo.domain < 0) bo.domain = claim_free_domain();
+  const int group = std::max(1, o.robots_per_agent_process);
+  // An agent's participant id is kFirstAgentParticipantId + its first robot's id.
+  const int max_participant_id = bus::kFirstAgentParticipantId + (robots - 1) / group * group;
+  if (bo.domain < 0) bo.domain = claim_free_domain(10, 200, domains_spanned(max_participant_id));
 
   // A Discovery Server in this process: multicast discovery of 100+ processes takes a minute
   // or never ends (FASTDDS-NOTES); clients of one server find each other in seconds.
@@ -165,7 +185,6 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     start("the world", with({dir + "/levyswarm-world"}, world_tail), pipe_fds[1]);
     ::close(pipe_fds[1]);
     start("the beacon", with({dir + "/levyswarm-beacon"}, {"-q"}), -1);
-    const int group = std::max(1, o.robots_per_agent_process);
     for (int first = 0; first < robots; first += group) {
       const int last = std::min(robots, first + group) - 1;
       std::vector<std::string> tail;
@@ -223,7 +242,10 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     for (auto& c : children) all = reap(c) && all;
     if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  stop_all(children, SIGTERM, std::chrono::milliseconds(3000));
+  // A participant that is killed leaves its segments in /dev/shm, and leaving 200 peers takes
+  // seconds on a loaded host: give each child time to close before the SIGKILL.
+  stop_all(children, SIGTERM,
+           std::chrono::milliseconds(3000 + 25 * static_cast<int>(children.size())));
   server.reset();
 
   const auto nl = out.find('\n');

@@ -31,8 +31,12 @@ int launch(const LaunchOptions& options, const std::atomic<bool>& stop, std::str
 /// The folder of levyswarm's executables ($LEVYSWARM_BIN_DIR, else the build's bin/).
 std::string bin_dir();
 
-/// Takes a DDS domain that no other levyswarm run on this host holds (a lock file per domain
-/// in /tmp, held until the process ends); returns it.
-int claim_free_domain(int first = 10, int last = 200);
+/// Takes span consecutive DDS domains d..d+span-1 that no other levyswarm run on this host
+/// holds (a lock file per domain in /tmp, held until the process ends); returns d.
+int claim_free_domain(int first = 10, int last = 200, int span = 1);
+
+/// How many consecutive domains' port ranges the participant ids 0..max_participant_id use
+/// (1 up to id 119; a run of 200 one-robot agents needs 2).
+int domains_spanned(int max_participant_id);
 
 }  // namespace levyswarm::cli

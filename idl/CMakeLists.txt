@@ -53,6 +53,7 @@ target_link_libraries(levyswarm_msgs PUBLIC fastrtps fastcdr)
 # The DDS layer every process shares: participant, profiles, discovery, topic names.
 add_library(levyswarm_bus STATIC
   bus/src/participant.cc
+  bus/src/run_status.cc
   bus/src/topics.cc
 )
 add_library(levyswarm::bus ALIAS levyswarm_bus)

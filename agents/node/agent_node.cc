@@ -12,6 +12,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
+#include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
@@ -167,13 +168,9 @@ class Node : public dds::DataReaderListener {
     dds::SampleInfo info;
     while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (s.config_hash() != run_hash_)
-        error_ = "the world runs a different configuration (seed " + std::to_string(s.seed()) +
-                 ", " + std::to_string(s.robots()) +
-                 " robots); start every process with the same scenario and flags";
-      const auto phase = static_cast<bus::RunPhase>(s.phase());
-      if (!error_.empty() || phase == bus::RunPhase::kFinished || phase == bus::RunPhase::kFailed)
-        done_ = true;
+      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
+      if (!v.error.empty()) error_ = v.error;
+      if (v.ends_run) done_ = true;
       cv_.notify_all();
     }
   }

@@ -149,7 +149,10 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   // or never ends (FASTDDS-NOTES); clients of one server find each other in seconds.
   std::unique_ptr<bus::Participant> server;
   if (o.discovery_server && bo.discovery_server.empty()) {
-    const int port = 11811 + bo.domain;
+    // Offset 2 of the domain's RTPS port block is used by nothing else (discovery multicast is
+    // +0, user multicast +1, participants' unicast ports start at +10), even when a large run
+    // spills its participants into the next domain's block.
+    const int port = 7400 + 250 * bo.domain + 2;
     bus::BusOptions so = bo;
     so.name = "discovery_server";
     so.participant_id = bus::kLauncherParticipantId;

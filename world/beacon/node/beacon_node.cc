@@ -13,6 +13,7 @@
 
 #include "embedded_run.h"
 #include "levyswarm/bus/sim_time.h"
+#include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
@@ -150,12 +151,9 @@ class Service : public dds::DataReaderListener {
     dds::SampleInfo info;
     while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (s.config_hash() != run_hash_)
-        error_ = "the world runs a different configuration (seed " + std::to_string(s.seed()) +
-                 "); start every process with the same scenario and flags";
-      const auto phase = static_cast<bus::RunPhase>(s.phase());
-      if (!error_.empty() || phase == bus::RunPhase::kFinished || phase == bus::RunPhase::kFailed)
-        done_ = true;
+      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
+      if (!v.error.empty()) error_ = v.error;
+      if (v.ends_run) done_ = true;
       cv_.notify_all();
     }
   }

@@ -1,0 +1,19 @@
+#pragma once
+// What a process other than the world makes of rt/swarm/status.
+
+#include <cstdint>
+#include <string>
+
+#include "levyswarm_msgs/msg/RunStatus.h"
+
+namespace levyswarm::bus {
+
+struct StatusVerdict {
+  bool ends_run = false;  ///< the run finished or failed, or this process must not take part
+  std::string error;      ///< non-empty: this process was started for another configuration
+};
+
+/// Judges a status sample against the configuration hash this process resolved.
+StatusVerdict judge_status(const levyswarm_msgs::msg::RunStatus& status, uint64_t run_hash);
+
+}  // namespace levyswarm::bus

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
                      "%llu steps in %.3f s, %.3f ms per step (median %.3f, p99 %.3f)\n",
                      t.discovery_s, t.first_step_s, t.first_step_unix_s,
                      static_cast<unsigned long long>(t.steps), t.loop_s,
-                     t.steps ? 1e3 * t.loop_s / t.steps : 0.0, t.step_ms_median, t.step_ms_p99);
+                     t.steps ? 1e3 * t.loop_s / static_cast<double>(t.steps) : 0.0, t.step_ms_median, t.step_ms_p99);
       };
     }
     cli::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));

@@ -1,7 +1,7 @@
 // Embedded real-time factor of the world (physics + all sensors) at dt = 32 ms.
 //
 //   levyswarm_world_bench [--robots 10,100,1000,3000] [--threads 1] [--seconds 3] [--seed 1]
-//                         [--radius R]
+//                         [--radius R] [--steps N]
 //
 // Robots follow a toy random walk (forward at k, a new Gaussian turn rate about once a second,
 // turn in place when the front IR sensors see something); the real controller is not part of
@@ -45,6 +45,7 @@ struct Options {
   double seconds = 3.0;  // wall time per swarm size
   uint64_t seed = 1;
   double radius_m = 0.0;  // 0: the default body, e-puck size only if that cannot be placed
+  int steps = 0;          // > 0: exactly this many timed steps instead of --seconds
 };
 
 Options parse(int argc, char** argv) {
@@ -65,6 +66,8 @@ Options parse(int argc, char** argv) {
       o.seed = std::stoull(value);
     } else if (flag == "--radius") {
       o.radius_m = std::stod(value);
+    } else if (flag == "--steps") {
+      o.steps = std::stoi(value);
     } else {
       throw std::invalid_argument("unknown flag " + flag);
     }
@@ -115,22 +118,28 @@ void run(const Options& o, int n) {
   double sense_s = 0.0;
   double physics_s = 0.0;
   double control_s = 0.0;
+  double sense_cpu_s = 0.0;    // summed over sensing threads
+  double physics_cpu_s = 0.0;  // step() is single-threaded
   uint64_t neighbours = 0;
   uint64_t steps = 0;
   const int warmup = 20;
   const auto start = Clock::now();
   double cpu_start = 0.0;
   for (int k = 0;; ++k) {
+    const double c0 = cpu_seconds();
     const auto t0 = Clock::now();
     sense_all(sc, state, beacons, readings, o.threads);
     const auto t1 = Clock::now();
+    const double c1 = cpu_seconds();
     for (int i = 0; i < n; ++i) {
       commands[i] = drive(c, readings[i], walkers[i]);
       neighbours += readings[i].neighbours.size();
     }
+    const double c2 = cpu_seconds();
     const auto t2 = Clock::now();
     step(sc, state, commands);
     const auto t3 = Clock::now();
+    const double c3 = cpu_seconds();
     if (k < warmup) {
       neighbours = 0;
       cpu_start = cpu_seconds();
@@ -139,17 +148,24 @@ void run(const Options& o, int n) {
     sense_s += std::chrono::duration<double>(t1 - t0).count();
     control_s += std::chrono::duration<double>(t2 - t1).count();
     physics_s += std::chrono::duration<double>(t3 - t2).count();
+    sense_cpu_s += c1 - c0;
+    physics_cpu_s += c3 - c2;
     ++steps;
-    if (std::chrono::duration<double>(t3 - start).count() > o.seconds && steps >= 50) break;
+    if (o.steps > 0 ? steps >= static_cast<uint64_t>(o.steps)
+                    : std::chrono::duration<double>(t3 - start).count() > o.seconds && steps >= 50) {
+      break;
+    }
   }
   const double cpu_s = cpu_seconds() - cpu_start;
   const double per_step = static_cast<double>(steps);
   const double sim_s = per_step * c.dt_s;
   const double world_s = sense_s + physics_s;
   std::printf(
-      "| %d | %s | %d | %llu | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f | %llu | %llu |\n",
+      "| %d | %s | %d | %llu | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f | %.1f | %.1f | %.1f | "
+      "%llu | %llu |\n",
       n, body.c_str(), o.threads, static_cast<unsigned long long>(steps),
-      1e3 * sense_s / per_step, 1e3 * physics_s / per_step, 1e3 * control_s / per_step,
+      1e3 * sense_s / per_step, 1e3 * physics_s / per_step, 1e3 * sense_cpu_s / per_step,
+      1e3 * physics_cpu_s / per_step, 1e3 * control_s / per_step,
       sim_s / world_s, sim_s / (world_s + control_s), sim_s / cpu_s,
       static_cast<double>(neighbours) / per_step / n,
       static_cast<unsigned long long>(state.counters.robot_contacts),
@@ -163,10 +179,10 @@ int main(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
     std::printf(
-        "| robots | body | threads | steps | sense ms/step | physics ms/step | walker ms/step | "
-        "RTF world | RTF with walker | RTF by CPU time | neighbours/robot | robot contacts | "
-        "blocked moves |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "| robots | body | threads | steps | sense ms/step | physics ms/step | sense CPU ms/step | "
+        "physics CPU ms/step | walker ms/step | RTF world | RTF with walker | RTF by CPU time | "
+        "neighbours/robot | robot contacts | blocked moves |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int n : o.robots) run(o, n);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm_world_bench: %s\n", e.what());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace levyswarm::world::internal {
@@ -100,19 +101,6 @@ bool circle_contact(const StaticShape& s, double x, double y, double radius, Con
   return true;
 }
 
-double ray_circle(double cx, double cy, double radius, double ox, double oy, double dx,
-                  double dy) {
-  const double mx = ox - cx;
-  const double my = oy - cy;
-  const double c = mx * mx + my * my - radius * radius;
-  if (c <= 0.0) return 0.0;
-  const double b = mx * dx + my * dy;
-  if (b >= 0.0) return kInf;
-  const double disc = b * b - c;
-  if (disc < 0.0) return kInf;
-  return -b - std::sqrt(disc);
-}
-
 double ray_cast(const StaticShape& s, double ox, double oy, double dx, double dy) {
   if (s.kind == ShapeKind::kCylinder) return ray_circle(s.cx, s.cy, s.radius, ox, oy, dx, dy);
   double lx, ly;
@@ -170,6 +158,98 @@ double fast_atan2(double y, double x) {
   double a = base + (t * (z * p / q) + t + extra);  // atan(ay / ax) in [0, pi/2]
   a = x < 0.0 ? kPi - a : a;
   return y < 0.0 ? -a : a;
+}
+
+namespace {
+
+void body_bearings_scalar(double c, double s, const double* dx, const double* dy, double* out,
+                          int n) {
+  for (int k = 0; k < n; ++k) out[k] = fast_atan2(c * dy[k] - s * dx[k], c * dx[k] + s * dy[k]);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define LEVYSWARM_HAS_AVX2_KERNEL 1
+
+// GCC vector extensions: 4 doubles in one AVX2 register.
+using Vec4 = double __attribute__((vector_size(32)));
+using Mask4 = long long __attribute__((vector_size(32)));
+
+// fast_atan2's operations written lane-wise, in the same order: each lane rounds exactly as the
+// scalar code does (target "avx2" does not enable FMA, so nothing is contracted), so results
+// are bit-identical to body_bearings_scalar.
+__attribute__((target("avx2"))) void body_bearings_avx2(double c, double s, const double* dx,
+                                                         const double* dy, double* out, int n) {
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTan3PiBy8 = 2.41421356237309504880;
+  constexpr double kMoreBits = 6.123233995736765886130e-17;
+  const Mask4 abs_bits = {0x7FFFFFFFFFFFFFFFLL, 0x7FFFFFFFFFFFFFFFLL, 0x7FFFFFFFFFFFFFFFLL,
+                          0x7FFFFFFFFFFFFFFFLL};
+  const Vec4 zero = {0.0, 0.0, 0.0, 0.0};
+  for (int k = 0; k < n; k += 4) {
+    Vec4 vx, vy;
+    const int lanes = n - k < 4 ? n - k : 4;
+    if (lanes == 4) {
+      std::memcpy(&vx, dx + k, sizeof vx);  // one unaligned vector load each
+      std::memcpy(&vy, dy + k, sizeof vy);
+    } else {
+      // The tail is padded with (1, 0), whose bearing is computed but not stored.
+      double px[4] = {1.0, 1.0, 1.0, 1.0};
+      double py[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int m = 0; m < lanes; ++m) {
+        px[m] = dx[k + m];
+        py[m] = dy[k + m];
+      }
+      std::memcpy(&vx, px, sizeof vx);
+      std::memcpy(&vy, py, sizeof vy);
+    }
+    const Vec4 x = c * vx + s * vy;
+    const Vec4 y = c * vy - s * vx;
+    const Vec4 ax = (Vec4)((Mask4)x & abs_bits);
+    const Vec4 ay = (Vec4)((Mask4)y & abs_bits);
+    const Mask4 big = ay > kTan3PiBy8 * ax;
+    const Mask4 mid = ay > 0.66 * ax;
+    const Vec4 num = big ? -ax : (mid ? ay - ax : ay);
+    const Vec4 den = big ? ay : (mid ? ay + ax : ax);
+    const Vec4 base = big ? zero + kPi / 2 : (mid ? zero + kPi / 4 : zero);
+    const Vec4 extra = big ? zero + kMoreBits : (mid ? zero + 0.5 * kMoreBits : zero);
+    // den = 0 only for x = y = 0; divide by 1 there and return 0 below, as fast_atan2 does.
+    const Mask4 origin = den == 0.0;
+    const Vec4 t = num / (origin ? zero + 1.0 : den);
+    const Vec4 z = t * t;
+    const Vec4 p =
+        (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z -
+          7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z -
+        6.485021904942025371773e1;
+    const Vec4 q =
+        ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z +
+          4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z +
+        1.945506571482613964425e2;
+    Vec4 a = base + (t * (z * p / q) + t + extra);
+    a = x < 0.0 ? kPi - a : a;
+    a = y < 0.0 ? -a : a;
+    a = origin ? zero : a;
+    if (lanes == 4) {
+      std::memcpy(out + k, &a, sizeof a);
+    } else {
+      double pa[4];
+      std::memcpy(pa, &a, sizeof a);
+      for (int m = 0; m < lanes; ++m) out[k + m] = pa[m];
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void body_bearings(double c, double s, const double* dx, const double* dy, double* out, int n) {
+#ifdef LEVYSWARM_HAS_AVX2_KERNEL
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    body_bearings_avx2(c, s, dx, dy, out, n);
+    return;
+  }
+#endif
+  body_bearings_scalar(c, s, dx, dy, out, n);
 }
 
 double wrap_angle(double a) {

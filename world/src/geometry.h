@@ -2,6 +2,7 @@
 // Exact 2D geometry of the planar world: static shapes with their rotation cached, signed
 // distances, circle contacts and ray casts. Internal to the world library.
 
+#include <cmath>
 #include <limits>
 
 #include "levyswarm/world/scenario.h"
@@ -41,12 +42,29 @@ bool circle_contact(const StaticShape& shape, double x, double y, double radius,
 /// Distance along a ray (origin (ox, oy), unit direction (dx, dy)) to the first hit, or kInf.
 /// An origin inside the shape hits at 0.
 double ray_cast(const StaticShape& shape, double ox, double oy, double dx, double dy);
-double ray_circle(double cx, double cy, double radius, double ox, double oy, double dx,
-                  double dy);
+/// Inline: the IR sensors call it per ray and nearby robot.
+inline double ray_circle(double cx, double cy, double radius, double ox, double oy, double dx,
+                         double dy) {
+  const double mx = ox - cx;
+  const double my = oy - cy;
+  const double c = mx * mx + my * my - radius * radius;
+  if (c <= 0.0) return 0.0;
+  const double b = mx * dx + my * dy;
+  if (b >= 0.0) return kInf;
+  const double disc = b * b - c;
+  if (disc < 0.0) return kInf;
+  return -b - std::sqrt(disc);
+}
 
 /// atan2(y, x) in (-pi, pi], within a few ulp of std::atan2 but about twice as fast (Cephes'
 /// rational atan after range reduction); the neighbour and beacon sensors call it per pair.
 double fast_atan2(double y, double x);
+
+/// out[k] = fast_atan2(c * dy[k] - s * dx[k], c * dx[k] + s * dy[k]) for k < n: the bearings
+/// of offsets (dx, dy) in a frame turned by the angle whose cosine and sine are (c, s).
+/// Bit-identical to the scalar expression (the same IEEE operations, no fused multiply-add),
+/// four lanes at a time where the CPU has AVX2 (checked at run time), else one at a time.
+void body_bearings(double c, double s, const double* dx, const double* dy, double* out, int n);
 
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double a);

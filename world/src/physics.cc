@@ -19,7 +19,8 @@ namespace {
 // Float slack so the trees' float boxes always hold the exact double boxes.
 constexpr double kFloatSlack_m = 1e-4;
 constexpr int kSolverPasses = 4;
-constexpr uint64_t kRebuildPeriod = 32;
+// Travel, in steps at full speed, that a robot leaf's fat box allows before re-insertion.
+constexpr double kLeafMarginSteps = 4.0;
 // Overlap left after the passes that is accepted as contact rather than undone.
 constexpr double kAllowedPenetration_m = 1e-5;
 
@@ -34,7 +35,13 @@ btDbvtVolume to_volume(const Aabb2& b) {
 }  // namespace
 
 Physics::Physics(const Scenario& scenario, const std::vector<BodyState>& bodies)
-    : radius_(scenario.config.robot.radius_m), leaf_margin_(0.5 * scenario.config.robot.radius_m) {
+    : radius_(scenario.config.robot.radius_m),
+      // Leaves are re-inserted only when a swept box leaves its fat leaf: a margin of a few
+      // steps of travel makes that rare. Pairs are filtered by the exact boxes afterwards, so
+      // the margin changes the cost, never the result.
+      leaf_margin_(std::max(0.5 * scenario.config.robot.radius_m,
+                            kLeafMarginSteps * scenario.config.robot.max_speed_mps *
+                                scenario.config.dt_s)) {
   for (const Obstacle& o : scenario.walls) statics_.push_back(make_static_shape(o));
   for (const Obstacle& o : scenario.obstacles) statics_.push_back(make_static_shape(o));
   build(bodies);
@@ -82,9 +89,12 @@ void Physics::sync(const std::vector<BodyState>& bodies) {
   }
 }
 
-void Physics::tidy(uint64_t step) {
-  // Leaves re-inserted one by one degrade the tree; a periodic rebuild keeps queries short.
-  if (step % kRebuildPeriod == 0) robot_tree_.optimizeTopDown();
+void Physics::tidy() {
+  // Leaves re-inserted one by one degrade the tree; one incremental pass per step (as
+  // btDbvtBroadphase does) keeps it in shape at a fraction of the cost of a periodic top-down
+  // rebuild, which took a third of step() at 3000 robots. The tree's shape never changes a
+  // result: candidate pairs are filtered exactly and sorted.
+  robot_tree_.optimizeIncremental(1);
 }
 
 void Physics::mark_synced(const std::vector<BodyState>& bodies) {
@@ -209,22 +219,19 @@ void step(const Scenario& scenario, WorldState& state, std::span<const BodyComma
     ph.hold(i, ph.swept[i]);
   }
 
-  // 2. Candidate pairs from the trees, in (i, j) order.
+  // 2. Candidate pairs from the trees, then the exact boxes, in (i, j) order.
   ph.robot_pairs.clear();
   ph.static_pairs.clear();
-  for (int i = 0; i < n; ++i) {
-    const size_t first = ph.robot_pairs.size();
-    query_tree(ph.robot_tree(), ph.swept[i], ph.stack, [&](int j) {
-      if (j > i && boxes_meet(ph.swept[i], ph.swept[j])) ph.robot_pairs.emplace_back(i, j);
-    });
-    std::sort(ph.robot_pairs.begin() + static_cast<std::ptrdiff_t>(first), ph.robot_pairs.end());
-    const size_t first_static = ph.static_pairs.size();
-    query_tree(ph.static_tree(), ph.swept[i], ph.stack, [&](int k) {
-      if (boxes_meet(ph.swept[i], shape_aabb(ph.statics()[k]))) ph.static_pairs.emplace_back(i, k);
-    });
-    std::sort(ph.static_pairs.begin() + static_cast<std::ptrdiff_t>(first_static),
-              ph.static_pairs.end());
-  }
+  leaf_pairs(ph.robot_tree(), ph.robot_tree(), ph.pair_stack, [&](int a, int b) {
+    const int i = std::min(a, b);
+    const int j = std::max(a, b);
+    if (boxes_meet(ph.swept[i], ph.swept[j])) ph.robot_pairs.emplace_back(i, j);
+  });
+  std::sort(ph.robot_pairs.begin(), ph.robot_pairs.end());
+  leaf_pairs(ph.static_tree(), ph.robot_tree(), ph.pair_stack, [&](int k, int i) {
+    if (boxes_meet(ph.swept[i], shape_aabb(ph.statics()[k]))) ph.static_pairs.emplace_back(i, k);
+  });
+  std::sort(ph.static_pairs.begin(), ph.static_pairs.end());
 
   // 3. Push apart: statics push a body fully out, two bodies share the overlap.
   auto resolve_statics = [&](bool count) {
@@ -284,7 +291,7 @@ void step(const Scenario& scenario, WorldState& state, std::span<const BodyComma
     }
   }
   ph.mark_synced(state.bodies);
-  ph.tidy(state.step);
+  ph.tidy();
 
   ++state.step;
   state.time_s = static_cast<double>(state.step) * dt;

@@ -6,6 +6,7 @@
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "geometry.h"
@@ -40,6 +41,55 @@ void query_tree(const btDbvt& tree, const Aabb2& box, std::vector<const btDbvtNo
   }
 }
 
+/// Scratch space of pair traversals.
+using NodePairs = std::vector<std::pair<const btDbvtNode*, const btDbvtNode*>>;
+
+/// Visits each pair of leaves whose boxes meet, once: from two trees (`a` first in each pair),
+/// or from one tree with itself (a == b: pairs of distinct leaves, in no particular order).
+/// `visit(int index_a, int index_b)` gets the indices stored in the leaves. One traversal of
+/// both trees costs less than a query per leaf, and finds each pair once instead of twice.
+template <class Visit>
+void leaf_pairs(const btDbvt& a, const btDbvt& b, NodePairs& stack, Visit&& visit) {
+  if (a.m_root == nullptr || b.m_root == nullptr) return;
+  auto meet = [](const btDbvtNode* p, const btDbvtNode* q) {
+    const btVector3& p_lo = p->volume.Mins();
+    const btVector3& p_hi = p->volume.Maxs();
+    const btVector3& q_lo = q->volume.Mins();
+    const btVector3& q_hi = q->volume.Maxs();
+    return p_lo.x() <= q_hi.x() && q_lo.x() <= p_hi.x() && p_lo.y() <= q_hi.y() &&
+           q_lo.y() <= p_hi.y();
+  };
+  stack.clear();
+  stack.emplace_back(a.m_root, b.m_root);
+  while (!stack.empty()) {
+    const auto [p, q] = stack.back();
+    stack.pop_back();
+    if (p == q) {  // a subtree with itself
+      if (p->isinternal()) {
+        stack.emplace_back(p->childs[0], p->childs[0]);
+        stack.emplace_back(p->childs[1], p->childs[1]);
+        stack.emplace_back(p->childs[0], p->childs[1]);
+      }
+      continue;
+    }
+    if (!meet(p, q)) continue;
+    if (p->isinternal() && q->isinternal()) {
+      stack.emplace_back(p->childs[0], q->childs[0]);
+      stack.emplace_back(p->childs[0], q->childs[1]);
+      stack.emplace_back(p->childs[1], q->childs[0]);
+      stack.emplace_back(p->childs[1], q->childs[1]);
+    } else if (p->isinternal()) {
+      stack.emplace_back(p->childs[0], q);
+      stack.emplace_back(p->childs[1], q);
+    } else if (q->isinternal()) {
+      stack.emplace_back(p, q->childs[0]);
+      stack.emplace_back(p, q->childs[1]);
+    } else {
+      visit(p->dataAsInt, q->dataAsInt);
+    }
+  }
+}
+
 class Physics {
  public:
   Physics(const Scenario& scenario, const std::vector<BodyState>& bodies);
@@ -60,12 +110,12 @@ class Physics {
   /// Records that leaves hold these bodies (after step()).
   void mark_synced(const std::vector<BodyState>& bodies);
   /// Keeps the robot tree balanced; call once per step.
-  void tidy(uint64_t step);
+  void tidy();
 
   double radius() const { return radius_; }
 
   // Scratch space of step(), kept to avoid allocations.
-  std::vector<const btDbvtNode*> stack;
+  NodePairs pair_stack;
   std::vector<double> old_x, old_y, new_x, new_y;
   std::vector<Aabb2> swept;
   std::vector<std::pair<int, int>> robot_pairs, static_pairs;

@@ -336,25 +336,56 @@ Scenario build_scenario(const ScenarioConfig& config, uint64_t seed) {
     hash.add(p.x_m, p.y_m, index);
     sc.robot_starts.push_back(p);
   }
+  // Drawn robots keep out of every target's sensing disc (plus the spawn gap), if asked to.
+  const double keep_out = config.targets.sensing_range_m + kSpawnGap_m;
+  std::vector<Pose2> target_points;
+  for (const Point3& t : sc.targets) target_points.push_back({t.x_m, t.y_m, 0.0});
+  // Cells >= keep_out, so a 3 x 3 block of cells holds every target that could be too near;
+  // at most 256 x 256 of them (one cell when unused).
+  const double extent = std::max(a.width_m, a.height_m);
+  SpawnHash target_hash(a.width_m, a.height_m,
+                        config.robots_clear_of_targets ? std::max(keep_out, extent / 256.0)
+                                                       : extent);
+  if (config.robots_clear_of_targets) {
+    for (size_t k = 0; k < target_points.size(); ++k) {
+      target_hash.add(target_points[k].x_m, target_points[k].y_m, static_cast<int>(k));
+    }
+  }
   Rng robot_rng = Rng::for_stream(seed, "world/robots");
   while (static_cast<int>(sc.robot_starts.size()) < config.robot_count) {
     const int index = static_cast<int>(sc.robot_starts.size());
     bool placed = false;
+    int near_target = 0;  // draws free of obstacles and robots but too near a target
     for (int attempt = 0; attempt < kSpawnAttempts && !placed; ++attempt) {
       const double x = robot_rng.uniform(r, a.width_m - r);
       const double y = robot_rng.uniform(r, a.height_m - r);
       const double yaw = robot_rng.uniform(-kPi, kPi);
       if (!body.free_at(x, y) || !hash.clear(x, y, min_distance, sc.robot_starts)) continue;
+      if (config.robots_clear_of_targets && !target_hash.clear(x, y, keep_out, target_points)) {
+        ++near_target;
+        continue;
+      }
       hash.add(x, y, index);
       sc.robot_starts.push_back({x, y, yaw});
       placed = true;
     }
     if (!placed) {
-      throw std::runtime_error(
-          "build_scenario: could not place robot " + std::to_string(index) + " of " +
-          std::to_string(config.robot_count) + " without overlap in " +
-          std::to_string(kSpawnAttempts) + " draws: the arena is too crowded for random " +
-          "placement (robots of radius " + num(r) + " m, seed " + std::to_string(seed) + ")");
+      std::string why = "build_scenario: could not place robot " + std::to_string(index) +
+                        " of " + std::to_string(config.robot_count) + " without overlap";
+      if (config.robots_clear_of_targets) {
+        why += " and at least targets.sensing_range_m + " + num(kSpawnGap_m) + " = " +
+               num(keep_out) + " m from every target";
+      }
+      why += " in " + std::to_string(kSpawnAttempts) +
+             " draws: the arena is too crowded for random placement (robots of radius " + num(r) +
+             " m, seed " + std::to_string(seed) + ")";
+      if (near_target > 0) {
+        why += "; " + std::to_string(near_target) + " draws were free but within a target's " +
+               "sensing range (" + std::to_string(sc.targets.size()) + " targets): use fewer " +
+               "targets or a smaller targets.sensing_range_m, or set robots_clear_of_targets " +
+               "to false";
+      }
+      throw std::runtime_error(why);
     }
   }
   return sc;

@@ -3,12 +3,18 @@
 // exact 2D geometry. Cost per robot grows with the number of bodies in its sensing disc, not
 // with the swarm's size. (The grid replaced a btDbvt query per robot over its 3 m sensing box,
 // whose node traversal led the profile at 1000 robots.)
+//
+// Speed without changing a bit: the neighbour scan is branch-free (candidates are written and
+// kept by advancing a count), bearings are computed four at a time by a kernel that performs
+// fast_atan2's exact operations (geometry.h), and IR rays skip robots that provably cannot
+// change a reading. tests/unit/world checks the results against the plain definitions.
 
 #include "levyswarm/world/sensors.h"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 #include "levyswarm/agents/rng.h"
@@ -24,15 +30,25 @@ using internal::kInf;
 struct IrLayout {
   std::vector<double> mount_cos, mount_sin;  // per sensor
   std::vector<double> ray_cos, ray_sin;      // per sensor x ray
+  // Per sensor: outward normals of its fan's two edges (cos, sin), when the fan is narrower
+  // than a half-plane; a disc beyond either edge line is missed by every ray of the sensor.
+  std::vector<double> left_cos, left_sin, right_cos, right_sin;
+  bool fan_test = false;
   int rays = 1;
 };
 
 IrLayout make_layout(const IrSensorConfig& ir) {
   IrLayout l;
   l.rays = ir.rays_per_sensor;
+  const double half = l.rays == 1 ? 0.0 : 0.5 * ir.aperture_rad;
+  l.fan_test = half < 1.5;  // the fan is convex with room to spare (pi / 2 = 1.57)
   for (double a : ir.angles_rad) {
     l.mount_cos.push_back(std::cos(a));
     l.mount_sin.push_back(std::sin(a));
+    l.left_cos.push_back(std::cos(a + half + std::numbers::pi / 2));
+    l.left_sin.push_back(std::sin(a + half + std::numbers::pi / 2));
+    l.right_cos.push_back(std::cos(a - half - std::numbers::pi / 2));
+    l.right_sin.push_back(std::sin(a - half - std::numbers::pi / 2));
     for (int k = 0; k < l.rays; ++k) {
       const double offset =
           l.rays == 1 ? 0.0 : ir.aperture_rad * (static_cast<double>(k) / (l.rays - 1) - 0.5);
@@ -102,11 +118,19 @@ CellGrid make_grid(const Scenario& sc, const WorldState& state, double reach) {
   return g;
 }
 
+// Per-thread scratch, reused across calls. Neighbours and IR candidates are kept as
+// structure-of-arrays so the bearing kernel reads them four at a time.
 struct Scratch {
   std::vector<const btDbvtNode*> stack;
-  std::vector<int> candidates;
+  std::vector<int> nb_id;
+  std::vector<double> nb_dx, nb_dy, nb_d2, nb_bearing;
+  std::vector<double> close_x, close_y;
   std::vector<double> ray_ox, ray_oy, ray_dx, ray_dy;
 };
+
+void grow(std::vector<double>& v, size_t n) {
+  if (v.size() < n) v.resize(n);
+}
 
 void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
                const IrLayout& layout, const CellGrid& grid, int i, Scratch& s,
@@ -122,7 +146,6 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
   out.robot_id = i;
   out.step = state.step;
   out.time_s = state.time_s;
-  out.neighbours.clear();
   out.beacons.clear();
   const int sensors = static_cast<int>(layout.mount_cos.size());
   out.ir_ranges_m.assign(sensors, max_range);
@@ -159,40 +182,88 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
   // Other robots: neighbours within range, IR hits within reach.
   const double ir_reach = r + max_range;       // from our centre to the farthest ray end
   const double ir_centre_reach = ir_reach + r; // centre to centre for an IR hit on a robot
-  const double nb_range = c.neighbours.range_m;
+  const double nb2 = c.neighbours.range_m * c.neighbours.range_m;
+  const double ir2 = ir_centre_reach * ir_centre_reach;
   const double q = query_reach(c);
-  // Candidates within the reach: neighbours, and robots the rays may hit.
-  const double reach2 = std::max(nb_range * nb_range, ir_centre_reach * ir_centre_reach);
-  s.candidates.clear();
   const int i0 = grid.column(me.x_m - q);
   const int i1 = grid.column(me.x_m + q);
-  for (int row = grid.row(me.y_m - q); row <= grid.row(me.y_m + q); ++row) {
+  const int row0 = grid.row(me.y_m - q);
+  const int row1 = grid.row(me.y_m + q);
+  size_t span = 0;
+  for (int row = row0; row <= row1; ++row) {
+    span += grid.start[row * grid.nx + i1 + 1] - grid.start[row * grid.nx + i0];
+  }
+  if (s.nb_id.size() < span) s.nb_id.resize(span);
+  grow(s.nb_dx, span);
+  grow(s.nb_dy, span);
+  grow(s.nb_d2, span);
+  grow(s.nb_bearing, span);
+  grow(s.close_x, span);
+  grow(s.close_y, span);
+  // Branch-free compaction: every candidate is written, and kept by advancing the count. The
+  // scan runs in grid order (cell, then id): deterministic, and no sort needed.
+  int neighbours = 0;
+  int close = 0;
+  for (int row = row0; row <= row1; ++row) {
     const int begin = grid.start[row * grid.nx + i0];
     const int end = grid.start[row * grid.nx + i1 + 1];
     for (int k = begin; k < end; ++k) {
+      const int j = grid.order[k];
       const double dx = grid.xs[k] - me.x_m;
       const double dy = grid.ys[k] - me.y_m;
-      if (dx * dx + dy * dy <= reach2) s.candidates.push_back(grid.order[k]);
+      const double d2 = dx * dx + dy * dy;
+      const bool other = j != i;
+      s.nb_id[neighbours] = j;
+      s.nb_dx[neighbours] = dx;
+      s.nb_dy[neighbours] = dy;
+      s.nb_d2[neighbours] = d2;
+      neighbours += static_cast<int>(other & (d2 <= nb2));
+      s.close_x[close] = grid.xs[k];
+      s.close_y[close] = grid.ys[k];
+      close += static_cast<int>(other & (d2 <= ir2));
     }
   }
-  // Candidates come in grid order (cell, then id): deterministic, and no sort needed.
-  for (int j : s.candidates) {
-    if (j == i) continue;
-    const BodyState& other = state.bodies[j];
-    const double dx = other.x_m - me.x_m;
-    const double dy = other.y_m - me.y_m;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 <= nb_range * nb_range) {
-      // Bearing of the offset turned into the body frame: already in (-pi, pi].
-      const double bx = cy * dx + sy * dy;
-      const double by = cy * dy - sy * dx;
-      out.neighbours.push_back({j, std::sqrt(d2), internal::fast_atan2(by, bx)});
+
+  // Bearing of each offset turned into the body frame: already in (-pi, pi].
+  internal::body_bearings(cy, sy, s.nb_dx.data(), s.nb_dy.data(), s.nb_bearing.data(),
+                          neighbours);
+  out.neighbours.resize(neighbours);
+  for (int k = 0; k < neighbours; ++k) {
+    out.neighbours[k] = {s.nb_id[k], std::sqrt(s.nb_d2[k]), s.nb_bearing[k]};
+  }
+
+  // Rays skip a robot that provably cannot change a reading: its disc lies beyond a fan edge
+  // line or behind the sensor, or its centre is farther than max_range + r from the mount
+  // point. The margin (1 um) is far above the rounding of ray_circle, so a skipped robot would
+  // have read > max_range or nothing: the readings are the same bits as without the skip.
+  constexpr double kSkipMargin_m = 1e-6;
+  const double skip = max_range + r + kSkipMargin_m;
+  const double skip2 = skip * skip;
+  const double edge = layout.fan_test ? r + kSkipMargin_m : kInf;
+  for (int k = 0; k < sensors; ++k) {
+    const int first = k * layout.rays;
+    const double ox = s.ray_ox[first];
+    const double oy = s.ray_oy[first];
+    const double ux = cy * layout.mount_cos[k] - sy * layout.mount_sin[k];
+    const double uy = sy * layout.mount_cos[k] + cy * layout.mount_sin[k];
+    const double lx = cy * layout.left_cos[k] - sy * layout.left_sin[k];
+    const double ly = sy * layout.left_cos[k] + cy * layout.left_sin[k];
+    const double rx = cy * layout.right_cos[k] - sy * layout.right_sin[k];
+    const double ry = sy * layout.right_cos[k] + cy * layout.right_sin[k];
+    double best = out.ir_ranges_m[k];
+    for (int m = 0; m < close; ++m) {
+      const double wx = s.close_x[m] - ox;
+      const double wy = s.close_y[m] - oy;
+      // Bitwise ors: one well-predicted branch instead of four random ones.
+      const bool beyond = (wx * lx + wy * ly > edge) | (wx * rx + wy * ry > edge) |
+                          (-(wx * ux + wy * uy) > r + kSkipMargin_m) | (wx * wx + wy * wy > skip2);
+      if (beyond) continue;
+      for (int ray = first; ray < first + layout.rays; ++ray) {
+        best = std::min(best, internal::ray_circle(s.close_x[m], s.close_y[m], r, s.ray_ox[ray],
+                                                   s.ray_oy[ray], s.ray_dx[ray], s.ray_dy[ray]));
+      }
     }
-    if (d2 <= ir_centre_reach * ir_centre_reach) {
-      cast_all([&](double ox, double oy, double rdx, double rdy) {
-        return internal::ray_circle(other.x_m, other.y_m, r, ox, oy, rdx, rdy);
-      });
-    }
+    out.ir_ranges_m[k] = best;
   }
 
   // Walls and obstacles.
@@ -242,7 +313,7 @@ void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSe
   const int n = static_cast<int>(state.bodies.size());
   out.resize(n);
   auto run = [&](int begin, int end) {
-    Scratch scratch;
+    thread_local Scratch scratch;
     for (int i = begin; i < end; ++i) {
       sense_one(scenario, state, beacons, layout, grid, i, scratch, out[i]);
     }
@@ -265,7 +336,7 @@ void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& b
   assert(robot_index >= 0 && robot_index < static_cast<int>(state.bodies.size()));
   const IrLayout layout = make_layout(scenario.config.ir);
   const CellGrid grid = make_grid(scenario, state, query_reach(scenario.config));
-  Scratch scratch;
+  thread_local Scratch scratch;
   sense_one(scenario, state, beacons, layout, grid, robot_index, scratch, out);
 }
 

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "levyswarm/agents/rng.h"
 
@@ -25,6 +28,27 @@ TEST(FastAtan2, AgreesWithTheStandardLibrary) {
   EXPECT_DOUBLE_EQ(fast_atan2(1, 0), std::numbers::pi / 2);
   EXPECT_DOUBLE_EQ(fast_atan2(-1, 0), -std::numbers::pi / 2);
   EXPECT_EQ(fast_atan2(0, 1), 0.0);
+}
+
+TEST(BodyBearings, AreBitIdenticalToTheScalarExpression) {
+  Rng rng(11);
+  for (int n = 0; n <= 37; ++n) {
+    std::vector<double> dx(n), dy(n), out(n);
+    for (int k = 0; k < n; ++k) {
+      const double scale = std::pow(10.0, rng.uniform(-8, 8));
+      dx[k] = k % 7 == 3 ? 0.0 : rng.uniform(-1, 1) * scale;
+      dy[k] = k % 5 == 2 ? 0.0 : rng.uniform(-1, 1) * scale;
+    }
+    const double yaw = rng.uniform(-4, 4);
+    const double c = std::cos(yaw);
+    const double s = std::sin(yaw);
+    body_bearings(c, s, dx.data(), dy.data(), out.data(), n);
+    for (int k = 0; k < n; ++k) {
+      const double expected = fast_atan2(c * dy[k] - s * dx[k], c * dx[k] + s * dy[k]);
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[k]), std::bit_cast<uint64_t>(expected))
+          << "n " << n << " k " << k;
+    }
+  }
 }
 
 TEST(WrapAngle, MapsIntoMinusPiPi) {

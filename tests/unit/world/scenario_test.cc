@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "levyswarm/world/sensors.h"
+
 namespace levyswarm::world {
 namespace {
 
@@ -251,6 +253,55 @@ TEST(BuildScenario, SaysSoWhenTheArenaIsTooCrowded) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("too crowded"), std::string::npos) << e.what();
   }
+}
+
+double nearest_target(const Scenario& sc, const Pose2& p) {
+  double d = 1e300;
+  for (const auto& t : sc.targets) d = std::min(d, std::hypot(t.x_m - p.x_m, t.y_m - p.y_m));
+  return d;
+}
+
+TEST(BuildScenario, RobotsStartOutOfEveryTargetsSensingRange) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    ScenarioConfig c;
+    c.robot_count = 300;
+    const Scenario sc = build_scenario(c, seed);
+    ASSERT_EQ(sc.robot_starts.size(), 300u);
+    for (const auto& p : sc.robot_starts) {
+      EXPECT_GT(nearest_target(sc, p), c.targets.sensing_range_m) << "seed " << seed;
+    }
+    // So no robot hears an unfound target at time 0.
+    std::vector<SensorReadings> readings;
+    sense_all(sc, init_state(sc), make_beacons(sc), readings);
+    for (const auto& r : readings) EXPECT_TRUE(r.beacons.empty()) << "robot " << r.robot_id;
+  }
+}
+
+TEST(BuildScenario, RobotsMayStartNearTargetsWhenAllowed) {
+  ScenarioConfig c;
+  c.robot_count = 300;
+  c.robots_clear_of_targets = false;
+  const Scenario sc = build_scenario(c, 1);
+  int near = 0;
+  for (const auto& p : sc.robot_starts) near += nearest_target(sc, p) <= c.targets.sensing_range_m;
+  EXPECT_GT(near, 0);  // ~7 % of the free space is within 1 m of one of 8 targets
+}
+
+TEST(BuildScenario, SaysSoWhenTargetsLeaveNoRoomForRobots) {
+  ScenarioConfig c;
+  c.target_count = 300;  // discs of 3 m around 300 targets cover the whole arena
+  c.targets.sensing_range_m = 3.0;
+  try {
+    build_scenario(c, 1);
+    FAIL() << "expected a placement failure";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("too crowded"), std::string::npos) << what;
+    EXPECT_NE(what.find("targets.sensing_range_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("robots_clear_of_targets"), std::string::npos) << what;
+  }
+  c.robots_clear_of_targets = false;
+  EXPECT_NO_THROW(build_scenario(c, 1));
 }
 
 void expect_invalid(ScenarioConfig c, const std::string& field) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -82,6 +83,61 @@ TEST(IrSensors, SeeCylindersAndOtherRobotsButNotTargets) {
   EXPECT_NEAR(r.ir_ranges_m[0], 0.5 - 0.3, kTol);        // the robot ahead
   EXPECT_NEAR(r.ir_ranges_m[3], 0.5 - 0.2 - 0.15, kTol); // the pole behind
   EXPECT_EQ(r.ir_ranges_m[5], 0.4);                      // the target on the right is no body
+}
+
+// Distance along a ray to a circle, or infinity: written apart from world/src.
+double ray_to_circle(double ox, double oy, double dx, double dy, double cx, double cy, double r) {
+  const double mx = ox - cx;
+  const double my = oy - cy;
+  if (mx * mx + my * my <= r * r) return 0.0;
+  const double b = mx * dx + my * dy;
+  const double disc = b * b - (mx * mx + my * my - r * r);
+  if (b >= 0.0 || disc < 0.0) return std::numeric_limits<double>::infinity();
+  return -b - std::sqrt(disc);
+}
+
+TEST(IrSensors, ReadOtherRobotsAsABruteForceRayCastDoes) {
+  // A crowd in the middle of an empty arena (no wall within IR reach): every reading is the
+  // nearest hit of any ray of the sensor on any other robot, capped at max_range.
+  for (double radius : {0.15, 0.037}) {
+    Rng rng = Rng::for_stream(5, "test/crowd");
+    std::vector<Pose2> robots;
+    while (robots.size() < 250) {
+      const Pose2 p{rng.uniform(7, 13), rng.uniform(7, 13), rng.uniform(-kPi, kPi)};
+      bool clear = true;
+      for (const auto& q : robots) clear &= std::hypot(p.x_m - q.x_m, p.y_m - q.y_m) > 2 * radius;
+      if (clear) robots.push_back(p);
+    }
+    ScenarioConfig c = crafted(robots);
+    c.robot.radius_m = radius;
+    c.robot.wheel_base_m = 1.5 * radius;
+    c.obstacles.clearance_m = 2 * radius;
+    const Scenario sc = build_scenario(c, 1);
+    std::vector<SensorReadings> all;
+    sense_all(sc, init_state(sc), BeaconSet(), all);
+    const auto& ir = c.ir;
+    int hits = 0;
+    for (size_t i = 0; i < robots.size(); ++i) {
+      const Pose2& me = robots[i];
+      for (size_t k = 0; k < ir.angles_rad.size(); ++k) {
+        const double mount = me.yaw_rad + ir.angles_rad[k];
+        const double ox = me.x_m + radius * std::cos(mount);
+        const double oy = me.y_m + radius * std::sin(mount);
+        double expected = ir.max_range_m;
+        for (int q = 0; q < ir.rays_per_sensor; ++q) {
+          const double a = mount + ir.aperture_rad * (q / (ir.rays_per_sensor - 1.0) - 0.5);
+          for (size_t j = 0; j < robots.size(); ++j) {
+            if (j == i) continue;
+            expected = std::min(expected, ray_to_circle(ox, oy, std::cos(a), std::sin(a),
+                                                        robots[j].x_m, robots[j].y_m, radius));
+          }
+        }
+        hits += expected < ir.max_range_m;
+        EXPECT_NEAR(all[i].ir_ranges_m[k], expected, kTol) << "robot " << i << " sensor " << k;
+      }
+    }
+    EXPECT_GT(hits, 100) << "radius " << radius;  // the crowd is dense enough to test
+  }
 }
 
 TEST(NeighbourSensor, ReportsExactRangeAndBearingWithinRange) {

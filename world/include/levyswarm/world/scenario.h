@@ -111,6 +111,11 @@ struct ScenarioConfig {
   std::vector<Point3> explicit_targets;
   /// The first robots' start poses, as given; the rest (up to robot_count) are drawn.
   std::vector<Pose2> explicit_robots;
+  /// true: drawn robot start positions lie at least targets.sensing_range_m + 1 cm (centre to
+  /// target) from every target, so no target is detected, hence found, at time 0. Explicit
+  /// robots are used as given. If the targets' sensing discs leave too little free space,
+  /// build_scenario throws std::runtime_error saying so. false: robots may start anywhere free.
+  bool robots_clear_of_targets = true;
 
   /// Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
@@ -128,7 +133,8 @@ struct Scenario {
 
 /// Builds the scenario of (config, seed): walls, obstacles, targets and start poses.
 /// Obstacles never disconnect the free space (checked by a flood fill, see scenario.cc);
-/// targets and robots lie in the connected free space, robots overlap nothing.
+/// targets and robots lie in the connected free space, robots overlap nothing, and drawn robots
+/// start out of every target's sensing range unless config.robots_clear_of_targets is false.
 /// Throws std::invalid_argument for a bad config and std::runtime_error when the arena is too
 /// crowded to place everything.
 Scenario build_scenario(const ScenarioConfig& config, uint64_t seed);

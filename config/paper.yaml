@@ -23,6 +23,9 @@ obstacles:
   cylinder_fraction: 0.5
   clearance_m: 0.6          # narrowest corridor kept open (2 robot diameters)
 
+placements:
+  robots_clear_of_targets: true   # no robot starts within a target's sensing range
+
 robot:                      # a two-wheeled body with six IR sensors, like Jasmine, scaled up
   radius_m: 0.15
   max_speed_mps: 0.6

@@ -42,6 +42,7 @@ void for_each_item(Section& parent, std::string_view key, Fn&& fn) {
 }
 
 void read_placements(Section s, world::ScenarioConfig& sc) {
+  s.read("robots_clear_of_targets", sc.robots_clear_of_targets);
   for_each_item(s, "obstacles", [&](Section& o) {
     world::Obstacle ob;
     std::string shape = "box";

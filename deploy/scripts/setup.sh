@@ -13,6 +13,7 @@ packages=(
   libeigen3-dev libbullet-dev libyaml-cpp-dev
   libgtest-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   python3-matplotlib python3-numpy python3-scipy
+  iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
 )
 missing=()
 for p in "${packages[@]}"; do

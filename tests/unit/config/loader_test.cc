@@ -77,6 +77,9 @@ placements:
   EXPECT_DOUBLE_EQ(run.scenario.explicit_targets[0].x_m, 15.0);
   ASSERT_EQ(run.scenario.explicit_robots.size(), 1u);
   EXPECT_NEAR(run.scenario.explicit_robots[0].yaw_rad, M_PI / 4, 1e-12);
+  EXPECT_TRUE(run.scenario.robots_clear_of_targets);
+  EXPECT_FALSE(parse_run_config("placements: {robots_clear_of_targets: false}", "p.yaml")
+                   .scenario.robots_clear_of_targets);
 }
 
 struct BadCase {

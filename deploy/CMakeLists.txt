@@ -16,6 +16,7 @@ levyswarm_warnings(levyswarm_trial)
 
 # Subcommands are small libraries so that tests can call them without spawning a process.
 add_library(levyswarm_cli STATIC
+  src/discovery_command.cc
   src/launcher.cc
   src/process_flags.cc
   src/run_command.cc
@@ -33,3 +34,31 @@ levyswarm_warnings(levyswarm_cli)
 add_executable(levyswarm src/main.cc)
 target_link_libraries(levyswarm PRIVATE levyswarm::cli)
 levyswarm_warnings(levyswarm)
+
+# Experiments (issue 5): the statistics and Viswanathan's idealised search are pure; the runner
+# and the report read experiment files and results folders.
+add_library(levyswarm_stats STATIC
+  src/stats.cc
+  src/experiment_theory.cc
+)
+add_library(levyswarm::stats ALIAS levyswarm_stats)
+target_include_directories(levyswarm_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(levyswarm_stats PUBLIC levyswarm::agents)
+levyswarm_warnings(levyswarm_stats)
+
+add_library(levyswarm_experiment STATIC
+  src/experiment_config.cc
+  src/experiment.cc
+  src/report.cc
+)
+add_library(levyswarm::experiment ALIAS levyswarm_experiment)
+target_include_directories(levyswarm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# yaml-cpp for the scenario loader's checked reader (config/src/yaml_section.h), reused so that
+# experiment files fail with the same one-line messages as scenario files.
+target_link_libraries(levyswarm_experiment
+  PUBLIC levyswarm::cli levyswarm::stats
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+target_compile_definitions(levyswarm_experiment PRIVATE
+  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+levyswarm_warnings(levyswarm_experiment)
+target_link_libraries(levyswarm PRIVATE levyswarm::experiment)

@@ -10,7 +10,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "discovery_command.h"
+#include "experiment.h"
 #include "process_flags.h"
+#include "report.h"
 #include "run_command.h"
 #include "sample_steps.h"
 
@@ -21,6 +24,12 @@ int main(int argc, char** argv) {
   CLI::App* sample_steps_cmd = levyswarm::cli::add_sample_steps(app, sample_steps);
   levyswarm::cli::RunOptions run;
   CLI::App* run_cmd = levyswarm::cli::add_run(app, run);
+  levyswarm::experiment::ExperimentOptions experiment;
+  CLI::App* experiment_cmd = levyswarm::experiment::add_experiment(app, experiment);
+  levyswarm::experiment::ReportOptions report;
+  CLI::App* report_cmd = levyswarm::experiment::add_report(app, report);
+  levyswarm::cli::DiscoveryServerOptions discovery;
+  CLI::App* discovery_cmd = levyswarm::cli::add_discovery_server(app, discovery);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,6 +39,9 @@ int main(int argc, char** argv) {
   try {
     if (*sample_steps_cmd) levyswarm::cli::run_sample_steps(sample_steps, std::cout);
     if (*run_cmd) return levyswarm::cli::run_command(run, stop);
+    if (*experiment_cmd) return levyswarm::experiment::run_experiment_command(experiment, stop);
+    if (*report_cmd) return levyswarm::experiment::run_report_command(report);
+    if (*discovery_cmd) return levyswarm::cli::run_discovery_server(discovery, stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm: %s\n", e.what());
     return EXIT_FAILURE;

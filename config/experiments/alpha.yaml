@@ -1,0 +1,16 @@
+# The exponent sweep: search time vs the stability index alpha of the step generator
+# (controller.steps.alpha of ../paper.yaml; the tail is P(l) ~ l^-(alpha+1), so mu = alpha + 1),
+# 10 robots, 8 targets, for L+P and L. "auto" picks alpha from the paper's eqs. 3-5 for the
+# scenario's target density and sensing range (lambda = 25 m, lambda/r_v = 25: alpha = 0.904).
+name: alpha
+description: search time vs the Levy exponent alpha, 10 robots, 8 targets
+kind: swarm
+scenario: ../paper.yaml
+strategies: [levy+apf, levy]
+robots: [10]
+targets: [8]
+alpha: [0.5, 0.8, 1.0, 1.2, 1.5, 1.8, 2.0, auto]
+x: alpha
+trials: 20
+first_seed: 1
+max_time_s: 3600

@@ -1,0 +1,16 @@
+# The paper's Fig. 8 (section V): time until all targets are found vs the number of targets, 10
+# robots, for L+P (Levy + potential field), L (Levy) and FL (fixed length). Every other parameter
+# is the base scenario's (../paper.yaml, recorded beside the results as scenario.yaml); nothing
+# here was tuned to make a claim come true.
+name: fig8
+description: search time vs number of targets, 10 robots (paper Fig. 8)
+kind: swarm
+scenario: ../paper.yaml     # relative to this file
+strategies: [levy+apf, levy, fixed]
+robots: [10]
+targets: [1, 2, 4, 8, 12, 16]
+x: targets
+trials: 20                  # per condition and strategy, as in the paper
+first_seed: 1               # trial i has seed first_seed + i: its own obstacles, targets and
+                            # starts, the same for every strategy (paired comparisons)
+max_time_s: 3600            # simulated seconds; a trial that reaches it is kept as censored

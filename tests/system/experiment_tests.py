@@ -1,0 +1,198 @@
+#!/usr/bin/python3
+"""System tests of `levyswarm experiment` and `levyswarm report`; ctest runs each by name.
+
+Every process a test starts is stopped by its pid whatever happens.
+"""
+import argparse
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TINY = os.path.join(HERE, "data", "tiny_experiment.yaml")
+TINY_DISTRIBUTED = os.path.join(HERE, "data", "tiny_distributed.yaml")
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+class Runner:
+    def __init__(self, bin_dir):
+        self.exe = os.path.join(bin_dir, "levyswarm")
+        self.started = []
+
+    def start(self, args):
+        p = subprocess.Popen([self.exe] + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.started.append(p)
+        return p
+
+    def run(self, args, timeout=300, expect_rc=0):
+        p = self.start(args)
+        try:
+            out, err = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.communicate()
+            raise Failure(f"timed out: {args}")
+        if expect_rc is not None and p.returncode != expect_rc:
+            raise Failure(f"exit {p.returncode} (wanted {expect_rc}): {args}\n{err[-3000:]}")
+        return p.returncode, out, err
+
+    def cleanup(self):
+        for p in self.started:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+
+
+def trial_files(out):
+    d = os.path.join(out, "trials")
+    return sorted(os.listdir(d)) if os.path.isdir(d) else []
+
+
+def report_md(r, out):
+    r.run(["report", out, "--no-figures", "-q"])
+    with open(os.path.join(out, "report.md")) as f:
+        return f.read()
+
+
+def test_resume_after_kill(r, tmp):
+    """kill -9 at random moments, rerun: the same table as an uninterrupted run."""
+    whole = os.path.join(tmp, "whole")
+    t0 = time.monotonic()
+    r.run(["experiment", TINY, "--out", whole, "-j", "2", "-q"])
+    duration = time.monotonic() - t0
+    expected = report_md(r, whole)
+    n = len(trial_files(whole))
+    check(n == 12, f"expected 12 trial files, got {n}")
+
+    rng = random.Random(int(os.environ.get("LEVYSWARM_TEST_SEED", time.time_ns())))
+    killed = os.path.join(tmp, "killed")
+    kills = 0
+    for _ in range(3):
+        p = r.start(["experiment", TINY, "--out", killed, "-j", "2", "-q"])
+        time.sleep(rng.uniform(0.02, max(0.05, 0.9 * duration)))
+        if p.poll() is None:
+            os.kill(p.pid, signal.SIGKILL)
+            kills += 1
+        p.communicate()
+        for name in trial_files(killed):
+            if name.endswith(".json"):
+                with open(os.path.join(killed, "trials", name)) as f:
+                    json.loads(f.read())  # never a partial file
+    _, _, err = r.run(["experiment", TINY, "--out", killed, "-j", "2"])
+    files = trial_files(killed)
+    check(all(".tmp." not in f for f in files), f"leftover temporary files: {files}")
+    check(len(files) == 12, f"after resume: {len(files)} trial files")
+    got = report_md(r, killed)
+    check(got == expected, f"report after {kills} kill(s) and resume differs:\n{got}\n---\n{expected}")
+    # A finished folder runs nothing more.
+    _, _, err = r.run(["experiment", TINY, "--out", killed, "-j", "2"])
+    check("12 already" in err and "0 to run" in err, f"rerun of a finished folder: {err}")
+    return kills
+
+
+def test_censored_reported(r, tmp):
+    """Trials that reach the time limit are kept, counted and shown as censored."""
+    out = os.path.join(tmp, "c")
+    r.run(["experiment", TINY, "--out", out, "-j", "2", "-q"])
+    censored = 0
+    for name in trial_files(out):
+        with open(os.path.join(out, "trials", name)) as f:
+            t = json.load(f)
+        check(t["censored"] == (not t["run"]["all_found"]), f"{name}: censored flag")
+        if t["censored"]:
+            check(t["run"]["search_time_s"] == 120.0, f"{name}: a censored time is the limit")
+        censored += t["censored"]
+    check(censored > 0, "the tiny experiment is meant to censor some trials")
+    md = report_md(r, out)
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    check(s["totals"]["censored"] == censored, f"summary censored {s['totals']['censored']} != {censored}")
+    check(s["totals"]["trials"] == 12, "every trial is in the summary, censored ones too")
+    check(f"censored: {censored}." in md and "counted at the limit" in md, md)
+    return censored
+
+
+def test_interrupt_keeps_finished(r, tmp):
+    """SIGINT stops cleanly (exit 130) and keeps what was finished; a rerun completes."""
+    out = os.path.join(tmp, "i")
+    p = r.start(["experiment", TINY, "--out", out, "-j", "1"])
+    time.sleep(0.6)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    if p.returncode == 0:
+        return 0  # finished before the signal: nothing to check on this machine's speed
+    check(p.returncode == 130, f"exit {p.returncode} after SIGINT\n{err}")
+    check("stopped" in err, err)
+    kept = len(trial_files(out))
+    r.run(["experiment", TINY, "--out", out, "-j", "2", "-q"])
+    check(len(trial_files(out)) == 12, "rerun after SIGINT")
+    return kept
+
+
+def test_distributed_equals_embedded(r, tmp):
+    """The same trials through the launcher (DDS processes) and embedded: the same hashes."""
+    emb = os.path.join(tmp, "emb")
+    dist = os.path.join(tmp, "dist")
+    r.run(["experiment", TINY_DISTRIBUTED, "--out", emb, "-q"])
+    r.run(["experiment", TINY_DISTRIBUTED, "--out", dist, "--distributed", "-j", "2", "-q"], timeout=600)
+    for name in trial_files(emb):
+        with open(os.path.join(emb, "trials", name)) as f:
+            a = json.load(f)["run"]
+        with open(os.path.join(dist, "trials", name)) as f:
+            b = json.load(f)["run"]
+        check(b["mode"] == "distributed" and a["mode"] == "embedded", "modes")
+        for k in ("mode", "wall_time_s"):
+            a.pop(k)
+            b.pop(k)
+        check(a == b, f"{name}: embedded and distributed differ:\n{a}\n{b}")
+    return len(trial_files(emb))
+
+
+def test_bad_file_is_one_line(r, tmp):
+    bad = os.path.join(tmp, "bad.yaml")
+    with open(bad, "w") as f:
+        f.write("name: bad\nscenario: ../nowhere.yaml\ntrails: 3\n")
+    _, out, err = r.run(["experiment", bad], expect_rc=1)
+    lines = [l for l in err.splitlines() if l.strip()]
+    check(len(lines) == 1 and lines[0].startswith("levyswarm: "), f"expected one line, got {err!r}")
+    return 1
+
+
+TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("test", choices=sorted(TESTS))
+    ap.add_argument("--bin", required=True)
+    a = ap.parse_args()
+    r = Runner(a.bin)
+    tmp = tempfile.mkdtemp(prefix="levyswarm-exp-")
+    try:
+        n = TESTS[a.test](r, tmp)
+        print(f"{a.test}: ok ({n})")
+        return 0
+    except Failure as e:
+        print(f"{a.test}: FAILED: {e}", file=sys.stderr)
+        return 1
+    finally:
+        r.cleanup()
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -141,7 +141,9 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
         if (sweep_alpha) {
           c.alpha_auto = a.is_auto;
           if (!a.is_auto) c.alpha = a.alpha;
-          c.id += a.is_auto ? "-aauto" : "-a" + number_id(a.alpha);
+          // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "-a" + std::string here.
+          c.id += "-a";
+          c.id += a.is_auto ? std::string("auto") : number_id(a.alpha);
         }
         spec.conditions.push_back(c);
       }

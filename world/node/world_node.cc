@@ -415,6 +415,9 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   }
   const auto wall_end = Clock::now();
   publish_status(bus::RunPhase::kFinished, state.step);
+  // Every brain and the beacon stop on this sample; on a lossy link it may need a resend, which
+  // only a live writer makes, so the world waits (bounded) for them to acknowledge it.
+  status->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   if (o.on_timing) {
     timing.steps = state.step;
     timing.loop_s = std::chrono::duration<double>(wall_end - wall_start).count();

@@ -201,9 +201,9 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
     bo.name = "agent_" + std::to_string(o.robot_ids.front()) +
               (o.robot_ids.size() > 1 ? "-" + std::to_string(o.robot_ids.back()) : "");
   if (bo.participant_id < 0) bo.participant_id = bus::kFirstAgentParticipantId + o.robot_ids.front();
-  bus::Participant participant(bo);
-
+  // The node outlives the participant: DDS threads may call its listener until then.
   Node node(params, run_hash);
+  bus::Participant participant(bo);
   auto* claims = participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
   auto* acks = participant.reader<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
   auto* status = participant.reader<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");

@@ -280,9 +280,10 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   bus::BusOptions bo = o.bus;
   bo.name = "world";
   bo.participant_id = bus::kWorldParticipantId;
-  bus::Participant participant(bo);
-
+  // The inbox outlives the participant: DDS threads may call its listener until the
+  // participant's entities are deleted.
   Inbox inbox(n, dt_ns);
+  bus::Participant participant(bo);
   std::vector<dds::DataWriter*> sensors(n);
   std::vector<dds::DataReader*> commands(n);
   std::vector<std::string> frame_ids(n);

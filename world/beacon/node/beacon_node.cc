@@ -223,9 +223,10 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
   bus::BusOptions bo = o.bus;
   bo.name = "beacon";
   bo.participant_id = bus::kBeaconParticipantId;
-  bus::Participant participant(bo);
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
+  // The service outlives the participant: DDS threads may call its listener until then.
   Service service(sc, run_hash, o.control_period_steps, dt_ns);
+  bus::Participant participant(bo);
 
   auto* states = participant.writer<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
   auto* acks = participant.writer<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");

@@ -120,9 +120,19 @@ class Node : public dds::DataReaderListener {
     }
   }
 
-  bool wait_done(const std::atomic<bool>& stop, std::chrono::milliseconds period) {
+  // Waits for the run's end, a new held command, or the next held command's timeout, at most
+  // idle (a signal cannot wake a condition variable: that bounds how late a stop is seen).
+  // Returns whether the run has ended. An agent used to wake every 50 ms: 200 agents waiting
+  // for discovery then took 4000 wake-ups a second of a 2-core host.
+  bool wait_done(const std::atomic<bool>& stop, double timeout_s, std::chrono::milliseconds idle) {
     std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, period, [&] { return done_ || stop; });
+    auto until = Clock::now() + idle;
+    for (const auto& b : brains_)
+      if (b->pending)
+        until = std::min(until, b->pending_since + std::chrono::duration_cast<Clock::duration>(
+                                                       std::chrono::duration<double>(timeout_s)));
+    rearm_ = false;
+    cv_.wait_until(lock, until, [&] { return done_ || stop || rearm_; });
     if (!error_.empty()) throw std::runtime_error(error_);
     return done_;
   }
@@ -169,6 +179,8 @@ class Node : public dds::DataReaderListener {
       b.pending = t;
       b.pending_target = *c.claim_target;
       b.pending_since = Clock::now();
+      rearm_ = true;  // the waiting loop must now also watch this command's timeout
+      cv_.notify_all();
       claims_->write(&claim);
       publish_mode(b, m);
       return;
@@ -231,6 +243,7 @@ class Node : public dds::DataReaderListener {
   dds::DataReader* acks_ = nullptr;
   dds::DataReader* status_ = nullptr;
   bool done_ = false;
+  bool rearm_ = false;  // a command was held: the waiting loop recomputes its deadline
   std::string error_;
   AgentStats stats_;
   levyswarm_msgs::msg::Sensors sensors_msg_;
@@ -272,7 +285,7 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
   // Listeners go on last, so that no callback sees a half-built node.
   for (auto* r : readers) r->set_listener(&node);
   for (auto* r : readers) node.on_data_available(r);  // whatever came before the listener
-  while (!node.wait_done(stop, std::chrono::milliseconds(50))) {
+  while (!node.wait_done(stop, o.claim_ack_timeout_s, std::chrono::milliseconds(200))) {
     if (stop) break;
     node.flush_overdue(o.claim_ack_timeout_s);
   }

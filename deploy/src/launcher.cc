@@ -94,6 +94,9 @@ using Clock = std::chrono::steady_clock;
 
 // The Discovery Server's receive backlog below which the next wave of agents may start.
 constexpr long kSettledBacklogBytes = 64 * 1024;
+// How long the server's participant count must stand still before a wave short of joiners is
+// taken as complete.
+constexpr auto kWaveQuiet = std::chrono::seconds(2);
 
 struct Child {
   std::string name;
@@ -113,7 +116,13 @@ class JoinCounter : public eprosima::fastdds::dds::DomainParticipantListener {
     if (info.status == Status::DISCOVERED_PARTICIPANT) ++count_;
     else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
       --count_;
+    last_change_ = std::chrono::steady_clock::now();
     cv_.notify_all();
+  }
+  // How long the count has not changed.
+  std::chrono::steady_clock::duration unchanged_for() {
+    std::lock_guard lock(mutex_);
+    return std::chrono::steady_clock::now() - last_change_;
   }
   // Waits until at least n participants are known, or until the deadline or stop; returns
   // whether they are.
@@ -133,6 +142,7 @@ class JoinCounter : public eprosima::fastdds::dds::DomainParticipantListener {
   std::mutex mutex_;
   std::condition_variable cv_;
   int count_ = 0;
+  std::chrono::steady_clock::time_point last_change_ = std::chrono::steady_clock::now();
 };
 
 // Bytes waiting in the receive queue of this host's UDP socket bound to port (Linux
@@ -295,10 +305,14 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
         // has already exited (bad input) ends the waiting: the loop below reports it.
         const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double>(o.start_wave_timeout_s));
+        // A participant the server dropped (its lease ran out on a starved host) may never be
+        // counted again: a count that stood still for kWaveQuiet is as complete as it gets,
+        // rather than making this and every later wave wait its full timeout.
         // Then the server's backlog must have drained: joining is only its first message.
         auto settled = [&] {
-          return joined.wait_for(2 + started_agents,
-                                 std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop) &&
+          const bool all = joined.wait_for(
+              2 + started_agents, std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop);
+          return (all || joined.unchanged_for() > kWaveQuiet) &&
                  udp_receive_queue(server_port) < kSettledBacklogBytes;
         };
         while (!settled() && !stop && Clock::now() < until && !reap(children[0])) {

@@ -47,7 +47,7 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--discovery-timeout", l.discovery_timeout_s,
-                  "distributed: seconds to wait for every process to appear")
+                  "distributed: seconds the discovery barrier waits without any process newly matched")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--step-deadline", l.step_deadline_s,

@@ -245,10 +245,24 @@ def finish(p, sig=signal.SIGINT, timeout=15):
     try:
         out, err = p.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
+        stacks = stacks_of(p.pid)
         p.kill()
         out, err = p.communicate()
-        raise Failure(f"pid {p.pid} did not stop within {timeout} s of signal {sig}")
+        raise Failure(f"pid {p.pid} ({' '.join(p.args[:1] + p.args[-4:])}) did not stop within "
+                      f"{timeout} s of signal {sig}; its log: {err[-600:]}\nits threads:\n{stacks}")
     return p.returncode, out, err
+
+
+def stacks_of(pid):
+    """Where a hung process's threads are (gdb, if installed), for the failure message."""
+    if shutil.which("gdb") is None:
+        return "(gdb not installed)"
+    try:
+        bt = subprocess.run(["gdb", "-p", str(pid), "-batch", "-ex", "thread apply all bt 8"],
+                            capture_output=True, text=True, timeout=30).stdout
+    except subprocess.TimeoutExpired:
+        return "(gdb timed out)"
+    return "\n".join(l for l in bt.splitlines() if l.startswith(("Thread", "#")))[-4000:]
 
 
 def test_thymio_playground(r):

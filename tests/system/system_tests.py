@@ -195,6 +195,40 @@ def test_discovery_barrier_names_the_missing(r):
     return 1
 
 
+def test_discovery_barrier_waits_while_robots_join(r):
+    """The barrier's timeout counts from the last match: robots joining one by one, each well
+    within the timeout of the one before, start the run even though all of them together take
+    longer than the timeout."""
+    common = [PAPER, "--robots", "3", "--targets", "2", "--max-time", "2", "--seed", "5",
+              "--domain", str(r.domain)]
+    timeout_s, gap_s = 8, 5  # the last robot joins 2 x 5 = 10 s after the world: > 8 s
+
+    def start(args):
+        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        r.started.append(p)
+        return p
+
+    t0 = time.monotonic()
+    world = start([r.exe("levyswarm-world"), *common, "--discovery-timeout", str(timeout_s), "-q"])
+    start([r.exe("levyswarm-beacon"), *common, "-q"])
+    for i in range(3):
+        if i:
+            time.sleep(gap_s)
+        start([r.exe("levyswarm-agent"), *common, "--id", str(i), "-q"])
+    try:
+        out, err = world.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        raise Failure("the world neither ran nor gave up within 120 s")
+    waited = time.monotonic() - t0
+    check(world.returncode == 0, f"the world exited with {world.returncode}: {err[-1500:]}")
+    check(waited > timeout_s, f"the run ended after {waited:.1f} s: the last robot never waited")
+    res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+    check(res["robots"] == 3 and res["held_commands"] == 0, f"unexpected result {res}")
+    for p in r.started:
+        p.wait(timeout=30)  # the others end on the world's "finished"
+    return 1
+
+
 def test_interrupt_stops_everything(r):
     """Ctrl-C of a distributed run stops every child and leaves nothing behind."""
     p = subprocess.Popen([r.exe("levyswarm"), "run", PAPER, "--domain", str(r.domain), "-q"],

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   cli::add_bus_flags(app, options.bus);
   std::optional<double> discovery_timeout, step_deadline;
   app.add_option("--discovery-timeout", discovery_timeout,
-                 "seconds to wait for every robot and the beacon (default: lockstep in the file)")
+                 "seconds the discovery barrier waits without any robot or the beacon newly matched (default: lockstep in the file)")
       ->check(CLI::PositiveNumber);
   app.add_option("--step-deadline", step_deadline,
                  "seconds a robot may take to answer a step before it is held still")

@@ -186,13 +186,27 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
     return missing;
   }
 
-  bool wait_discovery(Clock::time_point deadline, const std::atomic<bool>& stop) {
+  // Waits until every simulated robot's two topics and the beacon are matched; gives up after
+  // patience without any of them newly matched. Patience runs from the last progress, not from
+  // the start: 200 agent processes start in waves for half a minute on a 2-core host, longer
+  // under load (one run here had its last two waves unstarted when a fixed 60 s ran out).
+  bool wait_discovery(Clock::duration patience, const std::atomic<bool>& stop) {
     std::unique_lock lock(mutex_);
+    int progress = -1;
+    auto deadline = Clock::now() + patience;
     for (;;) {
-      bool all = have_beacons_;
-      for (std::size_t i = 0; all && i < cmd_matched_.size(); ++i)
-        all = !simulated_[i] || (cmd_matched_[i] > 0 && sensors_matched_[i] > 0);
-      if (all) return true;
+      int present = have_beacons_ ? 1 : 0;
+      int expected = 1;
+      for (std::size_t i = 0; i < cmd_matched_.size(); ++i) {
+        if (!simulated_[i]) continue;
+        ++expected;
+        if (cmd_matched_[i] > 0 && sensors_matched_[i] > 0) ++present;
+      }
+      if (present == expected) return true;
+      if (present > progress) {
+        progress = present;
+        deadline = Clock::now() + patience;
+      }
       if (stop || Clock::now() >= deadline) return false;
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
     }
@@ -469,7 +483,9 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   }
 
   // Discovery barrier: every robot's two topics matched, and the beacon heard from.
-  if (!inbox.wait_discovery(Clock::now() + seconds(o.discovery_timeout_s), stop)) {
+  const auto barrier_start = Clock::now();
+  if (!inbox.wait_discovery(std::chrono::duration_cast<Clock::duration>(seconds(o.discovery_timeout_s)),
+                            stop)) {
     publish_status(bus::RunPhase::kFailed, 0);
     if (stop) throw std::runtime_error("stopped while waiting for discovery");
     std::string missing;
@@ -488,8 +504,10 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
                   (m == 0 ? " and " : "") + (m & 2 ? "" : "its sensors reader") + " unmatched";
     }
     if (!why.empty()) missing += why + ")";
-    std::string what = "after " + std::to_string(static_cast<int>(o.discovery_timeout_s)) +
-                       " s of discovery on domain " + std::to_string(bo.domain) + ", missing: ";
+    const auto waited = std::chrono::duration<double>(Clock::now() - barrier_start).count();
+    std::string what = "after " + std::to_string(static_cast<int>(waited)) + " s of discovery (the last " +
+                       std::to_string(static_cast<int>(o.discovery_timeout_s)) +
+                       " s without a new match) on domain " + std::to_string(bo.domain) + ", missing: ";
     if (!ids.empty()) what += "robots " + missing;
     if (!inbox.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
     throw DiscoveryFailed(what);

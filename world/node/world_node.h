@@ -41,7 +41,8 @@ struct CommandCounts {
 
 struct WorldNodeOptions {
   bus::BusOptions bus;
-  /// Wall-clock time to wait for every robot and the beacon to appear, in seconds.
+  /// Wall-clock time the discovery barrier waits without any robot or the beacon newly matched,
+  /// in seconds (from the last match, so a slow but steady start of many processes succeeds).
   double discovery_timeout_s = 60.0;
   /// Wall-clock time a robot may take to answer a step before it is held still, in seconds.
   double step_deadline_s = 5.0;

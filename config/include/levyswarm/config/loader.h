@@ -23,7 +23,7 @@ class ConfigError : public std::runtime_error {
 /// Wall-clock limits of the distributed lockstep (they never change a result that completes;
 /// a robot that misses a deadline is held still for that step and counted).
 struct LockstepConfig {
-  double discovery_timeout_s = 60.0;  ///< wait for every robot and the beacon, in seconds
+  double discovery_timeout_s = 60.0;  ///< barrier: wait this long without a new match, in s
   double step_deadline_s = 5.0;       ///< a robot's time to answer one step, in seconds
   double beacon_timeout_s = 10.0;     ///< the beacon's time to judge a step's claims, in seconds
   /// Sensors and commands go best effort (config/dds_profiles.xml): the world sends a step's

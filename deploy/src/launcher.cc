@@ -94,8 +94,8 @@ using Clock = std::chrono::steady_clock;
 
 // The Discovery Server's receive backlog below which the next wave of agents may start.
 constexpr long kSettledBacklogBytes = 64 * 1024;
-// How long the server's participant count must stand still before a wave short of joiners is
-// taken as complete.
+// How long the server's participant count must stand still before a wave a few joiners short
+// (at most a fifth of a wave) is taken as complete.
 constexpr auto kWaveQuiet = std::chrono::seconds(2);
 
 struct Child {
@@ -119,10 +119,10 @@ class JoinCounter : public eprosima::fastdds::dds::DomainParticipantListener {
     last_change_ = std::chrono::steady_clock::now();
     cv_.notify_all();
   }
-  // How long the count has not changed.
-  std::chrono::steady_clock::duration unchanged_for() {
+  // Whether at least n participants are known and the count has not changed for quiet.
+  bool steady_at(int n, std::chrono::steady_clock::duration quiet) {
     std::lock_guard lock(mutex_);
-    return std::chrono::steady_clock::now() - last_change_;
+    return count_ >= n && std::chrono::steady_clock::now() - last_change_ > quiet;
   }
   // Waits until at least n participants are known, or until the deadline or stop; returns
   // whether they are.
@@ -306,13 +306,15 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
         const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                               std::chrono::duration<double>(o.start_wave_timeout_s));
         // A participant the server dropped (its lease ran out on a starved host) may never be
-        // counted again: a count that stood still for kWaveQuiet is as complete as it gets,
-        // rather than making this and every later wave wait its full timeout.
+        // counted again: a count a few short that stood still for kWaveQuiet is as complete as
+        // it gets, rather than making this and every later wave wait its full timeout.
         // Then the server's backlog must have drained: joining is only its first message.
+        const int expected = 2 + started_agents;
+        const int nearly = expected - std::max(1, wave / 5);
         auto settled = [&] {
           const bool all = joined.wait_for(
-              2 + started_agents, std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop);
-          return (all || joined.unchanged_for() > kWaveQuiet) &&
+              expected, std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop);
+          return (all || joined.steady_at(nearly, kWaveQuiet)) &&
                  udp_receive_queue(server_port) < kSettledBacklogBytes;
         };
         while (!settled() && !stop && Clock::now() < until && !reap(children[0])) {

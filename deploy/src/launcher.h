@@ -22,8 +22,8 @@ struct LaunchOptions {
   bool quiet = false;
   bool verbose_agents = false;     ///< let every agent log (noisy with many robots)
   /// With the Discovery Server here, agent processes start this many at a time, each wave once
-  /// the server knows the last (or its count has stood still for 2 s) and its receive backlog
-  /// is small, or after start_wave_timeout_s: 200 processes started at once
+  /// the server knows the last (or all but a fifth of a wave, its count still for 2 s) and its
+  /// receive backlog is small, or after start_wave_timeout_s: 200 processes started at once
   /// starve the server of CPU and discovery collapses (bench/RESULTS.md).
   int start_wave = 25;
   double start_wave_timeout_s = 10.0;  ///< the longest wait for one wave, in seconds

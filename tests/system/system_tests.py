@@ -224,8 +224,11 @@ def test_discovery_barrier_waits_while_robots_join(r):
     check(waited > timeout_s, f"the run ended after {waited:.1f} s: the last robot never waited")
     res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
     check(res["robots"] == 3 and res["held_commands"] == 0, f"unexpected result {res}")
-    for p in r.started:
-        p.wait(timeout=30)  # the others end on the world's "finished"
+    for p in r.started:  # the others end on the world's "finished"
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            raise Failure(f"{' '.join(p.args[:1] + p.args[-3:])} did not end with the run")
     return 1
 
 

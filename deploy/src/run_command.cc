@@ -134,7 +134,7 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   // Fast DDS 2.9 cannot secure discovery through a Discovery Server (that came with 2.10): a
   // secure run discovers by multicast.
   const bool secure = !bus::resolve_security_dir(l.bus.security_dir).empty();
-  l.discovery_server = !o.multicast && !secure && l.bus.discovery_server.empty();
+  l.discovery_server = !o.multicast && !secure;  // (and none given: launch() checks that)
   if (secure && !o.multicast && !o.launch.quiet)
     std::cerr << "levyswarm run: security on: discovery by multicast (Fast DDS 2.9 cannot secure a "
                  "Discovery Server)\n";

@@ -233,12 +233,6 @@ def start_playground(exe, tmp):
     return playground, ports, env
 
 
-def start(r, args, **kw):
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
-    r.started.append(p)
-    return p
-
-
 def finish(p, sig=signal.SIGINT, timeout=15):
     if p.poll() is None:
         p.send_signal(sig)
@@ -317,10 +311,10 @@ def test_thymio_playground(r):
         observers[2].set("motor.right.target", [200])
 
         common = ["--domain", str(r.domain), "-q"]
-        bridges = [start(r, [r.exe("levyswarm-bridge"), THYMIO_BRIDGE, "--id", str(i),
+        bridges = [r.start([r.exe("levyswarm-bridge"), THYMIO_BRIDGE, "--id", str(i),
                              "--address", f"127.0.0.1:{switched[i]}", "--domain", str(r.domain)])
                    for i in range(2)]
-        agents = [start(r, [r.exe("levyswarm-agent"), THYMIO_SCENARIO, "--id", str(i), *common])
+        agents = [r.start([r.exe("levyswarm-agent"), THYMIO_SCENARIO, "--id", str(i), *common])
                   for i in range(2)]
         run_s = 40.0
         time.sleep(run_s)
@@ -431,11 +425,11 @@ def test_mavlink_emulator(r):
     try:
         gcs, vehicle = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
         dump = os.path.join(tmp, "dump.txt")
-        emu = start(r, [r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
+        emu = r.start([r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
                         "--gcs", f"127.0.0.1:{gcs}", "--tank", "6", "--dump", dump])
-        bridge = start(r, [r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address",
+        bridge = r.start([r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address",
                            f"127.0.0.1:{gcs}", "--domain", str(r.domain)])
-        agent = start(r, [r.exe("levyswarm-agent"), ROV_SCENARIO, "--id", "0",
+        agent = r.start([r.exe("levyswarm-agent"), ROV_SCENARIO, "--id", "0",
                           "--domain", str(r.domain), "-q"])
         t0 = time.monotonic()
         time.sleep(12.0)
@@ -505,10 +499,10 @@ def test_mixed_swarm(r):
         AsebaObserver(ports[2]).close()  # up; the bridge's robot is not probed (see above)
         run = [THYMIO_SCENARIO, "--targets", "3", "--robots", "3", "--max-time", "12",
                "--domain", str(r.domain)]
-        bridge = start(r, [r.exe("levyswarm-bridge"), THYMIO_BRIDGE, "--id", "2", "--address",
+        bridge = r.start([r.exe("levyswarm-bridge"), THYMIO_BRIDGE, "--id", "2", "--address",
                            f"127.0.0.1:{ports[0]}", "--domain", str(r.domain)])
-        beacon = start(r, [r.exe("levyswarm-beacon"), *run, "-q"])
-        agents = [start(r, [r.exe("levyswarm-agent"), *run, "--id", str(i)]) for i in range(3)]
+        beacon = r.start([r.exe("levyswarm-beacon"), *run, "-q"])
+        agents = [r.start([r.exe("levyswarm-agent"), *run, "--id", str(i)]) for i in range(3)]
         try:
             world = r.run_json([r.exe("levyswarm-world"), *run, "--simulate", "0-1", "--pace", "1", "-q"],
                                timeout=120)
@@ -540,8 +534,8 @@ def test_mixed_swarm(r):
         # pure function of (scenario, seed), so the hash agrees.
         # (On the test's second domain: a fresh bus, as for any new run.)
         run2 = run[:-1] + [str(r.domain + 1)]
-        beacon = start(r, [r.exe("levyswarm-beacon"), *run2, "-q"])
-        agents = [start(r, [r.exe("levyswarm-agent"), *run2, "--id", str(i), "-q"]) for i in range(2)]
+        beacon = r.start([r.exe("levyswarm-beacon"), *run2, "-q"])
+        agents = [r.start([r.exe("levyswarm-agent"), *run2, "--id", str(i), "-q"]) for i in range(2)]
         alone = r.run_json([r.exe("levyswarm-world"), *run2, "--simulate", "0-1", "-q"], timeout=120)
         for a in agents + [beacon]:
             finish(a, timeout=20)
@@ -568,15 +562,15 @@ def test_killed_world_stops_bridges(r):
     tmp = tempfile.mkdtemp(prefix="levyswarm_kill_world_")
     try:
         gcs, vehicle = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
-        emu = start(r, [r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
+        emu = r.start([r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
                         "--gcs", f"127.0.0.1:{gcs}", "--tank", "6"])
         # Robot 0 is the vehicle on a bridge, robot 1 simulated; real time, a long run.
         run = [ROV_SCENARIO, "--robots", "2", "--targets", "2", "--max-time", "120",
                "--domain", str(r.domain)]
-        bridge = start(r, [r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address",
+        bridge = r.start([r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address",
                            f"127.0.0.1:{gcs}", "--domain", str(r.domain)])
-        beacon = start(r, [r.exe("levyswarm-beacon"), *run, "-q"])
-        agents = [start(r, [r.exe("levyswarm-agent"), *run, "--id", str(i), "-q"]) for i in range(2)]
+        beacon = r.start([r.exe("levyswarm-beacon"), *run, "-q"])
+        agents = [r.start([r.exe("levyswarm-agent"), *run, "--id", str(i), "-q"]) for i in range(2)]
         world_log = os.path.join(tmp, "world.log")
         with open(world_log, "w") as log:  # progress lines, read while it runs
             world = subprocess.Popen([r.exe("levyswarm-world"), *run, "--simulate", "1", "--pace", "1"],

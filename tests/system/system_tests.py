@@ -97,9 +97,14 @@ class Runner:
     def exe(self, name):
         return os.path.join(self.bin, name)
 
-    def run(self, args, timeout=300, check_rc=True):
-        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def start(self, args, **kw):
+        """A process in the background, with its output piped; stopped by cleanup()."""
+        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
         self.started.append(p)
+        return p
+
+    def run(self, args, timeout=300, check_rc=True):
+        p = self.start(args)
         try:
             out, err = p.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -202,19 +207,13 @@ def test_discovery_barrier_waits_while_robots_join(r):
     common = [PAPER, "--robots", "3", "--targets", "2", "--max-time", "2", "--seed", "5",
               "--domain", str(r.domain)]
     timeout_s, gap_s = 8, 5  # the last robot joins 2 x 5 = 10 s after the world: > 8 s
-
-    def start(args):
-        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        r.started.append(p)
-        return p
-
     t0 = time.monotonic()
-    world = start([r.exe("levyswarm-world"), *common, "--discovery-timeout", str(timeout_s), "-q"])
-    start([r.exe("levyswarm-beacon"), *common, "-q"])
+    world = r.start([r.exe("levyswarm-world"), *common, "--discovery-timeout", str(timeout_s), "-q"])
+    r.start([r.exe("levyswarm-beacon"), *common, "-q"])
     for i in range(3):
         if i:
             time.sleep(gap_s)
-        start([r.exe("levyswarm-agent"), *common, "--id", str(i), "-q"])
+        r.start([r.exe("levyswarm-agent"), *common, "--id", str(i), "-q"])
     try:
         out, err = world.communicate(timeout=120)
     except subprocess.TimeoutExpired:

@@ -179,11 +179,7 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
   // Robots whose cmd reader or sensors writer is not matched yet (empty: all present).
   std::vector<int> missing_robots() {
     std::lock_guard lock(mutex_);
-    std::vector<int> missing;
-    for (std::size_t i = 0; i < cmd_matched_.size(); ++i)
-      if (simulated_[i] && (cmd_matched_[i] <= 0 || sensors_matched_[i] <= 0))
-        missing.push_back(static_cast<int>(i));
-    return missing;
+    return missing_nts();
   }
 
   // Waits until every simulated robot's two topics and the beacon are matched; gives up after
@@ -195,14 +191,9 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
     int progress = -1;
     auto deadline = Clock::now() + patience;
     for (;;) {
-      int present = have_beacons_ ? 1 : 0;
-      int expected = 1;
-      for (std::size_t i = 0; i < cmd_matched_.size(); ++i) {
-        if (!simulated_[i]) continue;
-        ++expected;
-        if (cmd_matched_[i] > 0 && sensors_matched_[i] > 0) ++present;
-      }
-      if (present == expected) return true;
+      // Fewer missing is progress; the beacon counts as one.
+      const int present = (have_beacons_ ? 1 : 0) - static_cast<int>(missing_nts().size());
+      if (have_beacons_ && present == 1) return true;
       if (present > progress) {
         progress = present;
         deadline = Clock::now() + patience;
@@ -210,6 +201,15 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
       if (stop || Clock::now() >= deadline) return false;
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
     }
+  }
+
+  // missing_robots with mutex_ held.
+  std::vector<int> missing_nts() const {
+    std::vector<int> missing;
+    for (std::size_t i = 0; i < cmd_matched_.size(); ++i)
+      if (simulated_[i] && (cmd_matched_[i] <= 0 || sensors_matched_[i] <= 0))
+        missing.push_back(static_cast<int>(i));
+    return missing;
   }
 
   bool has_beacons() {

@@ -13,13 +13,13 @@
 
 namespace levyswarm::world_node {
 
-/// Wall-clock timing of one run of the world, for benchmarks (never part of the result).
 /// The discovery barrier timed out (its message names who is missing); levyswarm-world exits
 /// with bus::kExitDiscoveryFailed for it.
 struct DiscoveryFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Wall-clock timing of one run of the world, for benchmarks (never part of the result).
 struct StepTiming {
   double discovery_s = 0;        ///< from run_world's start to the discovery barrier's end
   double first_step_s = 0;       ///< from run_world's start to the end of the first step

@@ -1,16 +1,18 @@
 include(GoogleTest)
 
 # One call adds one GoogleTest executable (STYLE.md, item 11).
-#   levyswarm_add_test(NAME foo_test SOURCES foo_test.cc LIBS levyswarm::agents [LABELS unit])
+#   levyswarm_add_test(NAME foo_test SOURCES foo_test.cc LIBS levyswarm::agents [LABELS unit]
+#                      [PROPERTIES ctest properties...])
 function(levyswarm_add_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   levyswarm_warnings(${ARG_NAME})
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}" ${ARG_PROPERTIES})
 endfunction()
 
 # Independent numerical oracles shared by several tests.

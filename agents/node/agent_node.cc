@@ -50,7 +50,6 @@ struct Brain {
   std::string frame_id;  ///< "robot_<id>", built once
   agents::ControllerState state;
   Rng rng{0};
-  dds::DataReader* sensors = nullptr;
   dds::DataWriter* cmd = nullptr;
   dds::DataWriter* state_writer = nullptr;  ///< rt/robot_<id>/state, for viewers
   int published_mode = -1;                  ///< the mode last written there; -1: none yet
@@ -67,28 +66,23 @@ struct Brain {
   Clock::time_point pending_since;
 };
 
-class Node : public dds::DataReaderListener {
+// The robots' brains. Each reader's own listener (bus::Participant::subscribe) takes its
+// samples, under mutex_; nothing else takes them (see bus::OnData).
+class Node {
  public:
   Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash) {}
 
-  void add(std::unique_ptr<Brain> b) {
-    by_reader_[b->sensors] = b.get();
+  // Before the brain's reader exists: its listener may run as soon as it does.
+  Brain& add(std::unique_ptr<Brain> b) {
+    std::lock_guard lock(mutex_);
     by_id_[b->id] = b.get();
     brains_.push_back(std::move(b));
+    return *brains_.back();
   }
-  void attach(dds::DataWriter* claims, dds::DataReader* acks, dds::DataReader* status) {
-    claims_ = claims;
-    acks_ = acks;
-    status_ = status;
-  }
+  void attach(dds::DataWriter* claims) { claims_ = claims; }
 
-  void on_data_available(dds::DataReader* r) override {
+  void on_sensors(Brain& b, dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    if (r == acks_) return take_acks();
-    if (r == status_) return take_status();
-    auto it = by_reader_.find(r);
-    if (it == by_reader_.end()) return;
-    Brain& b = *it->second;
     dds::SampleInfo info;
     // One sample buffer for the node (under mutex_): its sequences keep their capacity, so a
     // step allocates nothing here.
@@ -104,6 +98,35 @@ class Node : public dds::DataReaderListener {
         b.answered_any = false;
       }
       answer(b, sensors_msg_);
+    }
+  }
+
+  void on_acks(dds::DataReader* r) {
+    std::lock_guard lock(mutex_);
+    levyswarm_msgs::msg::ClaimAck a;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      auto it = by_id_.find(a.robot_id());
+      if (it == by_id_.end()) continue;
+      Brain& b = *it->second;
+      if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
+        b.cmd->write(&*b.pending);
+        b.pending.reset();
+      }
+    }
+  }
+
+  void on_status(dds::DataReader* r) {
+    std::lock_guard lock(mutex_);
+    levyswarm_msgs::msg::RunStatus s;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
+      if (!v.error.empty()) error_ = v.error;
+      if (v.ends_run) done_ = true;
+      cv_.notify_all();
     }
   }
 
@@ -205,43 +228,13 @@ class Node : public dds::DataReaderListener {
     b.state_writer->write(&state_msg_);
   }
 
-  void take_acks() {
-    levyswarm_msgs::msg::ClaimAck a;
-    dds::SampleInfo info;
-    while (acks_->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      auto it = by_id_.find(a.robot_id());
-      if (it == by_id_.end()) continue;
-      Brain& b = *it->second;
-      if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
-        b.cmd->write(&*b.pending);
-        b.pending.reset();
-      }
-    }
-  }
-
-  void take_status() {
-    levyswarm_msgs::msg::RunStatus s;
-    dds::SampleInfo info;
-    while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
-      if (!v.error.empty()) error_ = v.error;
-      if (v.ends_run) done_ = true;
-      cv_.notify_all();
-    }
-  }
-
   const agents::ControllerParams params_;
   const uint64_t run_hash_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::unique_ptr<Brain>> brains_;
-  std::unordered_map<dds::DataReader*, Brain*> by_reader_;
   std::unordered_map<int32_t, Brain*> by_id_;
   dds::DataWriter* claims_ = nullptr;
-  dds::DataReader* acks_ = nullptr;
-  dds::DataReader* status_ = nullptr;
   bool done_ = false;
   bool rearm_ = false;  // a command was held: the waiting loop recomputes its deadline
   std::string error_;
@@ -263,11 +256,12 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
   // The node outlives the participant: DDS threads may call its listener until then.
   Node node(params, run_hash);
   bus::Participant participant(bo);
-  auto* claims = participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
-  auto* acks = participant.reader<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
-  auto* status = participant.reader<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
-  node.attach(claims, acks, status);
-  std::vector<dds::DataReader*> readers = {acks, status};
+  node.attach(participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events"));
+  std::vector<dds::DataReader*> readers;
+  readers.push_back(participant.subscribe<levyswarm_msgs::msg::ClaimAckPubSubType>(
+      bus::kClaimAcksTopic, "events", [&node](dds::DataReader* r) { node.on_acks(r); }));
+  readers.push_back(participant.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(
+      bus::kStatusTopic, "state", [&node](dds::DataReader* r) { node.on_status(r); }));
   for (int32_t id : o.robot_ids) {
     auto b = std::make_unique<Brain>();
     b->id = id;
@@ -277,14 +271,11 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
                                                                            "lockstep");
     b->state_writer = participant.writer<levyswarm_msgs::msg::RobotStatePubSubType>(
         bus::robot_state_topic(id), "state");
-    b->sensors = participant.reader<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(id),
-                                                                           "lockstep");
-    readers.push_back(b->sensors);
-    node.add(std::move(b));
+    Brain& brain = node.add(std::move(b));
+    readers.push_back(participant.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(
+        bus::sensors_topic(id), "lockstep",
+        [&node, &brain](dds::DataReader* r) { node.on_sensors(brain, r); }));
   }
-  // Listeners go on last, so that no callback sees a half-built node.
-  for (auto* r : readers) r->set_listener(&node);
-  for (auto* r : readers) node.on_data_available(r);  // whatever came before the listener
   while (!node.wait_done(stop, o.claim_ack_timeout_s, std::chrono::milliseconds(200))) {
     if (stop) break;
     node.flush_overdue(o.claim_ack_timeout_s);

@@ -29,13 +29,12 @@ int64_t wall_ns() {
 
 double steady_s() { return std::chrono::duration<double>(Steady::now().time_since_epoch()).count(); }
 
-// Commands from the bus, handed to the loop under one mutex.
-class Inbox : public dds::DataReaderListener {
+// Commands from the bus, handed to the loop under one mutex. Called by each reader's own
+// listener (bus::Participant::subscribe).
+class Inbox {
  public:
   explicit Inbox(hw_bridge::BridgeLoop& loop) : loop_(loop) {}
-  void set_clock_reader(dds::DataReader* r) { clock_ = r; }
-  void on_data_available(dds::DataReader* r) override {
-    if (r == clock_) return take_clock(r);
+  void take_commands(dds::DataReader* r) {
     geometry_msgs::msg::TwistStamped msg;
     dds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
@@ -73,7 +72,6 @@ class Inbox : public dds::DataReaderListener {
 
  private:
   hw_bridge::BridgeLoop& loop_;
-  dds::DataReader* clock_ = nullptr;  // set before the listener
   std::mutex mutex_;
   std::condition_variable cv_;
   uint64_t arrivals_ = 0;
@@ -96,12 +94,10 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
   bus::Participant participant(bo);
   auto* sensors = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(o.robot_id),
                                                                             "lockstep");
-  auto* cmd = participant.reader<geometry_msgs::msg::TwistStampedPubSubType>(
-      bus::cmd_motion_topic(o.robot_id), "lockstep");
-  auto* clock = participant.reader<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
-  inbox.set_clock_reader(clock);
-  cmd->set_listener(&inbox);
-  clock->set_listener(&inbox);
+  auto* cmd = participant.subscribe<geometry_msgs::msg::TwistStampedPubSubType>(
+      bus::cmd_motion_topic(o.robot_id), "lockstep", [&inbox](dds::DataReader* r) { inbox.take_commands(r); });
+  auto* clock = participant.subscribe<rosgraph_msgs::msg::ClockPubSubType>(
+      bus::kClockTopic, "state", [&inbox](dds::DataReader* r) { inbox.take_clock(r); });
 
   BridgeStats stats;
   const std::string frame_id = "robot_" + std::to_string(o.robot_id);

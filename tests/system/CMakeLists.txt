@@ -38,3 +38,10 @@ foreach(t thymio_playground mavlink_emulator mixed_swarm killed_world_stops_brid
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
   set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 300)
 endforeach()
+# The agent and the beacon started against peers that never stop sending, in one process
+# (domain base + 28).
+math(EXPR node_start_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 28")
+levyswarm_add_test(NAME node_start_test SOURCES node_start_test.cc
+                   LIBS levyswarm::agent_node levyswarm::beacon_node
+                   LABELS system PROPERTIES RESOURCE_LOCK dds TIMEOUT 300)
+target_compile_definitions(node_start_test PRIVATE LEVYSWARM_TEST_DOMAIN=${node_start_domain})

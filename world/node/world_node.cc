@@ -85,7 +85,6 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
 
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
   void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
-  void set_beacon_reader(dds::DataReader* r) { beacon_reader_ = r; }
 
   void on_subscription_matched(dds::DataReader* r,
                                const dds::SubscriptionMatchedStatus& s) override {
@@ -102,7 +101,6 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
   }
 
   void on_data_available(dds::DataReader* r) override {
-    if (r == beacon_reader_) return take_beacons(r);
     auto it = reader_robot_.find(r);
     if (it == reader_robot_.end()) return;
     const int robot = it->second;
@@ -311,7 +309,6 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
   std::condition_variable cv_;
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
-  dds::DataReader* beacon_reader_ = nullptr;
   std::vector<int> cmd_matched_;
   std::vector<int> sensors_matched_;
   std::vector<bool> have_;
@@ -453,12 +450,9 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
     commands[i]->set_listener(&inbox);
     inbox.sync_matches(sensors[i], commands[i], i);  // what matched before the listener
   }
-  dds::DataReader* beacon_reader =
-      participant.reader<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state",
-                                                                      nullptr);
-  inbox.set_beacon_reader(beacon_reader);
-  beacon_reader->set_listener(&inbox);
-  inbox.on_data_available(beacon_reader);  // whatever came before the listener
+  // Heard from the reader's first moment: the beacon's first state may be waiting for it.
+  participant.subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
+      bus::kBeaconsTopic, "state", [&inbox](dds::DataReader* r) { inbox.take_beacons(r); });
   dds::DataWriter* clock = participant.writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
   dds::DataWriter* truth = participant.writer<levyswarm_msgs::msg::GroundTruthPubSubType>(
       bus::kGroundTruthTopic, "events");

@@ -128,30 +128,31 @@ void BusTap::subscribe_pending() {
     // Payloads of any size, allocated as they come (the raw type has no fixed size).
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
     qos.data_sharing().off();
-    dds::DataReader* reader = subscriber_->create_datareader(topic, qos, nullptr);
-    if (!reader) continue;
-
-    Subscription sub;
-    sub.channel.topic = d.topic;
-    sub.channel.dds_type = d.type;
-    sub.channel.ros_name = ros_name_of_dds_type(d.type);
-    sub.channel.reliable = d.reliable;
-    sub.channel.transient_local = d.transient_local;
-    const auto schema = ros2idl_schema(sub.channel.ros_name);
-    sub.stamped = schema && schema->starts_with_stamp;
+    Subscription* sub = nullptr;
     {
       std::lock_guard lock(mutex_);
       if (closed_) return;
-      sub.channel.index = static_cast<int>(stats_.topics);
+      sub = &subscriptions_[d.topic];
+      sub->channel.topic = d.topic;
+      sub->channel.dds_type = d.type;
+      sub->channel.ros_name = ros_name_of_dds_type(d.type);
+      sub->channel.reliable = d.reliable;
+      sub->channel.transient_local = d.transient_local;
+      const auto schema = ros2idl_schema(sub->channel.ros_name);
+      sub->stamped = schema && schema->starts_with_stamp;
+      sub->status = d.topic == bus::kStatusTopic;
+      sub->channel.index = static_cast<int>(stats_.topics);
       if (!schema) ++stats_.without_schema;
       ++stats_.topics;
-      for (auto* s : sinks_) s->on_channel(sub.channel);
-      subscriptions_[reader] = sub;
-      if (d.topic == bus::kStatusTopic) status_reader_ = reader;
+      for (auto* s : sinks_) s->on_channel(sub->channel);
+      sub->listener = std::make_unique<bus::OnData>([this, sub](dds::DataReader* r) { take(*sub, r); });
     }
-    // The listener last (no callback sees a half-made subscription), then whatever came before.
-    reader->set_listener(this);
-    on_data_available(reader);
+    // Its listener from the first moment: nothing arrives unheard (transient local history
+    // comes at once), and only the listener takes (bus::OnData).
+    dds::DataReader* reader =
+        subscriber_->create_datareader(topic, qos, sub->listener.get(), dds::StatusMask::data_available());
+    std::lock_guard lock(mutex_);
+    sub->reader = reader;
   }
   if (!later.empty()) {
     std::lock_guard lock(pending_mutex_);
@@ -159,22 +160,23 @@ void BusTap::subscribe_pending() {
   }
 }
 
-void BusTap::on_data_available(dds::DataReader* reader) {
+// Takes with no lock of ours held: Fast DDS holds the reader's while it calls the listener,
+// and close() takes from its own thread (see bus::OnData).
+void BusTap::take(const Subscription& sub, dds::DataReader* reader) {
   RawSample sample;
   dds::SampleInfo info;
-  std::lock_guard lock(mutex_);
-  auto it = subscriptions_.find(reader);
-  if (it == subscriptions_.end() || closed_) return;
   while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    std::lock_guard lock(mutex_);
+    if (closed_) return;
     int64_t t = latest_ns_;
-    if (it->second.stamped) {
+    if (sub.stamped) {
       if (const auto s = leading_stamp_ns(sample.bytes)) t = *s;
     }
     latest_ns_ = std::max(latest_ns_, t);
-    for (auto* s : sinks_) s->on_message(it->second.channel, t, sample.bytes);
+    for (auto* s : sinks_) s->on_message(sub.channel, t, sample.bytes);
     ++stats_.messages;
-    if (reader == status_reader_) note_status(sample.bytes);
+    if (sub.status) note_status(sample.bytes);
   }
 }
 
@@ -192,16 +194,18 @@ void BusTap::note_status(const std::string& bytes) {
 void BusTap::close() {
   stop_ = true;
   if (thread_.joinable()) thread_.join();
-  std::vector<dds::DataReader*> readers;
+  std::vector<std::pair<dds::DataReader*, const Subscription*>> readers;
   {
     std::lock_guard lock(mutex_);
     if (closed_) return;
-    for (const auto& [r, s] : subscriptions_) readers.push_back(r);
+    for (const auto& [topic, s] : subscriptions_)
+      if (s.reader) readers.emplace_back(s.reader, &s);
   }
-  // Whatever is still in the readers' queues goes to the sinks; then no more callbacks.
-  for (auto* r : readers) {
+  // No more callbacks; then whatever the readers still hold goes to the sinks (after a callback
+  // still running, which holds the reader).
+  for (auto [r, s] : readers) {
     r->set_listener(nullptr);
-    on_data_available(r);
+    take(*s, r);
   }
   std::lock_guard lock(mutex_);
   closed_ = true;

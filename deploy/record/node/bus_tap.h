@@ -66,8 +66,8 @@ class McapSink : public TapSink {
   std::string error_;
 };
 
-// A participant listener is also a reader listener (through SubscriberListener): one object
-// hears discovery and data.
+// The tap hears discovery as its participant's listener, and each topic's data through that
+// topic's reader's own listener.
 class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   /// Joins the bus (bus.name defaults to "tap") and feeds sinks (which must outlive the tap).
@@ -85,7 +85,6 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
 
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* p,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
  private:
   struct Discovered {
@@ -96,9 +95,13 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   };
   struct Subscription {
     TapChannel channel;
-    bool stamped = false;
+    bool stamped = false;  ///< timed by its leading stamp
+    bool status = false;   ///< rt/swarm/status
+    std::unique_ptr<bus::OnData> listener;
+    eprosima::fastdds::dds::DataReader* reader = nullptr;  ///< null until made
   };
   void subscribe_pending();
+  void take(const Subscription& sub, eprosima::fastdds::dds::DataReader* reader);
   void note_status(const std::string& bytes);
 
   std::mutex pending_mutex_;  // only around pending_: taken inside Fast DDS's discovery
@@ -106,7 +109,7 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   std::map<std::string, bool> known_topics_;  // the subscribing thread's own
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::mutex mutex_;  // subscriptions, sinks, stats
-  std::map<eprosima::fastdds::dds::DataReader*, Subscription> subscriptions_;
+  std::map<std::string, Subscription> subscriptions_;  // by topic; a node never moves
   std::vector<TapSink*> sinks_;
   int64_t latest_ns_ = 0;
   TapStats stats_;
@@ -116,7 +119,6 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::atomic<bool> stop_{false};
   std::atomic<bool> swarm_finished_{false};
-  eprosima::fastdds::dds::DataReader* status_reader_ = nullptr;
   std::thread thread_;
 };
 

@@ -47,7 +47,7 @@ struct PendingClaim {
 // The persisted state: what was judged up to closed_step. Text, one target per line.
 constexpr const char* kStateMagic = "levyswarm-beacon-state-1";
 
-class Service : public dds::DataReaderListener {
+class Service {
  public:
   Service(const world::Scenario& sc, uint64_t run_hash, int period, int64_t dt_ns,
           std::string state_file)
@@ -101,22 +101,23 @@ class Service : public dds::DataReaderListener {
     if (!state_file_.empty()) std::remove(state_file_.c_str());
   }
 
-  void attach(dds::DataReader* claims, dds::DataReader* truth, dds::DataReader* clock,
-              dds::DataReader* status, dds::DataWriter* states, dds::DataWriter* acks) {
-    claims_ = claims;
-    truth_ = truth;
-    clock_ = clock;
-    status_ = status;
+  // Before the readers exist: their listeners answer on these.
+  void attach(dds::DataWriter* states, dds::DataWriter* acks) {
     states_ = states;
     acks_ = acks;
   }
 
-  void on_data_available(dds::DataReader* r) override {
+  enum class Input { kClaims, kTruth, kClock, kStatus };
+  // Called by each reader's own listener (bus::Participant::subscribe), the only taker of its
+  // samples (see bus::OnData).
+  void heard(Input input, dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    if (r == claims_) take_claims();
-    else if (r == truth_) take_truth();
-    else if (r == clock_) take_clock();
-    else if (r == status_) take_status();
+    switch (input) {
+      case Input::kClaims: take_claims(r); break;
+      case Input::kTruth: take_truth(r); break;
+      case Input::kClock: take_clock(r); break;
+      case Input::kStatus: take_status(r); break;
+    }
     close_ready_steps();
   }
 
@@ -157,10 +158,10 @@ class Service : public dds::DataReaderListener {
   }
 
  private:
-  void take_claims() {
+  void take_claims(dds::DataReader* r) {
     levyswarm_msgs::msg::Claim c;
     dds::SampleInfo info;
-    while (claims_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+    while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       levyswarm_msgs::msg::ClaimAck ack;
       ack.robot_id(c.robot_id());
@@ -179,10 +180,10 @@ class Service : public dds::DataReaderListener {
     }
   }
 
-  void take_truth() {
+  void take_truth(dds::DataReader* r) {
     levyswarm_msgs::msg::GroundTruth g;
     dds::SampleInfo info;
-    while (truth_->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
+    while (r->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       StepTruth t;
       t.time_s = g.time();
@@ -195,10 +196,10 @@ class Service : public dds::DataReaderListener {
     }
   }
 
-  void take_clock() {
+  void take_clock(dds::DataReader* r) {
     rosgraph_msgs::msg::Clock c;
     dds::SampleInfo info;
-    while (clock_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+    while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       const int64_t ns = bus::stamp_ns(c.clock());
       if (ns > 0) clock_step_ = std::max<uint64_t>(clock_step_, static_cast<uint64_t>(ns / dt_ns_));
@@ -213,10 +214,10 @@ class Service : public dds::DataReaderListener {
     }
   }
 
-  void take_status() {
+  void take_status(dds::DataReader* r) {
     levyswarm_msgs::msg::RunStatus s;
     dds::SampleInfo info;
-    while (status_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
       if (!v.error.empty()) error_ = v.error;
@@ -299,10 +300,6 @@ class Service : public dds::DataReaderListener {
   world::BeaconSet beacons_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  dds::DataReader* claims_ = nullptr;
-  dds::DataReader* truth_ = nullptr;
-  dds::DataReader* clock_ = nullptr;
-  dds::DataReader* status_ = nullptr;
   dds::DataWriter* states_ = nullptr;
   dds::DataWriter* acks_ = nullptr;
   std::map<uint64_t, std::vector<PendingClaim>> pending_;
@@ -327,24 +324,31 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
   bo.name = "beacon";
   bo.participant_id = bus::kBeaconParticipantId;
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
-  // The service outlives the participant: DDS threads may call its listener until then.
+  // The service outlives the participant: DDS threads may call it until then.
   Service service(sc, run_hash, o.control_period_steps, dt_ns, o.state_file);
   service.restore();
   bus::Participant participant(bo);
 
   auto* states = participant.writer<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
   auto* acks = participant.writer<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
-  auto* claims = participant.reader<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
-  auto* truth = participant.reader<levyswarm_msgs::msg::GroundTruthPubSubType>(bus::kGroundTruthTopic, "events");
-  auto* clock = participant.reader<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
-  auto* status = participant.reader<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
-  service.attach(claims, truth, clock, status, states, acks);
+  service.attach(states, acks);
   // The first state (nothing found, nothing closed) tells the world the beacon is up.
   service.publish_state();
-  for (auto* r : {claims, truth, clock, status}) r->set_listener(&service);
-  for (auto* r : {claims, truth, clock, status}) service.on_data_available(r);  // arrived earlier
+  using Input = Service::Input;
+  auto heard = [&service](Input input) {
+    return [&service, input](dds::DataReader* r) { service.heard(input, r); };
+  };
+  dds::DataReader* readers[] = {
+      participant.subscribe<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events",
+                                                                  heard(Input::kClaims)),
+      participant.subscribe<levyswarm_msgs::msg::GroundTruthPubSubType>(
+          bus::kGroundTruthTopic, "events", heard(Input::kTruth)),
+      participant.subscribe<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state",
+                                                                 heard(Input::kClock)),
+      participant.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state",
+                                                                      heard(Input::kStatus))};
   const bool done = service.wait_done(stop);
-  for (auto* r : {claims, truth, clock, status}) r->set_listener(nullptr);
+  for (auto* r : readers) r->set_listener(nullptr);
   // The run is over: nothing to restore, and a next run must not start from it.
   if (done) service.remove_state_file();
   return service.stats();

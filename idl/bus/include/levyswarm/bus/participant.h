@@ -3,10 +3,13 @@
 // (config/dds_profiles.xml), an explicit participant id, and the discovery the user chose:
 // multicast (default) or a Fast DDS Discovery Server.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -48,6 +51,20 @@ struct BusOptions {
   std::string security_dir;
 };
 
+/// A reader's listener that hands each arrival to one function. Fast DDS calls it holding the
+/// reader's lock, so the function may take the reader's samples under a lock of its own; a take
+/// from any other thread must not hold that lock (a reader's lock waited for under it, while
+/// the listener waits for it under the reader's: an agent hung so in CI).
+class OnData : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Fn = std::function<void(eprosima::fastdds::dds::DataReader*)>;
+  explicit OnData(Fn fn) : fn_(std::move(fn)) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader* r) override { fn_(r); }
+
+ private:
+  Fn fn_;
+};
+
 /// The XML profile file that BusOptions resolves to.
 std::string resolve_profiles_file(const BusOptions& options);
 
@@ -81,6 +98,17 @@ class Participant {
     return make_reader(topic_for<PubSubType>(topic), qos_profile, listener, mask);
   }
 
+  /// A reader on topic whose arrivals go to on_data from the moment it exists: nothing comes
+  /// before its listener, so nobody need take what came earlier (see OnData). on_data runs on
+  /// Fast DDS threads until the participant is gone, and what it uses must outlive it.
+  template <class PubSubType>
+  eprosima::fastdds::dds::DataReader* subscribe(const std::string& topic, const std::string& qos_profile,
+                                                OnData::Fn on_data) {
+    listeners_.push_back(std::make_unique<OnData>(std::move(on_data)));
+    return make_reader(topic_for<PubSubType>(topic), qos_profile, listeners_.back().get(),
+                       eprosima::fastdds::dds::StatusMask::data_available());
+  }
+
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   const std::string& name() const { return name_; }
 
@@ -110,6 +138,7 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<std::unique_ptr<OnData>> listeners_;  // subscribe()'s; outlive the readers
 };
 
 }  // namespace levyswarm::bus

@@ -119,15 +119,10 @@ class Node {
 
   void on_status(dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    levyswarm_msgs::msg::RunStatus s;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
-      if (!v.error.empty()) error_ = v.error;
-      if (v.ends_run) done_ = true;
-      cv_.notify_all();
-    }
+    const bus::StatusVerdict v = bus::take_status(*r, run_hash_);
+    if (!v.error.empty()) error_ = v.error;
+    if (v.ends_run) done_ = true;
+    cv_.notify_all();
   }
 
   // Answers every command whose claim was never acknowledged, after the timeout.

@@ -21,6 +21,7 @@
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
+#include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
 
@@ -166,6 +167,70 @@ TEST(BeaconNode, StartsAndStopsWhileTheClockPoursIn) {
     std::this_thread::sleep_for(20ms);
     drain<levyswarm_msgs::msg::BeaconStates>(states);
   }
+}
+
+// Runs a node that must end by itself, within 10 s (or the test ends the process, as above).
+template <class Run>
+auto ends_within_10_s(const char* what, Run run) {
+  auto node = std::async(std::launch::async, run);
+  if (node.wait_for(10s) != std::future_status::ready) {
+    std::fprintf(stderr, "FAIL: %s did not end by itself within 10 s\n", what);
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+  return node.get();
+}
+
+// The world's rt/swarm/status, as it says it for a run of config_hash in phase.
+void say_status(dds::DataWriter* w, uint64_t config_hash, bus::RunPhase phase) {
+  levyswarm_msgs::msg::RunStatus s;
+  s.seed(1);
+  s.config_hash(config_hash);
+  s.robots(2);
+  s.phase(static_cast<uint8_t>(phase));
+  w->write(&s);
+}
+
+// Both hear rt/swarm/status from the moment they start (transient local: said before they
+// came): a run of another configuration is refused, a finished run ends them.
+TEST(AgentNode, RefusesAnotherConfigurationAndEndsWithTheRun) {
+  bus::Participant world(bus_options("world", bus::kWorldParticipantId));
+  auto* status = world.writer<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  agent_node::AgentNodeOptions o;
+  o.bus = bus_options("");
+  o.robot_ids = {0};
+  const std::atomic<bool> never{false};
+  auto agent = [&] { return agent_node::run_agents(agents::ControllerParams{}, 7, o, never); };
+  say_status(status, 8, bus::RunPhase::kRunning);
+  try {
+    ends_within_10_s("an agent told of another configuration", agent);
+    ADD_FAILURE() << "an agent of configuration 7 served a world of configuration 8";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("different configuration"), std::string::npos) << e.what();
+  }
+  say_status(status, 7, bus::RunPhase::kFinished);
+  EXPECT_EQ(ends_within_10_s("an agent told the run is finished", agent).frames, 0u);
+}
+
+TEST(BeaconNode, RefusesAnotherConfigurationAndEndsWithTheRun) {
+  const config::RunConfig run = config::parse_run_config("robots: 2\ntargets: 2\n", "two.yaml");
+  const cli::Trial trial = cli::make_trial(run);
+  const uint64_t hash = config::run_hash(run);
+  bus::Participant world(bus_options("world", bus::kWorldParticipantId));
+  auto* status = world.writer<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  beacon_node::BeaconNodeOptions o;
+  o.bus = bus_options("");
+  const std::atomic<bool> never{false};
+  auto beacon = [&] { return beacon_node::run_beacon(trial.scenario, hash, o, never); };
+  say_status(status, hash + 1, bus::RunPhase::kRunning);
+  try {
+    ends_within_10_s("a beacon told of another configuration", beacon);
+    ADD_FAILURE() << "the beacon served a world of another configuration";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("different configuration"), std::string::npos) << e.what();
+  }
+  say_status(status, hash, bus::RunPhase::kFinished);
+  EXPECT_EQ(ends_within_10_s("a beacon told the run is finished", beacon).claims, 0u);
 }
 
 }  // namespace

@@ -215,15 +215,10 @@ class Service {
   }
 
   void take_status(dds::DataReader* r) {
-    levyswarm_msgs::msg::RunStatus s;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const bus::StatusVerdict v = bus::judge_status(s, run_hash_);
-      if (!v.error.empty()) error_ = v.error;
-      if (v.ends_run) done_ = true;
-      cv_.notify_all();
-    }
+    const bus::StatusVerdict v = bus::take_status(*r, run_hash_);
+    if (!v.error.empty()) error_ = v.error;
+    if (v.ends_run) done_ = true;
+    cv_.notify_all();
   }
 
   // Judges every control step the clock has passed whose ground truth is here.

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include <fastdds/dds/subscriber/DataReader.hpp>
+
 #include "levyswarm_msgs/msg/RunStatus.h"
 
 namespace levyswarm::bus {
@@ -19,5 +21,9 @@ struct StatusVerdict {
 
 /// Judges a status sample against the configuration hash this process resolved.
 StatusVerdict judge_status(const levyswarm_msgs::msg::RunStatus& status, uint64_t run_hash);
+
+/// Takes every status sample waiting on reader (an rt/swarm/status reader) and judges them:
+/// the run ends if any says so; the error is the last one.
+StatusVerdict take_status(eprosima::fastdds::dds::DataReader& reader, uint64_t run_hash);
 
 }  // namespace levyswarm::bus

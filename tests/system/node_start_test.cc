@@ -11,6 +11,7 @@
 #include <future>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <gtest/gtest.h>
@@ -107,8 +108,8 @@ TEST(AgentNode, StartsAnswersAndStopsWhileFramesPourIn) {
   bus::Participant body(bus_options("bridge_0", bus::kLastBridgeParticipantId));
   auto* sensors = body.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(0), "lockstep");
   auto* cmd = body.reader<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(0), "lockstep");
-  // As fast as it can: best effort, the sensors' delivery is short (the old agent hung within
-  // 60 starts in 9 of 10 runs so, 4 of 12 with a pause after every write).
+  // Bursts of 64: best effort, a frame's delivery is short. The old agent hung within 60
+  // starts in 9 of 10 runs with bursts, in 4 of 12 with a pause after every write.
   Pump pump(64, [sensors](uint64_t step) {
     levyswarm_msgs::msg::Sensors m;
     m.step(step);

@@ -90,18 +90,24 @@ void drain(dds::DataReader* r) {
   }
 }
 
-// Stops a node and waits 5 s for it. A deadlocked thread cannot be joined: the test reports
-// it and ends the process.
+// The node's result, if it comes within limit. A deadlocked thread cannot be joined: else the
+// test says failure (what) and ends the process.
 template <class T>
-T stop_within_5_s(std::atomic<bool>& stop, std::future<T>& node, const char* what, int round) {
-  stop = true;
-  if (node.wait_for(5s) != std::future_status::ready) {
-    std::fprintf(stderr, "FAIL: %s did not return within 5 s of stop in round %d (stuck: a deadlock)\n",
-                 what, round);
+T within(std::future<T>& node, std::chrono::seconds limit, const std::string& what) {
+  if (node.wait_for(limit) != std::future_status::ready) {
+    std::fprintf(stderr, "FAIL: %s\n", what.c_str());
     std::fflush(stderr);
     std::_Exit(1);
   }
   return node.get();
+}
+
+// Stops a node and waits 5 s for it.
+template <class T>
+T stop_within_5_s(std::atomic<bool>& stop, std::future<T>& node, const char* what, int round) {
+  stop = true;
+  return within(node, 5s, std::string(what) + " did not return within 5 s of stop in round " +
+                              std::to_string(round) + " (stuck: a deadlock)");
 }
 
 TEST(AgentNode, StartsAnswersAndStopsWhileFramesPourIn) {
@@ -170,16 +176,11 @@ TEST(BeaconNode, StartsAndStopsWhileTheClockPoursIn) {
   }
 }
 
-// Runs a node that must end by itself, within 10 s (or the test ends the process, as above).
+// Runs a node that must end by itself, within 10 s.
 template <class Run>
 auto ends_within_10_s(const char* what, Run run) {
   auto node = std::async(std::launch::async, run);
-  if (node.wait_for(10s) != std::future_status::ready) {
-    std::fprintf(stderr, "FAIL: %s did not end by itself within 10 s\n", what);
-    std::fflush(stderr);
-    std::_Exit(1);
-  }
-  return node.get();
+  return within(node, 10s, std::string(what) + " did not end by itself within 10 s");
 }
 
 // The world's rt/swarm/status, as it says it for a run of config_hash in phase.

@@ -189,9 +189,9 @@ class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
     int progress = -1;
     auto deadline = Clock::now() + patience;
     for (;;) {
-      // Fewer missing is progress; the beacon counts as one.
+      // Fewer missing is progress; the beacon counts as one (1: everyone is here).
       const int present = (have_beacons_ ? 1 : 0) - static_cast<int>(missing_nts().size());
-      if (have_beacons_ && present == 1) return true;
+      if (present == 1) return true;
       if (present > progress) {
         progress = present;
         deadline = Clock::now() + patience;

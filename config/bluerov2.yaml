@@ -64,7 +64,7 @@ controller:
     k_rep: 0.5
     rho0_m: 1.5
   pheromone:
-    enabled: true
+    model: disperse         # off | avoid | disperse | decay (docs/experiments.md, "Pheromone models")
   catching:
     catch_range_m: 0.5
     approach_timeout_s: 20

@@ -55,7 +55,7 @@ controller:
     mantegna_n: 100
     length_unit_m: 1.0      # one unit of |z|
     max_step_m: 28.28       # the arena's diagonal
-    fixed_step_m: 1.0       # the FL baseline's step
+    fixed_step_m: mean      # FL's step: the mean step of this Levy walk (sample-steps --summary)
   turn:
     turn_rate_stddev_radps: 1.5   # omega ~ N(0, 1.5) for each L = 0 phase (eq. 9)
     turn_duration_s: 1.0
@@ -65,8 +65,10 @@ controller:
   potential_field:          # Khatib's repulsion, on for levy+apf only
     k_rep: 0.5
     rho0_m: 1.5
+    mobility_mps_per_n: 1.0 # speed = min_speed + mobility x |F|, up to speed_mps (section IV-A)
+    min_speed_mps: 0.1
   pheromone:
-    enabled: true
+    model: disperse         # off | avoid | disperse | decay (docs/experiments.md, "Pheromone models")
   catching:
     catch_range_m: 0.5
     approach_timeout_s: 20

@@ -67,7 +67,7 @@ controller:
     k_rep: 0.5
     rho0_m: 0.3
   pheromone:
-    enabled: true
+    model: disperse         # off | avoid | disperse | decay (docs/experiments.md, "Pheromone models")
   catching:
     catch_range_m: 0.1
     approach_timeout_s: 20

@@ -80,7 +80,7 @@ controller:
     alpha: 1.0
     length_unit_m: 1.0
     max_step_m: 30.0        # about the volume's diagonal
-    fixed_step_m: 1.0
+    fixed_step_m: mean      # FL: the mean step of the Levy walk
   avoidance:
     ir_threshold_m: 0.8
     forward_half_angle_deg: 50

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace levyswarm::agents {
 
@@ -16,6 +18,24 @@ std::string_view to_string(Mode m) {
     case Mode::kAvoidingPheromone: return "avoiding_pheromone";
   }
   return "?";
+}
+
+std::string_view to_string(PheromoneModel m) {
+  switch (m) {
+    case PheromoneModel::kOff: return "off";
+    case PheromoneModel::kAvoid: return "avoid";
+    case PheromoneModel::kDisperse: return "disperse";
+    case PheromoneModel::kDecay: return "decay";
+  }
+  return "?";
+}
+
+PheromoneModel pheromone_model_from_string(std::string_view name) {
+  for (PheromoneModel m : {PheromoneModel::kOff, PheromoneModel::kAvoid, PheromoneModel::kDisperse,
+                           PheromoneModel::kDecay})
+    if (name == to_string(m)) return m;
+  throw std::invalid_argument("unknown pheromone model '" + std::string(name) +
+                              "' (allowed: off, avoid, disperse, decay)");
 }
 
 namespace {
@@ -97,6 +117,20 @@ MotionCommand steer(const ControllerParams& p, double heading_error_rad) {
   return c;
 }
 
+// Eq. 9 for the steering states (2D): x' = L k cos(theta), theta' = (1 - L) omega, so a robot
+// either turns in place or translates, never both: it turns toward the wanted heading until it
+// is within align_tolerance_rad of it, then goes straight at speed_mps.
+MotionCommand drive(const ControllerParams& p, double heading_error_rad, double speed_mps) {
+  const double err = wrap_angle(heading_error_rad);
+  MotionCommand c;
+  if (std::abs(err) > p.align_tolerance_rad)
+    c.angular_radps = std::clamp(p.heading_gain_per_s * err, -p.max_turn_rate_radps,
+                                 p.max_turn_rate_radps);
+  else
+    c.linear_mps = speed_mps;
+  return c;
+}
+
 void begin_walk(const ControllerParams& p, ControllerState& s, Rng& rng) {
   s.mode = Mode::kCollisionAvoidance;
   start_walk(s.wave, sample_step_m(p.steps, rng), p.speed_mps);
@@ -107,6 +141,15 @@ void begin_turn(const ControllerParams& p, ControllerState& s, double omega_radp
   s.mode = Mode::kTurning;
   s.turn_rate_radps = std::clamp(omega_radps, -p.max_turn_rate_radps, p.max_turn_rate_radps);
   start_turn(s.wave, p.turn.turn_duration_s);
+  ++s.counters.turns;
+}
+
+// A turn phase (L = 0) that ends facing heading_rad (body frame), at the fastest rate.
+void begin_turn_to(const ControllerParams& p, ControllerState& s, double heading_rad) {
+  const double angle = wrap_angle(heading_rad);
+  s.mode = Mode::kTurning;
+  s.turn_rate_radps = angle >= 0.0 ? p.max_turn_rate_radps : -p.max_turn_rate_radps;
+  start_turn(s.wave, std::abs(angle) / p.max_turn_rate_radps);
   ++s.counters.turns;
 }
 
@@ -225,18 +268,22 @@ int depth_limit(const ControllerParams& p, const SensorFrame& f, double dz) {
 // The catching-target rules of 2D and 3D alike (section IV-C): a robot that hears an unfound
 // target approaches it; when that target is found (its pheromone is on) or lost, or the approach
 // takes too long (then it is ignored for a while), the robot turns away to search elsewhere.
+// may_enter: whether the robot's state lets it start an approach (Fig. 4: from walking).
 enum class Catching { kNo, kApproach, kTurnAway };
 Catching update_catching(const ControllerParams& p, ControllerState& s, const CleanFrame& f,
-                         double dt_s, const BeaconReading*& target) {
+                         double dt_s, bool may_enter, const BeaconReading*& target) {
   if (s.mode == Mode::kCatchingTarget && !find_unfound(f, s.target_id)) {
     s.target_id = -1;
+    s.approached_id = -1;
     return Catching::kTurnAway;
   }
-  if (s.mode != Mode::kCatchingTarget) {
+  if (s.mode != Mode::kCatchingTarget && may_enter) {
     if (const BeaconReading* b = nearest_unfound(f, s)) {
       s.mode = Mode::kCatchingTarget;
       s.target_id = b->target_id;
-      s.approach_s = 0.0;
+      // An approach an obstacle interrupted goes on with its clock, so the timeout still holds.
+      if (b->target_id != s.approached_id) s.approach_s = 0.0;
+      s.approached_id = b->target_id;
     }
   }
   if (s.mode != Mode::kCatchingTarget) return Catching::kNo;
@@ -244,11 +291,49 @@ Catching update_catching(const ControllerParams& p, ControllerState& s, const Cl
   if (s.approach_s > p.catching.approach_timeout_s) {
     s.ignored_until_s.emplace_back(s.target_id, s.time_s + p.catching.ignore_after_timeout_s);
     s.target_id = -1;
+    s.approached_id = -1;
     ++s.counters.approaches_abandoned;
     return Catching::kTurnAway;
   }
   target = find_unfound(f, s.target_id);
   return Catching::kApproach;
+}
+
+// Disperse model: the repelling signals heard now that were not heard at the last step, as a
+// direction away from them (nearer ones weigh more), in the body frame; zero when none is new.
+// Every model but disperse returns zero.
+Eigen::Vector3d newly_entered_signals(const ControllerParams& p, ControllerState& s,
+                                      const CleanFrame& f) {
+  Eigen::Vector3d away = Eigen::Vector3d::Zero();
+  if (p.pheromone.model != PheromoneModel::kDisperse) return away;
+  std::vector<int32_t> heard;
+  for (const auto& b : f.beacons) {
+    if (!b.repelling) continue;
+    heard.push_back(b.target_id);
+    if (std::binary_search(s.pheromone_heard.begin(), s.pheromone_heard.end(), b.target_id))
+      continue;
+    const double ce = std::cos(b.elevation_rad);
+    away -= Eigen::Vector3d(ce * std::cos(b.bearing_rad), ce * std::sin(b.bearing_rad),
+                            std::sin(b.elevation_rad)) /
+            std::max(b.range_m, 0.05);
+  }
+  std::sort(heard.begin(), heard.end());
+  heard.erase(std::unique(heard.begin(), heard.end()), heard.end());
+  s.pheromone_heard = std::move(heard);
+  return away;
+}
+
+// Avoid and decay models: away from every repelling signal heard, nearer ones weighing more (the
+// floor keeps a reading at range 0 finite); zero for the other models or when none is heard.
+Eigen::Vector3d away_from_signals(const ControllerParams& p, const CleanFrame& f) {
+  Eigen::Vector3d away = Eigen::Vector3d::Zero();
+  if (p.pheromone.model != PheromoneModel::kAvoid && p.pheromone.model != PheromoneModel::kDecay)
+    return away;
+  for (const auto& b : f.beacons) {
+    if (!b.repelling) continue;
+    away -= unit_from(b.bearing_rad, b.elevation_rad) / std::max(b.range_m, 0.05);
+  }
+  return away;
 }
 
 MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const SensorFrame& frame,
@@ -258,8 +343,9 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
     s.started = true;
     begin_turn_3d(p, s, rng, 0, nan);
   }
+  const Eigen::Vector3d entered = newly_entered_signals(p, s, f);
   const BeaconReading* target = nullptr;
-  const Catching catching = update_catching(p, s, f, dt_s, target);
+  const Catching catching = update_catching(p, s, f, dt_s, true, target);
   if (catching == Catching::kTurnAway) {
     begin_turn_3d(p, s, rng, 0, nan);
     return bound_command(turning_command(s, dt_s), p);
@@ -277,6 +363,13 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
       ++s.counters.claims_sent;
     }
     return bound_command(c, p);
+  }
+
+  // Disperse: entering a signal's radius turns the vehicle away, then a fresh step.
+  if (entered.head<2>().squaredNorm() > 0.0) {
+    ++s.counters.dispersals;
+    begin_turn_3d(p, s, rng, 0, std::atan2(entered.y(), entered.x()));
+    return bound_command(turning_command(s, dt_s), p);
   }
 
   if (s.mode == Mode::kTurning) {
@@ -304,7 +397,12 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
     if (force.squaredNorm() > 0.0) {
       if (s.mode != Mode::kPotentialField) ++s.counters.field_entries;
       s.mode = Mode::kPotentialField;
-      return bound_command(steer_3d(p, force), p);
+      // The force's size sets the speed (section IV-A), its direction the heading.
+      MotionCommand c = steer_3d(p, force);
+      const double scale = field_speed_mps(force.norm(), p.potential_field, p.speed_mps) / p.speed_mps;
+      c.linear_mps *= scale;
+      c.vertical_mps *= scale;
+      return bound_command(c, p);
     }
     if (s.mode == Mode::kPotentialField) {
       begin_turn_3d(p, s, rng, 0, 0.0);  // a fresh direction, starting where the field left it
@@ -312,21 +410,15 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
     }
   }
 
-  if (p.pheromone.enabled) {
-    Eigen::Vector3d away = Eigen::Vector3d::Zero();
-    for (const auto& b : f.beacons) {
-      if (!b.repelling) continue;
-      away -= unit_from(b.bearing_rad, b.elevation_rad) / std::max(b.range_m, 0.05);
-    }
-    if (away.squaredNorm() > 0.0) {
-      if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
-      s.mode = Mode::kAvoidingPheromone;
-      return bound_command(steer_3d(p, away), p);
-    }
-    if (s.mode == Mode::kAvoidingPheromone) {
-      begin_turn_3d(p, s, rng, 0, 0.0);
-      begin_walk_3d(p, s, rng);
-    }
+  const Eigen::Vector3d away = away_from_signals(p, f);
+  if (away.squaredNorm() > 0.0) {
+    if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
+    s.mode = Mode::kAvoidingPheromone;
+    return bound_command(steer_3d(p, away), p);
+  }
+  if (s.mode == Mode::kAvoidingPheromone) {
+    begin_turn_3d(p, s, rng, 0, 0.0);
+    begin_walk_3d(p, s, rng);
   }
 
   s.mode = Mode::kCollisionAvoidance;
@@ -336,6 +428,106 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
   }
   advance(s.wave, dt_s);
   return bound_command(walk_command(s), p);
+}
+
+// The obstacle-avoidance turn of every moving 2D state: away from the blocked side at a
+// Gaussian rate no slower than min_avoid_turn_rate_radps.
+MotionCommand avoid_obstacle(const ControllerParams& p, ControllerState& s, const Blockage& b,
+                             double dt_s, Rng& rng) {
+  int sign = b.away_sign;
+  if (sign == 0) sign = rng.uniform01() < 0.5 ? -1 : 1;
+  const double magnitude = std::max(std::abs(draw_turn_rate(p.turn, p.max_turn_rate_radps, rng)),
+                                    p.avoidance.min_avoid_turn_rate_radps);
+  begin_turn(p, s, sign * magnitude);
+  return turning_command(s, dt_s);
+}
+
+// The 2D controller: the state machine of Fig. 4 (docs/experiments.md lists where it departs).
+MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const CleanFrame& f,
+                      double dt_s, Rng& rng) {
+  if (!s.started) {
+    // The initial state is the walking phase of a first step (section IV-A).
+    s.started = true;
+    begin_walk(p, s, rng);
+  }
+  const Eigen::Vector3d entered = newly_entered_signals(p, s, f);
+
+  // Catching target is entered from walking ("if the robot found the object of interest during
+  // the 'Collision Avoidance' state"), and from pheromone avoidance, since a detected unfound
+  // target wins over the pheromone.
+  const bool may_catch =
+      s.mode == Mode::kCollisionAvoidance || s.mode == Mode::kAvoidingPheromone;
+  const BeaconReading* target = nullptr;
+  const Catching catching = update_catching(p, s, f, dt_s, may_catch, target);
+  if (catching == Catching::kTurnAway) {
+    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+    return turning_command(s, dt_s);
+  }
+  const Blockage blockage = forward_blockage(p, f.ir_m);
+  if (catching == Catching::kApproach) {
+    if (target->range_m <= p.catching.catch_range_m) {
+      MotionCommand c;
+      c.claim_target = target->target_id;
+      ++s.counters.claims_sent;
+      return c;
+    }
+    // The approach avoids obstacles too; the robot comes back to the target from its next walk.
+    if (blockage.blocked) {
+      s.target_id = -1;
+      return avoid_obstacle(p, s, blockage, dt_s, rng);
+    }
+    return drive(p, target->bearing_rad, p.speed_mps);
+  }
+
+  // Disperse: entering a found target's signal turns the robot away from it, then a fresh step.
+  if (entered.head<2>().squaredNorm() > 0.0) {
+    ++s.counters.dispersals;
+    begin_turn_to(p, s, std::atan2(entered.y(), entered.x()));
+    return turning_command(s, dt_s);
+  }
+
+  if (s.mode == Mode::kTurning) {
+    if (s.wave.remaining_s > 0.0) return turning_command(s, dt_s);
+    begin_walk(p, s, rng);
+  }
+
+  // Every moving mode (L = 1) avoids obstacles first; meeting one ends the step early.
+  if (blockage.blocked) {
+    if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
+    return avoid_obstacle(p, s, blockage, dt_s, rng);
+  }
+
+  if (p.potential_field.enabled) {
+    const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
+    const double size = force.head<2>().norm();
+    if (size > 0.0) {
+      if (s.mode != Mode::kPotentialField) ++s.counters.field_entries;
+      s.mode = Mode::kPotentialField;
+      // Away along the force, as fast as the force says (section IV-A), within the body's limit.
+      return drive(p, std::atan2(force.y(), force.x()),
+                   field_speed_mps(size, p.potential_field, p.speed_mps));
+    }
+    if (s.mode == Mode::kPotentialField) begin_walk(p, s, rng);  // dispersed: a fresh step
+  }
+
+  const Eigen::Vector3d away = away_from_signals(p, f);
+  if (away.head<2>().squaredNorm() > 0.0) {
+    if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
+    s.mode = Mode::kAvoidingPheromone;
+    return drive(p, std::atan2(away.y(), away.x()), p.speed_mps);
+  }
+  if (s.mode == Mode::kAvoidingPheromone) begin_walk(p, s, rng);
+
+  // Walking the current step; when it is used up, L(t) drops to 0 and a turn begins.
+  s.mode = Mode::kCollisionAvoidance;
+  if (s.wave.remaining_s <= 0.0) {
+    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+    return turning_command(s, dt_s);
+  }
+  advance(s.wave, dt_s);
+  MotionCommand c;
+  c.linear_mps = p.speed_mps;
+  return c;
 }
 
 }  // namespace
@@ -356,84 +548,10 @@ MotionCommand step(const ControllerParams& p, ControllerState& s, const SensorFr
   const CleanFrame f = sanitize(frame, s.counters);
   s.time_s += dt_s;
   std::erase_if(s.ignored_until_s, [&](const auto& e) { return e.second <= s.time_s; });
-  if (p.three_d) return step_3d(p, s, frame, f, dt_s, rng);
-  if (!s.started) {
-    // The initial state is the walking phase of a first step (section IV-A).
-    s.started = true;
-    begin_walk(p, s, rng);
-  }
-
-  // Catching target has the highest priority: finding targets is the mission.
-  const BeaconReading* target = nullptr;
-  const Catching catching = update_catching(p, s, f, dt_s, target);
-  if (catching == Catching::kTurnAway) {
-    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
-    return bound_command(turning_command(s, dt_s), p);
-  }
-  if (catching == Catching::kApproach) {
-    MotionCommand c = steer(p, target->bearing_rad);
-    if (target->range_m <= p.catching.catch_range_m) {
-      c.linear_mps = 0.0;
-      c.claim_target = target->target_id;
-      ++s.counters.claims_sent;
-    }
-    return bound_command(c, p);
-  }
-
-  if (s.mode == Mode::kTurning) {
-    if (s.wave.remaining_s > 0.0) return bound_command(turning_command(s, dt_s), p);
-    begin_walk(p, s, rng);
-  }
-
-  // Every moving mode (L = 1) avoids obstacles first; meeting one ends the step early.
-  const Blockage blockage = forward_blockage(p, f.ir_m);
-  if (blockage.blocked) {
-    if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
-    int sign = blockage.away_sign;
-    if (sign == 0) sign = rng.uniform01() < 0.5 ? -1 : 1;
-    const double magnitude =
-        std::max(std::abs(draw_turn_rate(p.turn, p.max_turn_rate_radps, rng)),
-                 p.avoidance.min_avoid_turn_rate_radps);
-    begin_turn(p, s, sign * magnitude);
-    return bound_command(turning_command(s, dt_s), p);
-  }
-
-  if (p.potential_field.enabled) {
-    const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
-    if (force.head<2>().squaredNorm() > 0.0) {
-      if (s.mode != Mode::kPotentialField) ++s.counters.field_entries;
-      s.mode = Mode::kPotentialField;
-      return bound_command(steer(p, std::atan2(force.y(), force.x())), p);
-    }
-    if (s.mode == Mode::kPotentialField) begin_walk(p, s, rng);  // dispersed: a fresh step
-  }
-
-  if (p.pheromone.enabled) {
-    Eigen::Vector2d away = Eigen::Vector2d::Zero();
-    for (const auto& b : f.beacons) {
-      if (!b.repelling) continue;
-      // Nearer signals push harder; the floor keeps a reading at range 0 finite.
-      const double w = 1.0 / std::max(b.range_m, 0.05);
-      away -= w * Eigen::Vector2d(std::cos(b.bearing_rad), std::sin(b.bearing_rad));
-    }
-    if (away.squaredNorm() > 0.0) {
-      if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
-      s.mode = Mode::kAvoidingPheromone;
-      return bound_command(steer(p, std::atan2(away.y(), away.x())), p);
-    }
-    if (s.mode == Mode::kAvoidingPheromone) begin_walk(p, s, rng);
-  }
-
-  // Walking the current step; when it is used up, L(t) drops to 0 and a turn begins.
-  s.mode = Mode::kCollisionAvoidance;
-  if (s.wave.remaining_s <= 0.0) {
-    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
-    return bound_command(turning_command(s, dt_s), p);
-  }
-  advance(s.wave, dt_s);
-  MotionCommand c;
-  c.linear_mps = p.speed_mps;
-  return bound_command(c, p);
+  const MotionCommand c =
+      p.three_d ? step_3d(p, s, frame, f, dt_s, rng) : bound_command(step_2d(p, s, f, dt_s, rng), p);
+  s.counters.time_in_mode_s[static_cast<int>(s.mode)] += dt_s;
+  return c;
 }
 
 }  // namespace levyswarm::agents

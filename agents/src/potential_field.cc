@@ -20,6 +20,11 @@ Eigen::Vector3d repulsive_force(const Eigen::Vector3d& offset_m, const Potential
   return magnitude * (offset_m / rho_true);
 }
 
+double field_speed_mps(double force_n, const PotentialFieldParams& p, double max_speed_mps) {
+  if (!(force_n > 0.0)) return 0.0;
+  return std::min(max_speed_mps, p.min_speed_mps + p.mobility_mps_per_n * force_n);
+}
+
 Eigen::Vector3d offset_from_reading(const NeighbourReading& n) {
   // The neighbour is at range r along (bearing, elevation); q - q_neighbour points back.
   const double ce = std::cos(n.elevation_rad);

@@ -55,7 +55,10 @@ void validate(const ControllerParams& p) {
   non_negative(p.avoidance.ir_threshold_m, "avoidance.ir_threshold_m");
   positive(p.avoidance.forward_half_angle_rad, "avoidance.forward_half_angle_rad");
   non_negative(p.avoidance.min_avoid_turn_rate_radps, "avoidance.min_avoid_turn_rate_radps");
-  positive(p.potential_field.k_rep, "potential_field.k_rep");
+  non_negative(p.potential_field.k_rep, "potential_field.k_rep");
+  non_negative(p.potential_field.mobility_mps_per_n, "potential_field.mobility_mps_per_n");
+  non_negative(p.potential_field.min_speed_mps, "potential_field.min_speed_mps");
+  positive(p.align_tolerance_rad, "align_tolerance_rad");
   positive(p.potential_field.rho0_m, "potential_field.rho0_m");
   positive(p.potential_field.rho_min_m, "potential_field.rho_min_m");
   if (p.potential_field.rho_min_m >= p.potential_field.rho0_m)

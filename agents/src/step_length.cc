@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 namespace levyswarm::agents {
 
@@ -104,6 +107,24 @@ double sample_step_m(const StepLengthParams& p, Rng& rng) {
   // A NaN (impossible for valid params) or huge value becomes the cap, never a bad command.
   if (!(step < p.max_step_m)) return p.max_step_m;
   return step;
+}
+
+double mean_step_m(const StepLengthParams& p) {
+  if (p.generator == StepGenerator::kFixed) return std::min(p.fixed_step_m, p.max_step_m);
+  using Key = std::tuple<int, double, int, double, double, double, double, double>;
+  const Key key{static_cast<int>(p.generator), p.alpha, p.mantegna_n, p.mu, p.power_law_min,
+                p.power_law_max, p.length_unit_m, p.max_step_m};
+  static std::mutex mutex;
+  static std::map<Key, double> known;
+  std::lock_guard lock(mutex);
+  if (auto it = known.find(key); it != known.end()) return it->second;
+  // A stream of its own, never a robot's: the estimate is the same in every process.
+  Rng rng(named_stream_seed(0, "agents/mean_step"));
+  double sum = 0.0;
+  for (int i = 0; i < kMeanStepSamples; ++i) sum += sample_step_m(p, rng);
+  const double mean = sum / kMeanStepSamples;
+  known.emplace(key, mean);
+  return mean;
 }
 
 }  // namespace levyswarm::agents

@@ -235,6 +235,7 @@ void read_controller(Section c, RunConfig& run) {
   c.read("max_turn_rate_radps", p.max_turn_rate_radps, left_open(0.0, 100.0));
   c.read("max_vertical_mps", p.max_vertical_mps, non_negative());
   c.read("heading_gain_per_s", p.heading_gain_per_s, positive());
+  read_degrees(c, "align_tolerance_deg", p.align_tolerance_rad, left_open(0.0, 180.0));
   c.read("depth_margin_m", p.depth_margin_m, non_negative());
 
   Section st = c.child("steps");
@@ -252,7 +253,12 @@ void read_controller(Section c, RunConfig& run) {
   st.read("power_law_max", p.steps.power_law_max, positive());
   st.read("length_unit_m", p.steps.length_unit_m, positive());
   st.read("max_step_m", p.steps.max_step_m, positive());
-  st.read("fixed_step_m", p.steps.fixed_step_m, positive());
+  // Absent or "mean": the mean step of the Levy generator FL is compared with (controller_for).
+  if (st.has("fixed_step_m") &&
+      !(st.raw("fixed_step_m").IsScalar() && st.raw("fixed_step_m").Scalar() == "mean")) {
+    st.read("fixed_step_m", p.steps.fixed_step_m, positive());
+    run.fixed_step_given = true;
+  }
   st.finish();
 
   Section turn = c.child("turn");
@@ -268,13 +274,21 @@ void read_controller(Section c, RunConfig& run) {
   av.finish();
 
   Section pf = c.child("potential_field");
-  pf.read("k_rep", p.potential_field.k_rep, positive());
+  pf.read("k_rep", p.potential_field.k_rep, non_negative());
   pf.read("rho0_m", p.potential_field.rho0_m, positive());
   pf.read("rho_min_m", p.potential_field.rho_min_m, positive());
+  pf.read("mobility_mps_per_n", p.potential_field.mobility_mps_per_n, non_negative());
+  pf.read("min_speed_mps", p.potential_field.min_speed_mps, non_negative());
   pf.finish();
 
   Section ph = c.child("pheromone");
-  ph.read("enabled", p.pheromone.enabled);
+  std::string model(agents::to_string(p.pheromone.model));
+  ph.read("model", model, {"off", "avoid", "disperse", "decay"});
+  p.pheromone.model = agents::pheromone_model_from_string(model);
+  // enabled: false (older files) is the model off; enabled: true keeps the model.
+  bool enabled = true;
+  ph.read("enabled", enabled);
+  if (!enabled) p.pheromone.model = agents::PheromoneModel::kOff;
   ph.finish();
 
   Section ca = c.child("catching");
@@ -378,20 +392,38 @@ uint64_t run_hash(const RunConfig& run) {
   return h;
 }
 
+namespace {
+
+// An auto alpha resolved from target density (targets per arena area or volume) and r_v.
+void resolve_auto_alpha(const RunConfig& run, agents::ControllerParams& p) {
+  if (!run.alpha_auto || p.steps.generator == agents::StepGenerator::kFixed) return;
+  const auto& sc = run.scenario;
+  const double area = sc.arena.width_m * sc.arena.height_m;
+  const double r_v = sc.targets.sensing_range_m;
+  const double lambda =
+      p.three_d ? agents::mean_free_path_3d(std::max(sc.target_count, 1) / (area * sc.underwater.depth_m), r_v)
+                : agents::mean_free_path_2d(std::max(sc.target_count, 1) / area, r_v);
+  const agents::ExponentChoice choice = agents::optimal_exponent(lambda, r_v);
+  p.steps.alpha = choice.alpha;
+  p.steps.mu = choice.mu;
+}
+
+}  // namespace
+
+agents::ControllerParams levy_controller_for(const RunConfig& run) {
+  agents::ControllerParams p = agents::apply_strategy(run.controller, agents::Strategy::kLevy);
+  p.three_d = run.scenario.underwater.enabled;
+  resolve_auto_alpha(run, p);
+  return p;
+}
+
 agents::ControllerParams controller_for(const RunConfig& run) {
   agents::ControllerParams p = agents::apply_strategy(run.controller, run.strategy);
   p.three_d = run.scenario.underwater.enabled;
-  if (run.alpha_auto && p.steps.generator != agents::StepGenerator::kFixed) {
-    const auto& sc = run.scenario;
-    const double area = sc.arena.width_m * sc.arena.height_m;
-    const double r_v = sc.targets.sensing_range_m;
-    const double lambda =
-        p.three_d ? agents::mean_free_path_3d(std::max(sc.target_count, 1) / (area * sc.underwater.depth_m), r_v)
-                  : agents::mean_free_path_2d(std::max(sc.target_count, 1) / area, r_v);
-    const agents::ExponentChoice choice = agents::optimal_exponent(lambda, r_v);
-    p.steps.alpha = choice.alpha;
-    p.steps.mu = choice.mu;
-  }
+  resolve_auto_alpha(run, p);
+  // A fair baseline: FL walks the mean step of the Levy walk it is compared with (PAPER-NOTES).
+  if (p.steps.generator == agents::StepGenerator::kFixed && !run.fixed_step_given)
+    p.steps.fixed_step_m = agents::mean_step_m(levy_controller_for(run).steps);
   return p;
 }
 

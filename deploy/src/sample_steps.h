@@ -17,13 +17,19 @@ struct SampleStepsOptions {
   uint64_t count = 10000;
   uint64_t seed = 1;
   uint32_t robot_id = 0;  ///< the stream is (seed, robot id), as a robot's would be
+  /// Print a summary of step lengths in metres (|z| x unit, capped) instead of raw values:
+  /// mean, quantiles, the capped fraction and the fixed-length baseline's step.
+  bool summary = false;
+  /// Take the generator and its parameters from this scenario's Levy controller.
+  std::string scenario;
 };
 
 /// Adds the subcommand and its flags to app; the returned options are filled on parse.
 CLI::App* add_sample_steps(CLI::App& app, SampleStepsOptions& options);
 
-/// Writes count signed values (before |z| and capping), each on its own line, to out.
-/// Throws std::invalid_argument for out-of-range parameters.
+/// Writes count signed values (before |z| and capping), each on its own line, to out; with
+/// summary, one JSON object of step lengths in metres. Throws std::invalid_argument for
+/// out-of-range parameters and config::ConfigError for a bad scenario.
 void run_sample_steps(const SampleStepsOptions& options, std::ostream& out);
 
 }  // namespace levyswarm::cli

@@ -156,16 +156,29 @@ TEST(Controller, NeighbourBeyondRho0OrFieldOffIsIgnored) {
   EXPECT_EQ(levy.s.counters.field_entries, 0u);
 }
 
+// Ticks until the robot stops turning in place (eq. 9: a steering state turns, then goes).
+MotionCommand tick_until_moving(Dut& dut, const SensorFrame& f, int limit = 200) {
+  MotionCommand c = dut.tick(f);
+  for (int i = 0; i < limit && c.linear_mps == 0.0 && !c.claim_target; ++i) c = dut.tick(f);
+  return c;
+}
+
 TEST(Controller, CatchesATargetThenAvoidsItsPheromone) {
-  Dut dut(fixed_params());
+  ControllerParams p = fixed_params();
+  p.pheromone.model = PheromoneModel::kAvoid;
+  Dut dut(p);
   dut.tick();
   SensorFrame f = clear_frame();
   f.beacons.push_back({2, 0.9, 0.4, 0.0, false});
   MotionCommand c = dut.tick(f);
   EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
   EXPECT_EQ(dut.s.target_id, 2);
-  EXPECT_GT(c.angular_radps, 0.0) << "steers toward a target on the left";
-  EXPECT_GT(c.linear_mps, 0.0);
+  EXPECT_GT(c.angular_radps, 0.0) << "turns toward a target on the left";
+  EXPECT_EQ(c.linear_mps, 0.0) << "eq. 9: in place while the heading error is large";
+  f.beacons = {{2, 0.9, 0.05, 0.0, false}};
+  c = dut.tick(f);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.6) << "aligned: straight at k";
+  EXPECT_EQ(c.angular_radps, 0.0);
   EXPECT_FALSE(c.claim_target.has_value()) << "too far to claim";
   // Within the catch range it stops and claims, every step until the target is marked found.
   f.beacons = {{2, 0.3, 0.0, 0.0, false}};
@@ -180,18 +193,24 @@ TEST(Controller, CatchesATargetThenAvoidsItsPheromone) {
   c = dut.tick(f);
   EXPECT_EQ(dut.s.mode, Mode::kTurning);
   EXPECT_FALSE(c.claim_target.has_value());
-  // ...and once walking again, steers away from the pheromone.
+  // ...and once walking again, steers away from the pheromone: first by turning in place.
   for (int i = 0; i < 100 && dut.s.mode == Mode::kTurning; ++i) dut.tick(f);
   f.beacons = {{2, 1.5, 0.2, 0.0, true}};  // ahead-left
   c = dut.tick(f);
   EXPECT_EQ(dut.s.mode, Mode::kAvoidingPheromone);
   EXPECT_LT(c.angular_radps, 0.0);
+  EXPECT_EQ(c.linear_mps, 0.0);
   EXPECT_EQ(dut.s.counters.pheromone_entries, 1u);
+  // Facing away (the signal behind), it walks on at k while it still hears it.
+  f.beacons = {{2, 1.5, kPi, 0.0, true}};
+  c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kAvoidingPheromone);
+  EXPECT_DOUBLE_EQ(c.linear_mps, 0.6);
 }
 
 TEST(Controller, PheromoneOffIgnoresRepellingBeacons) {
   ControllerParams p = fixed_params();
-  p.pheromone.enabled = false;
+  p.pheromone.model = PheromoneModel::kOff;
   Dut dut(p);
   dut.tick();
   SensorFrame f = clear_frame();
@@ -200,15 +219,148 @@ TEST(Controller, PheromoneOffIgnoresRepellingBeacons) {
   EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
 }
 
-TEST(Controller, CatchingHasPriorityOverObstaclesAndNeighbours) {
+TEST(Controller, DisperseTurnsAwayOnceOnEnteringThenIgnoresTheSignalUntilLeft) {
+  ControllerParams p = fixed_params();
+  p.steps.fixed_step_m = 30.0;  // one long step: any new step would show in steps_started
+  ASSERT_EQ(p.pheromone.model, PheromoneModel::kDisperse) << "the default model";
+  Dut dut(p);
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.beacons = {{4, 2.9, 0.5, 0.0, true}};  // entering the disc ahead-left
+  MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  EXPECT_EQ(dut.s.counters.dispersals, 1u);
+  EXPECT_LT(c.angular_radps, 0.0) << "turns right, away from a signal on the left";
+  EXPECT_EQ(c.linear_mps, 0.0);
+  // The turn faces away from the signal: pi - 0.5 rad at the fastest rate, then a fresh step.
+  int turning = 1;
+  while (dut.s.mode == Mode::kTurning && turning < 500) {
+    dut.tick(f);
+    ++turning;
+  }
+  EXPECT_NEAR(turning * kDt, (kPi - 0.5) / p.max_turn_rate_radps, 2 * kDt);
+  EXPECT_EQ(dut.s.counters.steps_started, 2u);
+  // Inside the disc the signal is ignored: it walks straight, even toward it.
+  f.beacons = {{4, 2.0, 0.0, 0.0, true}};
+  for (int i = 0; i < 50; ++i) {
+    c = dut.tick(f);
+    ASSERT_DOUBLE_EQ(c.linear_mps, 0.6);
+    ASSERT_EQ(c.angular_radps, 0.0);
+  }
+  EXPECT_EQ(dut.s.counters.dispersals, 1u);
+  EXPECT_EQ(dut.s.counters.pheromone_entries, 0u);
+  // Left and entered again: a second dispersal.
+  dut.tick(clear_frame());
+  dut.tick(f);
+  EXPECT_EQ(dut.s.counters.dispersals, 2u);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+}
+
+TEST(Controller, AnUnfoundTargetWinsOverThePheromoneInEveryModel) {
+  for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse,
+                           PheromoneModel::kDecay, PheromoneModel::kOff}) {
+    ControllerParams p = fixed_params();
+    p.pheromone.model = m;
+    Dut dut(p);
+    dut.tick();
+    SensorFrame f = clear_frame();
+    // Entering a found target's disc and seeing an unfound target in the same frame.
+    f.beacons = {{1, 1.0, 0.0, 0.0, true}, {2, 0.8, 0.05, 0.0, false}};
+    const MotionCommand c = dut.tick(f);
+    EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget) << to_string(m);
+    EXPECT_EQ(dut.s.target_id, 2) << to_string(m);
+    EXPECT_DOUBLE_EQ(c.linear_mps, 0.6) << to_string(m);
+  }
+}
+
+TEST(Controller, PheromoneModelNames) {
+  for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse,
+                           PheromoneModel::kDecay, PheromoneModel::kOff})
+    EXPECT_EQ(pheromone_model_from_string(to_string(m)), m);
+  EXPECT_THROW(pheromone_model_from_string("attract"), std::invalid_argument);
+}
+
+TEST(Controller, CatchingIsEnteredFromWalkingNotWhileTurning) {
+  Dut dut(fixed_params());
+  SensorFrame f = clear_frame();
+  while (dut.s.mode != Mode::kTurning) dut.tick();  // the first step used up
+  f.beacons = {{5, 0.8, 0.0, 0.0, false}};
+  dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning) << "Fig. 4: catching target is entered from walking";
+  while (dut.s.mode == Mode::kTurning) dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance) << "the walk's first tick";
+  dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
+}
+
+TEST(Controller, CatchingHasPriorityOverNeighbours) {
   Dut dut(preset(Strategy::kLevyApf));
   dut.tick();
   SensorFrame f = clear_frame();
-  f.ir_ranges_m[0] = 0.05;
   f.neighbours = {{1, 0.4, 0.0, 0.0}};
   f.beacons = {{5, 0.8, 0.0, 0.0, false}};
   dut.tick(f);
   EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
+  EXPECT_EQ(dut.s.counters.field_entries, 0u);
+}
+
+TEST(Controller, TheApproachAvoidsObstaclesAndKeepsItsClock) {
+  ControllerParams p = fixed_params();
+  p.catching.approach_timeout_s = 1.0;
+  Dut dut(p);
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.beacons = {{5, 0.8, 0.0, 0.0, false}};
+  for (int i = 0; i < 10; ++i) dut.tick(f);
+  ASSERT_EQ(dut.s.mode, Mode::kCatchingTarget);
+  const double approached = dut.s.approach_s;
+  f.ir_ranges_m[0] = 0.05;  // an obstacle between the robot and the target
+  const MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning) << "the approach turns away from the obstacle";
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_NE(c.angular_radps, 0.0);
+  f.ir_ranges_m[0] = 0.4;
+  while (dut.s.mode != Mode::kCatchingTarget) dut.tick(f);
+  EXPECT_GT(dut.s.approach_s, approached) << "back to the same target, the clock goes on";
+}
+
+TEST(Controller, SteeringNeverTurnsAndTranslatesAtOnceIn2D) {
+  // Eq. 9: x' = L k cos(theta), theta' = (1 - L) omega.
+  for (Strategy strategy : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed}) {
+    for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse}) {
+      ControllerParams p = preset(strategy);
+      p.pheromone.model = m;
+      Dut dut(p, 5);
+      Rng scene(77);
+      for (int i = 0; i < 20000; ++i) {
+        SensorFrame f = clear_frame();
+        if (scene.uniform01() < 0.05) f.ir_ranges_m[scene.below(6)] = 0.05;
+        if (scene.uniform01() < 0.3) f.neighbours = {{1, scene.uniform(0.2, 1.6), scene.uniform(-kPi, kPi), 0.0}};
+        if (scene.uniform01() < 0.3)
+          f.beacons = {{static_cast<int32_t>(scene.below(3)), scene.uniform(0.2, 3.0),
+                        scene.uniform(-kPi, kPi), 0.0, scene.uniform01() < 0.6}};
+        const MotionCommand c = dut.tick(f);
+        ASSERT_FALSE(c.linear_mps > 0.0 && c.angular_radps != 0.0)
+            << to_string(strategy) << " " << to_string(m) << " tick " << i << " in "
+            << to_string(dut.s.mode);
+      }
+    }
+  }
+}
+
+TEST(Controller, TimeInEachModeAddsUpToTheControllersClock) {
+  Dut dut(preset(Strategy::kLevyApf), 3);
+  SensorFrame f = clear_frame();
+  for (int i = 0; i < 5000; ++i) {
+    f.neighbours.clear();
+    if (i % 300 < 40) f.neighbours = {{1, 0.7, 0.3, 0.0}};
+    dut.tick(f);
+  }
+  double total = 0;
+  for (double t : dut.s.counters.time_in_mode_s) total += t;
+  EXPECT_NEAR(total, dut.s.time_s, 1e-9);
+  EXPECT_GT(dut.s.counters.time_in_mode_s[static_cast<int>(Mode::kPotentialField)], 0.0);
+  EXPECT_GT(dut.s.counters.time_in_mode_s[static_cast<int>(Mode::kTurning)], 0.0);
 }
 
 TEST(Controller, AbandonsAnUnreachableTargetAfterTimeout) {
@@ -231,7 +383,61 @@ TEST(Controller, AbandonsAnUnreachableTargetAfterTimeout) {
     dut.tick(f);
     ++until_retry;
   }
-  EXPECT_NEAR(until_retry * kDt, 2.0, 2 * kDt);
+  // From the first walking tick after the 2 s (Fig. 4: catching is entered from walking; the
+  // robot may be in a 0.5 s turn when the 2 s are up).
+  EXPECT_GE(until_retry * kDt, 2.0 - kDt);
+  EXPECT_LE(until_retry * kDt, 2.0 + 0.5 + 2 * kDt);
+}
+
+// Two robots that start 0.4 m apart, simulated with eq. 9's kinematics: the time until they
+// are out of each other's field (rho_0), in seconds.
+double separation_time_s(double k_rep) {
+  ControllerParams p = preset(Strategy::kLevyApf);
+  p.potential_field.k_rep = k_rep;
+  Dut a(p, 21), b(p, 22);
+  double ax = 0.0, ay = 0.0, ath = 0.3, bx = 0.4, by = 0.0, bth = 2.0;
+  for (int i = 0; i < 10000; ++i) {
+    const double dx = bx - ax, dy = by - ay, d = std::hypot(dx, dy);
+    if (d > p.potential_field.rho0_m) return i * kDt;
+    SensorFrame fa = clear_frame(), fb = clear_frame();
+    fa.neighbours = {{1, d, std::remainder(std::atan2(dy, dx) - ath, 2 * kPi), 0.0}};
+    fb.neighbours = {{0, d, std::remainder(std::atan2(-dy, -dx) - bth, 2 * kPi), 0.0}};
+    const MotionCommand ca = a.tick(fa), cb = b.tick(fb);
+    ax += ca.linear_mps * std::cos(ath) * kDt;
+    ay += ca.linear_mps * std::sin(ath) * kDt;
+    ath += ca.angular_radps * kDt;
+    bx += cb.linear_mps * std::cos(bth) * kDt;
+    by += cb.linear_mps * std::sin(bth) * kDt;
+    bth += cb.angular_radps * kDt;
+  }
+  return 1e9;
+}
+
+TEST(Controller, AStrongerFieldPushesTwoRobotsApartFaster) {
+  const double weak = separation_time_s(0.05);
+  const double mid = separation_time_s(0.5);
+  const double strong = separation_time_s(8.0);
+  EXPECT_LT(strong, mid);
+  EXPECT_LT(mid, weak);
+  EXPECT_LT(weak, 100.0) << "even a weak field lets the pair go (min_speed_mps)";
+}
+
+TEST(Controller, KRepZeroIsTheFieldSwitchedOff) {
+  ControllerParams zero = preset(Strategy::kLevyApf);
+  zero.potential_field.k_rep = 0.0;
+  EXPECT_NO_THROW(validate(zero));
+  Dut with_zero(zero, 9), off(preset(Strategy::kLevy), 9);
+  Rng scene(5);
+  for (int i = 0; i < 20000; ++i) {
+    SensorFrame f = clear_frame();
+    if (scene.uniform01() < 0.5) f.neighbours = {{1, scene.uniform(0.2, 1.4), scene.uniform(-kPi, kPi), 0.0}};
+    if (scene.uniform01() < 0.05) f.ir_ranges_m[0] = 0.05;
+    const MotionCommand a = with_zero.tick(f), b = off.tick(f);
+    ASSERT_EQ(a.linear_mps, b.linear_mps) << i;
+    ASSERT_EQ(a.angular_radps, b.angular_radps) << i;
+    ASSERT_EQ(with_zero.s.mode, off.s.mode) << i;
+  }
+  EXPECT_EQ(with_zero.s.counters.field_entries, 0u);
 }
 
 TEST(Controller, SameSeedSameCommandsAndDifferentSeedsDiffer) {

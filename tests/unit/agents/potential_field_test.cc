@@ -101,5 +101,26 @@ TEST(PotentialField, BadReadingsAreIgnored) {
   EXPECT_TRUE(total_repulsive_force(touching, p).allFinite());
 }
 
+TEST(PotentialField, SpeedGrowsWithTheForceWithinTheBodysLimit) {
+  PotentialFieldParams p;
+  EXPECT_EQ(field_speed_mps(0.0, p, 0.6), 0.0) << "no force, no field routine";
+  double last = 0.0;
+  for (double f : {1e-6, 0.01, 0.1, 0.3, 0.49}) {
+    const double v = field_speed_mps(f, p, 0.6);
+    EXPECT_GT(v, last);
+    EXPECT_NEAR(v, p.min_speed_mps + p.mobility_mps_per_n * f, 1e-15);
+    last = v;
+  }
+  EXPECT_EQ(field_speed_mps(5.0, p, 0.6), 0.6);
+  // A stronger k_rep gives a stronger force at every distance inside rho_0, so a faster retreat.
+  PotentialFieldParams strong = p;
+  strong.k_rep = 4 * p.k_rep;
+  for (double rho : {0.5, 0.8, 0.95}) {
+    const Eigen::Vector3d d(rho, 0, 0);
+    EXPECT_GE(field_speed_mps(repulsive_force(d, strong).norm(), strong, 0.6),
+              field_speed_mps(repulsive_force(d, p).norm(), p, 0.6));
+  }
+}
+
 }  // namespace
 }  // namespace levyswarm::agents

@@ -556,6 +556,29 @@ TEST(StepLength, ValidateRejectsOutOfRangeAndNaN) {
   EXPECT_NO_THROW(validate(edge));
 }
 
+TEST(StepLength, MeanStepOfTheCauchyWalkMatchesItsClosedForm) {
+  // alpha = 1: the paper's Mantegna form is exactly the standard Cauchy law (a / |b| of two
+  // normals, and a mean of Cauchy variables is Cauchy), and so is CMS. With the cap c,
+  // E[min(|X|, c)] = ln(1 + c^2) / pi + c (1 - 2 atan(c) / pi).
+  StepLengthParams p;
+  p.alpha = 1.0;
+  p.max_step_m = 28.28;
+  const double c = p.max_step_m;
+  const double expected = std::log1p(c * c) / std::numbers::pi + c * (1.0 - 2.0 * std::atan(c) / std::numbers::pi);
+  // Standard error of the estimate: sd(min(|X|, c)) / sqrt(n) = 5.2 / 316 = 0.017.
+  for (StepGenerator g : {StepGenerator::kMantegna, StepGenerator::kCms}) {
+    p.generator = g;
+    EXPECT_NEAR(mean_step_m(p), expected, 0.06) << to_string(g);
+    EXPECT_EQ(mean_step_m(p), mean_step_m(p)) << "remembered, the same bits";
+  }
+  p.length_unit_m = 2.0;  // twice the unit: twice the uncapped part
+  p.max_step_m = 2.0 * c;
+  EXPECT_NEAR(mean_step_m(p), 2.0 * expected, 0.12);
+  p.generator = StepGenerator::kFixed;
+  p.fixed_step_m = 1.25;
+  EXPECT_EQ(mean_step_m(p), 1.25);
+}
+
 TEST(StepLength, GeneratorNames) {
   for (StepGenerator g : {StepGenerator::kMantegna, StepGenerator::kCms, StepGenerator::kPowerLaw,
                           StepGenerator::kFixed}) {

@@ -24,6 +24,7 @@ enum class Mode : uint8_t {
   kCatchingTarget = 3,      ///< an unfound target detected: approaching it, then claiming it
   kAvoidingPheromone = 4,   ///< a found target's repelling signal heard: steering away
 };
+inline constexpr int kModeCount = 5;
 std::string_view to_string(Mode m);
 
 /// Jasmine's six IR sensors, counter-clockwise from forward, in radians.
@@ -49,8 +50,23 @@ struct CatchParams {
   double ignore_after_timeout_s = 30.0;
 };
 
+/// How a robot reacts to a found target's repelling signal (docs/experiments.md, "Pheromone
+/// models"). In every model a detected unfound target wins over the pheromone.
+enum class PheromoneModel : uint8_t {
+  kOff,       ///< the signal is ignored
+  kAvoid,     ///< steer away while any signal is heard (a found target fences off its disc)
+  kDisperse,  ///< on entering a signal's radius turn away and start a fresh step; then ignore
+              ///< that signal until the robot has left its radius
+  kDecay,     ///< as kAvoid, with a signal whose radius fades (sensors.targets half-life)
+};
+/// "off", "avoid", "disperse", "decay".
+std::string_view to_string(PheromoneModel m);
+/// Inverse of to_string; throws std::invalid_argument naming the allowed values.
+PheromoneModel pheromone_model_from_string(std::string_view name);
+
 struct PheromoneParams {
-  bool enabled = true;
+  /// The default is the reading under which the paper's own searches all end (see the docs).
+  PheromoneModel model = PheromoneModel::kDisperse;
 };
 
 /// Which strategy a parameter set implements (the paper's L+P, L and FL).
@@ -64,6 +80,10 @@ struct ControllerParams {
   double max_turn_rate_radps = 3.0;   ///< bound on the commanded yaw rate, in radians per second
   double max_vertical_mps = 0.3;      ///< bound on the commanded heave (3D), in metres per second
   double heading_gain_per_s = 3.0;    ///< yaw rate per radian of heading error, in 1/s
+  /// Steering states (potential field, pheromone, approach) obey eq. 9: they turn in place
+  /// (L = 0) while the heading error exceeds this, and translate without turning (L = 1)
+  /// otherwise, in radians (2D).
+  double align_tolerance_rad = 0.15;
   /// 3D search (the underwater world): step directions isotropic on the sphere, the field and
   /// the pheromone in 3D, the seabed and the surface as obstacles. false: the paper's 2D walk.
   bool three_d = false;
@@ -81,7 +101,7 @@ struct ControllerParams {
 };
 
 /// The paper's strategies: L+P (Levy steps, potential field on), L (Levy, field off), FL
-/// (fixed-length steps, field off). All keep the pheromone on, as in the paper's experiments.
+/// (fixed-length steps, field off). All keep the pheromone model, as in the paper's experiments.
 ControllerParams preset(Strategy s);
 
 /// p turned into strategy s: FL switches the generator to fixed; L and L+P keep p's Levy
@@ -101,6 +121,9 @@ struct ControllerCounters {
   uint64_t claims_sent = 0;       ///< commands that carried a claim
   uint64_t approaches_abandoned = 0;
   uint64_t invalid_readings = 0;  ///< NaN, Inf or negative readings dropped from frames
+  uint64_t dispersals = 0;        ///< disperse model: turns away on entering a signal's radius
+  /// Simulated time spent in each Mode (indexed by its value), in seconds.
+  std::array<double, kModeCount> time_in_mode_s{};
 };
 
 /// Everything the controller remembers between steps; exposed for observers and tests.
@@ -110,7 +133,15 @@ struct ControllerState {
   double turn_rate_radps = 0.0; ///< omega of the current turn phase
   bool started = false;         ///< false until the first step has been drawn
   int32_t target_id = -1;       ///< target being approached in kCatchingTarget
-  double approach_s = 0.0;      ///< time spent approaching target_id, in seconds
+  /// Time spent approaching target_id, in seconds; kept when an obstacle interrupts the
+  /// approach and the robot comes back to the same target (approached_id).
+  double approach_s = 0.0;
+  int32_t approached_id = -1;   ///< the target approach_s belongs to, -1 after a claim or timeout
+  /// Disperse model: repelling signals heard at the last step (ascending ids), and whether a
+  /// newly entered signal still waits for its turn away.
+  std::vector<int32_t> pheromone_heard;
+  bool dispersal_pending = false;
+  double dispersal_bearing_rad = 0.0;  ///< away from the newly entered signals, body frame
   double time_s = 0.0;          ///< controller's own clock: sum of dt, in seconds
   /// Targets ignored after an abandoned approach, with the time until which they are ignored.
   std::vector<std::pair<int32_t, double>> ignored_until_s;

@@ -41,7 +41,8 @@ struct StepLengthParams {
   double length_unit_m = 1.0;
   /// Cap on one step, in metres (default: the diagonal of the paper's 20 x 20 m arena).
   double max_step_m = 28.28;
-  /// Step of the fixed-length baseline, in metres.
+  /// Step of the fixed-length baseline, in metres. Scenario files default it to mean_step_m of
+  /// the Levy generator FL is compared with (config::controller_for).
   double fixed_step_m = 1.0;
 };
 
@@ -72,5 +73,13 @@ double sample_raw(const StepLengthParams& p, Rng& rng);
 /// Length of one walking step in metres: |z| x length_unit_m capped at max_step_m, or
 /// fixed_step_m for the fixed generator. Always finite and in [0, max_step_m].
 double sample_step_m(const StepLengthParams& p, Rng& rng);
+
+/// Draws behind mean_step_m: its standard error is below 1% for the paper's generator.
+inline constexpr int kMeanStepSamples = 100000;
+
+/// Mean of sample_step_m(p) (the cap included), in metres: fixed_step_m for the fixed
+/// generator, else the average of kMeanStepSamples draws of one fixed stream, so every process
+/// gets the same bits. Remembered per parameter set (the first call for one costs ~0.2 s).
+double mean_step_m(const StepLengthParams& p);
 
 }  // namespace levyswarm::agents

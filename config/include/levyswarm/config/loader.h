@@ -42,6 +42,9 @@ struct RunConfig {
   agents::Strategy strategy = agents::Strategy::kLevyApf;
   /// alpha: auto in the file: the exponent of eqs. 3-5 from the target density and r_v.
   bool alpha_auto = false;
+  /// controller.steps.fixed_step_m given as a number; otherwise FL walks the mean step of the
+  /// Levy generator (controller_for).
+  bool fixed_step_given = false;
   /// Physics steps per control step: sensors are read and commands given every
   /// control_period_steps x dt_s (like Webots' controller step); 1 = every physics step.
   int control_period_steps = 1;
@@ -64,6 +67,10 @@ RunConfig parse_run_config(std::string_view yaml, std::string_view source_name);
 /// the body, and an auto alpha resolved from target density (targets per arena area) and the
 /// sensing range (agents/auto_exponent.h).
 agents::ControllerParams controller_for(const RunConfig& run);
+
+/// The Levy controller (strategy levy) of the run, auto alpha resolved: the walk whose mean
+/// step FL takes unless controller.steps.fixed_step_m is given.
+agents::ControllerParams levy_controller_for(const RunConfig& run);
 
 /// Checks the run as a whole (scenario, controller and the constraints between them); throws
 /// ConfigError naming the keys. Called by load/parse and again after command-line overrides.

@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libcli11-dev libspdlog-dev nlohmann-json3-dev
   libssl-dev openssl
   python3-matplotlib python3-numpy python3-scipy
+  python3-statsmodels  # the survival statistics check (tests/unit/experiment/survival_statsmodels_test.py)
   iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
   libasio-dev libwebsocketpp-dev  # the live view's web server (deploy/view/)
   nodejs chromium  # the recording and browser tests (tests/js, tests/system/observe.cmake)

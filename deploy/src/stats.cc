@@ -4,8 +4,11 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace levyswarm::stats {
 
@@ -264,6 +267,204 @@ RankTest mann_whitney_u(const std::vector<double>& x, const std::vector<double>&
     r.p = var > 0 ? std::min(1.0, 2.0 * (1.0 - normal_cdf(std::fabs(r.z)))) : 1.0;
   }
   return r;
+}
+
+double normal_quantile(double p) {
+  if (!(p > 0 && p < 1)) throw std::invalid_argument("normal_quantile: p must be in (0, 1)");
+  // Bisection on the monotone CDF, as student_t_quantile.
+  double lo = -40.0;
+  double hi = 40.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, std::fabs(hi)); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (normal_cdf(mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+namespace {
+
+void check_censored_sample(const std::vector<double>& times, const std::vector<bool>& event,
+                           const char* who) {
+  if (times.size() != event.size())
+    throw std::invalid_argument(std::string(who) + ": times and event flags of different lengths");
+  for (double t : times)
+    if (!std::isfinite(t)) throw std::invalid_argument(std::string(who) + ": a time is not finite");
+}
+
+// Distinct times ascending with, per time, (events, all observations).
+std::vector<std::pair<double, std::pair<int, int>>> count_by_time(const std::vector<double>& times,
+                                                                  const std::vector<bool>& event) {
+  std::map<double, std::pair<int, int>> by_time;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    auto& c = by_time[times[i]];
+    c.first += event[i] ? 1 : 0;
+    c.second += 1;
+  }
+  return {by_time.begin(), by_time.end()};
+}
+
+}  // namespace
+
+KaplanMeier kaplan_meier(const std::vector<double>& times, const std::vector<bool>& event) {
+  check_censored_sample(times, event, "kaplan_meier");
+  KaplanMeier km;
+  km.n = static_cast<int>(times.size());
+  int at_risk = km.n;
+  double s = 1.0;
+  double greenwood = 0;  // sum of d / (n (n - d)) over event times so far
+  for (const auto& [t, c] : count_by_time(times, event)) {
+    KaplanMeierStep step;
+    step.time = t;
+    step.at_risk = at_risk;
+    step.events = c.first;
+    step.censored = c.second - c.first;
+    if (step.events > 0) {
+      const double n = at_risk;
+      const double d = step.events;
+      s *= 1.0 - d / n;
+      greenwood = step.events == at_risk ? std::nan("") : greenwood + d / (n * (n - d));
+    }
+    step.survival = s;
+    step.se = s > 0 ? s * std::sqrt(greenwood) : std::nan("");
+    km.steps.push_back(step);
+    at_risk -= c.second;
+  }
+  return km;
+}
+
+double survival_at(const KaplanMeier& km, double t) {
+  double s = 1.0;
+  for (const auto& step : km.steps) {
+    if (step.time > t) break;
+    s = step.survival;
+  }
+  return s;
+}
+
+KmQuantile km_quantile(const KaplanMeier& km, double p, double confidence) {
+  if (!(p > 0 && p < 1)) throw std::invalid_argument("km_quantile: p must be in (0, 1)");
+  if (!(confidence > 0 && confidence < 1))
+    throw std::invalid_argument("km_quantile: confidence must be in (0, 1)");
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double z = normal_quantile(0.5 + confidence / 2.0);
+  const double target = std::log(-std::log(1.0 - p));
+  std::vector<const KaplanMeierStep*> ev;
+  for (const auto& step : km.steps)
+    if (step.events > 0) ev.push_back(&step);
+  KmQuantile q;
+  q.value = kInf;
+  // S is a product of rounded factors: an S that is exactly 1 - p (e.g. 20 of 40 finished) may
+  // come out an ulp below it. The slack keeps such an S at 1 - p, as exact arithmetic has it.
+  constexpr double kRoundingSlack = 1e-12;
+  for (const auto* step : ev)
+    if (step->survival < (1.0 - p) * (1.0 - kRoundingSlack)) {
+      q.value = step->time;
+      break;
+    }
+  // Event times inside the interval: |log(-log S) - log(-log(1 - p))| <= z se, where the delta
+  // method gives se(log(-log S)) = se(S) / |S log S|. S = 0 or 1 has no such se and is never in.
+  int first = -1;
+  int last = -1;
+  for (std::size_t j = 0; j < ev.size(); ++j) {
+    const double s = ev[j]->survival;
+    if (!(s > 0 && s < 1) || !(ev[j]->se > 0)) continue;
+    const double r = (std::log(-std::log(s)) - target) * std::fabs(s * std::log(s)) / ev[j]->se;
+    if (std::fabs(r) <= z) {
+      if (first < 0) first = static_cast<int>(j);
+      last = static_cast<int>(j);
+    }
+  }
+  if (first < 0) {
+    q.ci_low = q.ci_high = std::nan("");
+    return q;
+  }
+  q.ci_low = ev[first]->time;
+  q.ci_high = last + 1 < static_cast<int>(ev.size()) ? ev[last + 1]->time : kInf;
+  return q;
+}
+
+Rmst restricted_mean(const KaplanMeier& km, double tau, double confidence) {
+  if (!(tau > 0) || !std::isfinite(tau))
+    throw std::invalid_argument("restricted_mean: tau must be finite and > 0");
+  if (!(confidence > 0 && confidence < 1))
+    throw std::invalid_argument("restricted_mean: confidence must be in (0, 1)");
+  if (!km.steps.empty() && km.steps.front().time < 0)
+    throw std::invalid_argument("restricted_mean: times must be >= 0");
+  // The event times up to tau; S is constant between them.
+  std::vector<const KaplanMeierStep*> ev;
+  for (const auto& step : km.steps)
+    if (step.events > 0 && step.time <= tau) ev.push_back(&step);
+  Rmst r;
+  r.tau = tau;
+  // area[j] = integral of S from event time j to tau; walked backwards.
+  std::vector<double> area(ev.size() + 1, 0.0);
+  for (std::size_t j = ev.size(); j-- > 0;) {
+    const double next = j + 1 < ev.size() ? ev[j + 1]->time : tau;
+    area[j] = area[j + 1] + ev[j]->survival * (next - ev[j]->time);
+  }
+  r.mean = (ev.empty() ? tau : ev.front()->time) + (ev.empty() ? 0.0 : area[0]);
+  double var = 0;
+  for (std::size_t j = 0; j < ev.size(); ++j) {
+    const double n = ev[j]->at_risk;
+    const double d = ev[j]->events;
+    if (n > d) var += area[j] * area[j] * d / (n * (n - d));
+  }
+  r.se = std::sqrt(var);
+  const double z = normal_quantile(0.5 + confidence / 2.0);
+  r.ci_low = std::max(0.0, r.mean - z * r.se);
+  r.ci_high = std::min(tau, r.mean + z * r.se);
+  return r;
+}
+
+LogRank log_rank(const std::vector<double>& times_a, const std::vector<bool>& event_a,
+                 const std::vector<double>& times_b, const std::vector<bool>& event_b) {
+  check_censored_sample(times_a, event_a, "log_rank");
+  check_censored_sample(times_b, event_b, "log_rank");
+  const auto ca = count_by_time(times_a, event_a);
+  const auto cb = count_by_time(times_b, event_b);
+  LogRank lr;
+  int risk_a = static_cast<int>(times_a.size());
+  int risk_b = static_cast<int>(times_b.size());
+  // Merge the two sorted lists of distinct times.
+  std::size_t i = 0;
+  std::size_t k = 0;
+  while (i < ca.size() || k < cb.size()) {
+    const double t = k >= cb.size() || (i < ca.size() && ca[i].first <= cb[k].first) ? ca[i].first
+                                                                                      : cb[k].first;
+    int d_a = 0;
+    int all_a = 0;
+    int d_b = 0;
+    int all_b = 0;
+    if (i < ca.size() && ca[i].first == t) {
+      d_a = ca[i].second.first;
+      all_a = ca[i].second.second;
+      ++i;
+    }
+    if (k < cb.size() && cb[k].first == t) {
+      d_b = cb[k].second.first;
+      all_b = cb[k].second.second;
+      ++k;
+    }
+    const double n = risk_a + risk_b;
+    const double d = d_a + d_b;
+    lr.observed_a += d_a;
+    // Times with a single trial at risk carry no information (statsmodels skips them too).
+    if (n > 1 && d > 0) {
+      const double share = risk_a / n;
+      lr.expected_a += d * share;
+      lr.variance += share * (1.0 - share) * d * (n - d) / (n - 1.0);
+    } else if (d > 0) {
+      lr.expected_a += d_a;  // one at risk: observed = expected, no variance
+    }
+    risk_a -= all_a;
+    risk_b -= all_b;
+  }
+  if (lr.variance > 0) {
+    const double diff = lr.observed_a - lr.expected_a;
+    lr.chi_square = diff * diff / lr.variance;
+    lr.p = std::erfc(std::sqrt(lr.chi_square / 2.0));  // P(chi2_1 > x) = P(|Z| > sqrt(x))
+  }
+  return lr;
 }
 
 }  // namespace levyswarm::stats

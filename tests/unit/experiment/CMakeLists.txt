@@ -3,3 +3,12 @@ levyswarm_add_test(NAME experiment_theory_test SOURCES experiment_theory_test.cc
 levyswarm_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc LIBS levyswarm::experiment)
 target_compile_definitions(experiment_config_test PRIVATE LEVYSWARM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 levyswarm_add_test(NAME report_test SOURCES report_test.cc LIBS levyswarm::experiment nlohmann_json::nlohmann_json)
+# The survival statistics against statsmodels: a small driver prints the C++ results, a python
+# script computes statsmodels' and compares (needs /usr/bin/python3 with statsmodels).
+add_executable(survival_dump survival_dump.cc)
+target_link_libraries(survival_dump PRIVATE levyswarm::stats nlohmann_json::nlohmann_json)
+levyswarm_warnings(survival_dump)
+add_test(NAME survival_statsmodels_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/survival_statsmodels_test.py
+                 $<TARGET_FILE:survival_dump>)
+set_tests_properties(survival_statsmodels_test PROPERTIES LABELS unit TIMEOUT 120)

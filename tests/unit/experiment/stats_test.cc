@@ -1,5 +1,7 @@
 #include "stats.h"
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -107,6 +109,133 @@ TEST(MannWhitney, ExactWithTiesIsAPermutationProbability) {
   EXPECT_DOUBLE_EQ(mann_whitney_u({5, 5, 5}, {5, 5}).p, 1.0);
   // Complete separation of 3 and 3: 2 of C(6,3) = 20 arrangements are as extreme.
   EXPECT_NEAR(mann_whitney_u({1, 2, 3}, {4, 5, 6}).p, 0.1, 1e-12);
+}
+
+TEST(NormalQuantile, InvertsTheCdf) {
+  EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-12);  // scipy.stats.norm.ppf
+  EXPECT_NEAR(normal_quantile(0.5), 0.0, 1e-12);
+  EXPECT_NEAR(normal_cdf(normal_quantile(0.01)), 0.01, 1e-14);
+}
+
+// Five trials: finished at 1, 2, 2 and 4; one censored at 3.
+const std::vector<double> kTimes = {1, 2, 2, 3, 4};
+const std::vector<bool> kFinished = {true, true, true, false, true};
+
+TEST(KaplanMeier, HandComputedSteps) {
+  const KaplanMeier km = kaplan_meier(kTimes, kFinished);
+  ASSERT_EQ(km.n, 5);
+  ASSERT_EQ(km.steps.size(), 4u);
+  // t = 1: 1 of 5 finish, S = 4/5; t = 2: 2 of 4, S = 0.4; t = 3: a censoring, S stays;
+  // t = 4: the last one, S = 0.
+  EXPECT_EQ(km.steps[0].at_risk, 5);
+  EXPECT_DOUBLE_EQ(km.steps[0].survival, 0.8);
+  EXPECT_EQ(km.steps[1].events, 2);
+  EXPECT_EQ(km.steps[1].at_risk, 4);
+  EXPECT_DOUBLE_EQ(km.steps[1].survival, 0.4);
+  EXPECT_EQ(km.steps[2].censored, 1);
+  EXPECT_EQ(km.steps[2].events, 0);
+  EXPECT_DOUBLE_EQ(km.steps[2].survival, 0.4);
+  EXPECT_EQ(km.steps[3].at_risk, 1);
+  EXPECT_DOUBLE_EQ(km.steps[3].survival, 0.0);
+  // Greenwood: se = S sqrt(sum d / (n (n - d))): 0.8 sqrt(1/20), 0.4 sqrt(1/20 + 2/8).
+  EXPECT_NEAR(km.steps[0].se, 0.8 * std::sqrt(0.05), 1e-15);
+  EXPECT_NEAR(km.steps[1].se, 0.4 * std::sqrt(0.3), 1e-15);
+  EXPECT_TRUE(std::isnan(km.steps[3].se)) << "no Greenwood SE once everyone has finished";
+  EXPECT_DOUBLE_EQ(survival_at(km, 0.5), 1.0);
+  EXPECT_DOUBLE_EQ(survival_at(km, 2.0), 0.4);  // right-continuous
+  EXPECT_DOUBLE_EQ(survival_at(km, 3.5), 0.4);
+}
+
+TEST(KaplanMeier, BadInputIsRejected) {
+  EXPECT_THROW(kaplan_meier({1, 2}, {true}), std::invalid_argument);
+  EXPECT_THROW(kaplan_meier({std::nan("")}, {true}), std::invalid_argument);
+}
+
+TEST(KmQuantile, MedianIsTheFirstTimeBelowOneHalf) {
+  const KmQuantile q = km_quantile(kaplan_meier(kTimes, kFinished));
+  EXPECT_EQ(q.value, 2.0);
+  // Two of four finished at distinct times: S = 0.5 exactly at t = 2, not below it, so the
+  // median is the next event time, 3 (strict, as statsmodels and SAS). With 20 of 40 the
+  // rounded product is an ulp under 0.5; it must still count as 0.5.
+  EXPECT_EQ(km_quantile(kaplan_meier({1, 2, 3, 4}, {true, true, true, true})).value, 3.0);
+  std::vector<double> t;
+  for (int i = 1; i <= 40; ++i) t.push_back(i);
+  EXPECT_EQ(km_quantile(kaplan_meier(t, std::vector<bool>(40, true))).value, 21.0);
+}
+
+TEST(KmQuantile, CloglogIntervalByHand) {
+  // Two trials finishing at 1 and 2: S(1) = 0.5 is the median itself (r = 0, inside); S(2) = 0
+  // has no SE. The interval runs from 1 to the event time after 1.
+  const KmQuantile two = km_quantile(kaplan_meier({1, 2}, {true, true}));
+  EXPECT_EQ(two.value, 2.0);
+  EXPECT_EQ(two.ci_low, 1.0);
+  EXPECT_EQ(two.ci_high, 2.0);
+  // 3 of 10 finish (at 1, 2, 3), 7 censored at 10: the median is not reached. r at t = 1:
+  // (log(-log 0.9) - log(log 2)) 0.9 |log 0.9| / (0.9 sqrt(1/90)) = -1.88, inside 1.96, and so
+  // are t = 2 and 3; the last event time is inside, so the upper limit is not reached either.
+  std::vector<double> t = {1, 2, 3};
+  std::vector<bool> e = {true, true, true};
+  for (int i = 0; i < 7; ++i) {
+    t.push_back(10);
+    e.push_back(false);
+  }
+  const KmQuantile open = km_quantile(kaplan_meier(t, e));
+  EXPECT_TRUE(std::isinf(open.value));
+  EXPECT_EQ(open.ci_low, 1.0);
+  EXPECT_TRUE(std::isinf(open.ci_high));
+  // Every trial censored: no event time, no interval.
+  const KmQuantile none = km_quantile(kaplan_meier({10, 10}, {false, false}));
+  EXPECT_TRUE(std::isinf(none.value));
+  EXPECT_TRUE(std::isnan(none.ci_low));
+  EXPECT_TRUE(std::isnan(none.ci_high));
+}
+
+TEST(Rmst, HandComputedAreaAndVariance) {
+  // Area under S up to 4: 1 x 1 + 0.8 x 1 + 0.4 x 2 = 2.6. A_i (area from t_i to 4): 1.6 at
+  // t = 1, 0.8 at t = 2, 0 at t = 4: var = 1.6^2 x 1/20 + 0.8^2 x 2/8 = 0.288.
+  const Rmst r = restricted_mean(kaplan_meier(kTimes, kFinished), 4.0);
+  EXPECT_NEAR(r.mean, 2.6, 1e-14);
+  EXPECT_NEAR(r.se, std::sqrt(0.288), 1e-14);
+  EXPECT_NEAR(r.ci_low, 2.6 - 1.959963984540054 * std::sqrt(0.288), 1e-9);
+  EXPECT_NEAR(r.ci_high, std::min(4.0, 2.6 + 1.959963984540054 * std::sqrt(0.288)), 1e-9);
+  EXPECT_LE(r.ci_high, 4.0) << "cut at tau";
+  // A shorter horizon cuts the area: up to 1.5, 1 + 0.8 x 0.5.
+  EXPECT_NEAR(restricted_mean(kaplan_meier(kTimes, kFinished), 1.5).mean, 1.4, 1e-14);
+}
+
+TEST(Rmst, CensoredAtTheLimitGivesTheMeanOfTheCappedTimes) {
+  // Every censoring at the limit tau: RMST = mean of min(T, tau), here (10 + 20 + 100 + 100)/4.
+  const Rmst r = restricted_mean(kaplan_meier({10, 20, 100, 100}, {true, true, false, false}), 100);
+  EXPECT_NEAR(r.mean, 57.5, 1e-12);
+  // All censored: S = 1 throughout, RMST = tau with no uncertainty.
+  const Rmst all = restricted_mean(kaplan_meier({100, 100}, {false, false}), 100);
+  EXPECT_DOUBLE_EQ(all.mean, 100);
+  EXPECT_DOUBLE_EQ(all.se, 0);
+  EXPECT_DOUBLE_EQ(all.ci_high, 100);
+  EXPECT_THROW(restricted_mean(kaplan_meier({1}, {true}), 0.0), std::invalid_argument);
+}
+
+TEST(LogRank, HandComputedTwoTrials) {
+  // a finishes at 1, b at 2. At t = 1 two at risk, one event: E_a = 1/2, V = 1/4; at t = 2 one
+  // at risk (no information). chi2 = (1 - 1/2)^2 / (1/4) = 1, p = P(chi2_1 > 1) = 0.3173.
+  const LogRank lr = log_rank({1}, {true}, {2}, {true});
+  EXPECT_DOUBLE_EQ(lr.observed_a, 1.0);
+  EXPECT_DOUBLE_EQ(lr.expected_a, 0.5);
+  EXPECT_NEAR(lr.chi_square, 1.0, 1e-14);
+  EXPECT_NEAR(lr.p, 0.31731050786291404, 1e-14);
+}
+
+TEST(LogRank, SameSamplesGiveNoEvidenceAndOrderDoesNotMatter) {
+  const LogRank same = log_rank(kTimes, kFinished, kTimes, kFinished);
+  EXPECT_NEAR(same.chi_square, 0.0, 1e-14);
+  EXPECT_NEAR(same.p, 1.0, 1e-14);
+  const LogRank ab = log_rank({1, 2, 3}, {true, true, true}, {4, 5, 6, 9}, {true, true, false, false});
+  const LogRank ba = log_rank({4, 5, 6, 9}, {true, true, false, false}, {1, 2, 3}, {true, true, true});
+  EXPECT_GT(ab.chi_square, 0.0);
+  EXPECT_NEAR(ab.chi_square, ba.chi_square, 1e-12);
+  EXPECT_NEAR(ab.p, ba.p, 1e-12);
+  // Nothing finished anywhere: no information, p = 1.
+  EXPECT_EQ(log_rank({9, 9}, {false, false}, {9}, {false}).p, 1.0);
 }
 
 }  // namespace

@@ -31,17 +31,28 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 constexpr const char* kCensoringNote =
-    "A censored trial (the time limit reached before every target was found) enters every "
-    "statistic at its time limit, so where censored > 0 the mean, median and CI are lower "
-    "bounds. Rank tests see censored trials as ties at the limit, which is exact for a common "
-    "limit: every censored time exceeds every observed one.";
+    "A censored trial (the time limit reached before every target was found) enters the mean, "
+    "median, sd and t CI at its time limit, so where censored > 0 these are lower bounds. Rank "
+    "tests see censored trials as ties at the limit, which is exact for a common limit: every "
+    "censored time exceeds every observed one. The survival statistics treat censoring properly.";
+
+constexpr const char* kSurvivalNote =
+    "Survival statistics (event: the search finished; S(t): fraction of trials still searching "
+    "at t). Kaplan-Meier estimate; KM median = the first finish time where S < 0.5, 95% CI of "
+    "Brookmeyer-Crowley on the cloglog scale (as statsmodels' quantile_ci), null = not reached "
+    "(too few trials finished; [null, null]: no interval). RMST = restricted mean search time, "
+    "the area under S from 0 to the time limit tau (= the mean of min(T, tau)), with Klein & "
+    "Moeschberger's Greenwood-type SE and a normal 95% CI cut at 0 and tau. Log-rank: two-sided "
+    "chi-square test with 1 dof of equal finishing rates; it treats the two strategies' trials "
+    "as independent samples (it ignores the pairing by seed).";
 
 constexpr const char* kTestNote =
     "Two-sided tests. Paired (the same seeds, hence the same obstacles, targets and starts): "
     "Wilcoxon signed-rank, zero differences dropped (Wilcoxon's method), average ranks for ties, "
     "p from the exact permutation distribution given the ranks (n <= 50). Unpaired: "
     "Mann-Whitney U, average ranks, exact permutation p (n1 + n2 <= 80), else normal with tie "
-    "and continuity correction. p-values are not corrected for multiple comparisons.";
+    "and continuity correction. Log-rank p: see the survival note. p-values are not corrected "
+    "for multiple comparisons.";
 
 struct Trial {
   uint64_t seed = 0;
@@ -49,6 +60,65 @@ struct Trial {
   bool censored = false;
   double wall_time_s = 0;
 };
+
+// Times and "finished" flags of a group, as the survival functions take them.
+struct CensoredTimes {
+  std::vector<double> time_s;
+  std::vector<bool> finished;
+};
+
+CensoredTimes censored_times(const std::vector<Trial>& trials) {
+  CensoredTimes c;
+  for (const auto& t : trials) {
+    c.time_s.push_back(t.value);
+    c.finished.push_back(!t.censored);
+  }
+  return c;
+}
+
+// JSON has no infinity or NaN: both (not reached, undefined) are null.
+Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// The survival fields of one group of search times censored at tau.
+void add_survival(Json& g, const std::vector<Trial>& trials, double tau) {
+  g["rmst_tau_s"] = tau;
+  if (trials.empty()) {
+    for (const char* key : {"km_median_s", "rmst_s", "rmst_se_s"}) g[key] = nullptr;
+    g["km_median_ci_s"] = Json::array({nullptr, nullptr});
+    g["rmst_ci_s"] = Json::array({nullptr, nullptr});
+    g["km_curve"] = Json::array();
+    g["km_censored"] = Json::array();
+    return;
+  }
+  const CensoredTimes c = censored_times(trials);
+  const stats::KaplanMeier km = stats::kaplan_meier(c.time_s, c.finished);
+  const stats::KmQuantile median = stats::km_quantile(km, 0.5);
+  g["km_median_s"] = number_or_null(median.value);
+  g["km_median_ci_s"] = Json::array({number_or_null(median.ci_low), number_or_null(median.ci_high)});
+  const stats::Rmst rmst = stats::restricted_mean(km, tau);
+  g["rmst_s"] = rmst.mean;
+  g["rmst_se_s"] = rmst.se;
+  g["rmst_ci_s"] = Json::array({rmst.ci_low, rmst.ci_high});
+  // The step function 1 - S: [time (s), fraction finished], from [0, 0], one point per finish
+  // time; and the censorings: [time (s), fraction finished there, count].
+  Json curve = Json::array({Json::array({0.0, 0.0})});
+  Json censored = Json::array();
+  for (const auto& step : km.steps) {
+    if (step.events > 0) curve.push_back(Json::array({step.time, 1.0 - step.survival}));
+    if (step.censored > 0)
+      censored.push_back(Json::array({step.time, 1.0 - step.survival, step.censored}));
+  }
+  g["km_curve"] = curve;
+  g["km_censored"] = censored;
+}
+
+void add_log_rank(Json& t, const std::vector<Trial>& a, const std::vector<Trial>& b) {
+  const CensoredTimes ca = censored_times(a);
+  const CensoredTimes cb = censored_times(b);
+  const stats::LogRank lr = stats::log_rank(ca.time_s, ca.finished, cb.time_s, cb.finished);
+  t["logrank_chi2"] = lr.chi_square;
+  t["logrank_p"] = lr.p;
+}
 
 Json read_json(const fs::path& file) {
   std::ifstream in(file);
@@ -151,6 +221,15 @@ std::string p_text(double p) {
   return fmt("%.4f", p);
 }
 
+// A time in seconds, or "n.r." (not reached) where the summary holds null.
+std::string time_text(const Json& v) { return v.is_null() ? "n.r." : fmt("%.1f", v.get<double>()); }
+
+// "estimate [low, high]"; an interval of two nulls is undefined and shown as "[-]".
+std::string with_ci(const Json& estimate, const Json& ci) {
+  if (ci[0].is_null() && ci[1].is_null()) return time_text(estimate) + " [-]";
+  return time_text(estimate) + " [" + time_text(ci[0]) + ", " + time_text(ci[1]) + "]";
+}
+
 }  // namespace
 
 std::string summarize_dir(const fs::path& dir) {
@@ -197,6 +276,7 @@ std::string summarize_dir(const fs::path& dir) {
   if (swarm) out["max_time_s"] = manifest["max_time_s"];
   if (!swarm) out["theory_params"] = manifest["theory"];
   out["censoring"] = kCensoringNote;
+  if (swarm) out["survival_note"] = kSurvivalNote;
   out["tests_note"] = kTestNote;
   if (unknown) out["unknown_conditions_ignored"] = unknown;
 
@@ -237,6 +317,7 @@ std::string summarize_dir(const fs::path& dir) {
       Json g = summary_json(stats::summarize(v));
       g["censored"] = censored;
       g["expected"] = manifest["trials"];
+      if (swarm) add_survival(g, trials, manifest["max_time_s"].get<double>());
       jg[s.empty() ? "theory" : s] = g;
     }
     jc["groups"] = jg;
@@ -246,6 +327,7 @@ std::string summarize_dir(const fs::path& dir) {
         Json t = compare(groups[id][strategies[i]], groups[id][strategies[k]], true);
         t["a"] = strategies[i];
         t["b"] = strategies[k];
+        if (swarm) add_log_rank(t, groups[id][strategies[i]], groups[id][strategies[k]]);
         tests.push_back(t);
       }
     jc["tests"] = tests;
@@ -348,14 +430,16 @@ std::string markdown_report(const std::string& summary_text) {
   if (swarm) md << ", time limit " << s["max_time_s"] << " s";
   md << ". Trials: " << s["totals"]["trials"] << ", censored: " << s["totals"]["censored"] << ".\n\n";
   if (swarm) md << "**Censoring.** " << s["censoring"].get<std::string>() << "\n\n";
+  if (swarm) md << "**Survival.** " << s["survival_note"].get<std::string>() << "\n\n";
   md << "**Tests.** " << s["tests_note"].get<std::string>() << "\n\n";
 
   const std::string unit = swarm ? " (s)" : "";
   md << "## Per condition\n\n";
   md << "| condition | " << (swarm ? "strategy | " : "") << "n | mean" << unit << " | median" << unit
      << " | sd | 95% CI of the mean (t) | censored" << (swarm ? " (counted at the limit)" : "")
-     << " |\n";
-  md << "|---|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|\n";
+     << (swarm ? " | KM median [95% CI] (s) | RMST to the limit [95% CI] (s)" : "") << " |\n";
+  md << "|---|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (swarm ? "---|---|" : "")
+     << "\n";
   const char* f = swarm ? "%.1f" : "%.4f";
   for (const auto& c : s["conditions"]) {
     for (const auto& [strategy, g] : c["groups"].items()) {
@@ -368,13 +452,20 @@ std::string markdown_report(const std::string& summary_text) {
       if (g["n"] != g["expected"]) md << " of " << g["expected"];
       md << " | " << fmt(f, g["mean"]) << " | " << fmt(f, g["median"]) << " | " << fmt(f, g["sd"])
          << " | [" << fmt(f, g["ci95_low"]) << ", " << fmt(f, g["ci95_high"]) << "] | "
-         << g["censored"].get<int>() << " |\n";
+         << g["censored"].get<int>() << " |";
+      if (swarm)
+        md << " " << with_ci(g["km_median_s"], g["km_median_ci_s"]) << " | "
+           << (g["rmst_s"].is_null() ? std::string("-")
+                                     : fmt("%.1f", g["rmst_s"]) + " [" + fmt("%.1f", g["rmst_ci_s"][0]) +
+                                           ", " + fmt("%.1f", g["rmst_ci_s"][1]) + "]")
+           << " |";
+      md << "\n";
     }
   }
   if (swarm) {
     md << "\n## Strategies compared within each condition\n\n";
-    md << "| condition | A | B | test | n | statistic | A lower in | median A - B (s) | p |\n";
-    md << "|---|---|---|---|---|---|---|---|---|\n";
+    md << "| condition | A | B | test | n | statistic | A lower in | median A - B (s) | p | log-rank p |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : s["conditions"])
       for (const auto& t : c["tests"]) {
         md << "| " << c["id"].get<std::string>() << " | " << t["a"].get<std::string>() << " | "
@@ -386,7 +477,8 @@ std::string markdown_report(const std::string& summary_text) {
         } else {
           md << "-";
         }
-        md << " | " << fmt("%.1f", t["median_difference"]) << " | " << p_text(t["p"]) << " |\n";
+        md << " | " << fmt("%.1f", t["median_difference"]) << " | " << p_text(t["p"]) << " | "
+           << p_text(t["logrank_p"]) << " |\n";
       }
   }
   md << "\n## Neighbouring conditions along " << s["x"].get<std::string>() << "\n\n";
@@ -425,8 +517,9 @@ CLI::App* add_report(CLI::App& app, ReportOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "report",
       "Statistics of an experiment's results folder: DIR/summary.json, DIR/report.md (a table "
-      "per condition and strategy with n, mean, median, sd, 95% CI and censored count; paired "
-      "Wilcoxon or Mann-Whitney tests) and figures (PNG and SVG) in DIR/figures/.");
+      "per condition and strategy with n, mean, median, sd, 95% CI and censored count, Kaplan-Meier "
+      "median and restricted mean with their CIs; paired Wilcoxon or Mann-Whitney and log-rank "
+      "tests) and figures (PNG and SVG) in DIR/figures/.");
   sub->add_option("dir", o.dir, "results folder of `levyswarm experiment`")->required()->check(CLI::ExistingDirectory);
   sub->add_flag("--no-figures", [&o](std::int64_t) { o.figures = false; }, "skip the figures (no python)");
   sub->add_flag("-q,--quiet", o.quiet, "print nothing but errors");

@@ -72,5 +72,39 @@ TEST(Report, MissingTrialsShowAsIncomplete) {
   fs::remove_all(dir);
 }
 
+TEST(Report, SurvivalStatisticsPerGroupAndLogRankPerPair) {
+  const fs::path dir = make_dir();
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  const auto& lp = s["conditions"][0]["groups"]["levy+apf"];
+  const auto& fixed = s["conditions"][0]["groups"]["fixed"];
+  // levy+apf finishes at 10, 20, 30, 40: S = 0.5 after 20, below it from 30 on; the RMST of
+  // uncensored times is their mean. statsmodels' quantile_ci gives [10, 40].
+  EXPECT_EQ(lp["km_median_s"], 30.0);
+  EXPECT_EQ(lp["km_median_ci_s"], nlohmann::json::parse("[10.0, 40.0]"));
+  EXPECT_DOUBLE_EQ(lp["rmst_s"].get<double>(), 25.0);
+  EXPECT_EQ(lp["rmst_tau_s"], 100.0);
+  EXPECT_EQ(lp["km_curve"], nlohmann::json::parse("[[0,0],[10,0.25],[20,0.5],[30,0.75],[40,1]]"));
+  EXPECT_TRUE(lp["km_censored"].empty());
+  // fixed: 15 and 35 finish, two censored at 100: S stays 0.5, the median is not reached, and
+  // so is the upper limit (statsmodels: [15, inf]). Censored at the limit, the RMST is the
+  // mean of the capped times, 62.5.
+  EXPECT_TRUE(fixed["km_median_s"].is_null());
+  EXPECT_EQ(fixed["km_median_ci_s"][0], 15.0);
+  EXPECT_TRUE(fixed["km_median_ci_s"][1].is_null());
+  EXPECT_DOUBLE_EQ(fixed["rmst_s"].get<double>(), 62.5);
+  EXPECT_LE(fixed["rmst_ci_s"][1].get<double>(), 100.0) << "cut at tau";
+  EXPECT_EQ(fixed["km_censored"], nlohmann::json::parse("[[100, 0.5, 2]]"));
+  // statsmodels.duration.survfunc.survdiff: chi2 = 1.8084110060119254, p = 0.17869896226004.
+  const auto& test = s["conditions"][0]["tests"][0];
+  EXPECT_NEAR(test["logrank_p"].get<double>(), 0.17869896226004, 1e-12);
+  EXPECT_NEAR(test["logrank_chi2"].get<double>(), 1.8084110060119254, 1e-12);
+  EXPECT_NEAR(test["p"].get<double>(), 2.0 / 16.0, 1e-12) << "the Wilcoxon p stays";
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("| 30.0 [10.0, 40.0] | 25.0 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("| n.r. [15.0, n.r.] | 62.5 ["), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.1250 | 0.1787 |"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace levyswarm::experiment

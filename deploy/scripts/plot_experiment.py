@@ -2,9 +2,12 @@
 """Figures of an experiment from the summary that `levyswarm report DIR` writes.
 
 usage: plot_experiment.py DIR/summary.json OUT_DIR
-Writes OUT_DIR/<experiment>.png and .svg: search time vs the x factor per strategy with 95% CI
-error bars (swarm experiments), or eta x lambda vs mu per lambda/r_v with the predicted optimum
-of eqs. 4-5 marked (theory).
+Writes OUT_DIR/<experiment>.png and .svg: search time vs the x factor per strategy (swarm
+experiments: the RMST up to the time limit with its 95% CI as error bars, and the Kaplan-Meier
+median), or eta x lambda vs mu per lambda/r_v with the predicted optimum of eqs. 4-5 marked
+(theory); and for swarm experiments OUT_DIR/<experiment>-survival.png and .svg: the fraction of
+trials finished vs time (1 - Kaplan-Meier) per strategy, a panel per condition, censorings
+marked.
 """
 import json
 import os
@@ -13,46 +16,80 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.lines  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 LABELS = {"levy+apf": "L+P (Levy + potential field)", "levy": "L (Levy)", "fixed": "FL (fixed length)"}
 STYLE = {"levy+apf": ("tab:blue", "o"), "levy": ("tab:orange", "s"), "fixed": ("tab:gray", "^")}
+NOT_REACHED = r"$\uparrow$"  # marker of a KM median beyond the time limit
 X_LABELS = {"targets": "number of targets", "robots": "number of robots",
             "alpha": "stability index alpha of the step generator (mu = alpha + 1)"}
 
 
+def has_survival(s):
+    """Summaries written before the survival statistics have no km_* fields."""
+    return all("rmst_s" in g for c in s["conditions"] for g in c["groups"].values())
+
+
+def center_and_ci(g, survival):
+    """The value shown with its 95% CI: the RMST (censoring-aware), else the mean (t CI)."""
+    if survival:
+        return g["rmst_s"], g["rmst_ci_s"][0], g["rmst_ci_s"][1]
+    return g["mean"], g["ci95_low"], g["ci95_high"]
+
+
 def swarm_figure(s, ax):
     x = s["x"]
+    survival = has_survival(s)
+    limit = s.get("max_time_s")
     auto = [c for c in s["conditions"] if c["factors"].get("alpha") == "auto"]
     plain = [c for c in s["conditions"] if c not in auto]
     n_strat = len(s["strategies"])
+    median_not_reached = False
     for k, strategy in enumerate(s["strategies"]):
         color, marker = STYLE.get(strategy, (None, "o"))
-        xs, ys, lo, hi, cens = [], [], [], [], []
+        xs, ys, lo, hi, cens, med = [], [], [], [], [], []
         for c in plain:
             g = c["groups"][strategy]
             if g["n"] == 0:
                 continue
+            y, y_lo, y_hi = center_and_ci(g, survival)
             xs.append(c["x_value"])
-            ys.append(g["mean"])
-            lo.append(g["mean"] - g["ci95_low"])
-            hi.append(g["ci95_high"] - g["mean"])
+            ys.append(y)
+            lo.append(y - y_lo)
+            hi.append(y_hi - y)
             cens.append(g["censored"])
+            med.append(g.get("km_median_s"))
+        if not xs:
+            continue
         # Small horizontal offsets keep the error bars of the strategies apart.
         span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
         off = (k - (n_strat - 1) / 2) * 0.008 * span if x != "robots" else 0
         xo = [v * (1 + (k - (n_strat - 1) / 2) * 0.03) if x == "robots" else v + off for v in xs]
         ax.errorbar(xo, ys, yerr=[lo, hi], color=color, marker=marker, capsize=3, lw=1.5,
                     label=LABELS.get(strategy, strategy))
+        if survival:
+            # KM median: hollow markers on a dashed line; not reached: a triangle at the limit.
+            reached = [(xv, m) for xv, m in zip(xo, med) if m is not None]
+            if reached:
+                ax.plot(*zip(*reached), color=color, marker=marker, mfc="white", ls="--", lw=1,
+                        alpha=0.9)
+            missing = [xv for xv, m in zip(xo, med) if m is None]
+            if missing:
+                median_not_reached = True
+                ax.plot(missing, [limit * 1.035] * len(missing), color=color, marker=NOT_REACHED,
+                        ls="none", ms=12)
+        # Stacked per strategy: at the limit the points of all strategies coincide.
         for xv, yv, cv in zip(xo, ys, cens):
             if cv:
-                ax.annotate(f"{cv}c", (xv, yv), textcoords="offset points", xytext=(4, 4),
-                            fontsize=7, color=color)
+                ax.annotate(f"{cv}c", (xv, yv), textcoords="offset points",
+                            xytext=(5, -3 - 9 * k), fontsize=7, color=color)
         for c in auto:
             g = c["groups"][strategy]
             if g["n"]:
-                ax.errorbar([c["alpha_resolved"]], [g["mean"]],
-                            yerr=[[g["mean"] - g["ci95_low"]], [g["ci95_high"] - g["mean"]]],
+                y, y_lo, y_hi = center_and_ci(g, survival)
+                ax.errorbar([c["alpha_resolved"]], [y], yerr=[[y - y_lo], [y_hi - y]],
                             color=color, marker="*", ms=12, mfc="white", capsize=3, ls="none",
                             label=f"{LABELS.get(strategy, strategy)}, alpha auto "
                                   f"({c['alpha_resolved']:.3f}, eqs. 3-5)")
@@ -63,13 +100,91 @@ def swarm_figure(s, ax):
     ax.set_xlabel(X_LABELS.get(x, x))
     ax.set_ylabel("time until all targets are found (s)")
     ax.set_ylim(bottom=0)
-    limit = s.get("max_time_s")
+    if median_not_reached:
+        ax.set_ylim(top=limit * 1.08)
     if limit and any(g["max"] >= limit for c in s["conditions"] for g in c["groups"].values()):
         ax.axhline(limit, color="k", lw=0.8, ls=":", label=f"time limit {limit:g} s (censored: 'Nc')")
+    strategies_legend = ax.legend(fontsize=8, loc="best", title="strategy", title_fontsize=8)
+    if survival:
+        # A second legend says which statistic each mark is.
+        ax.add_artist(strategies_legend)
+        keys = [matplotlib.lines.Line2D([], [], color="k", marker="o", lw=1.5,
+                                        label="RMST to the limit, error bars its 95% CI"),
+                matplotlib.lines.Line2D([], [], color="k", marker="o", mfc="white", ls="--", lw=1,
+                                        label="Kaplan-Meier median")]
+        if median_not_reached:
+            keys.append(matplotlib.lines.Line2D([], [], color="k", marker=NOT_REACHED, ms=12,
+                                                ls="none", label="KM median not reached (> limit)"))
+        ax.legend(handles=keys, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13),
+                  ncol=len(keys), frameon=False)
+        shown = "RMST (restricted mean up to the limit) with 95% CI, and KM median"
+    else:
+        shown = "mean, error bars 95% CI (t)"
     ax.set_title(f"{s['experiment']}: {s['description']}\n"
-                 f"mean of {s['trials_per_group']} paired trials, error bars 95% CI (t)", fontsize=10)
+                 f"{s['trials_per_group']} paired trials per point: {shown}", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+
+
+def condition_label(c):
+    f = c["factors"]
+    text = ", ".join(f"{k} {v}" for k, v in f.items())
+    if c.get("alpha_resolved") is not None and f.get("alpha") == "auto":
+        text += f" ({c['alpha_resolved']:.3f})"
+    return text
+
+
+def survival_figure(s):
+    """Fraction of trials finished vs time (1 - Kaplan-Meier), a panel per condition."""
+    conditions = s["conditions"]
+    limit = s["max_time_s"]
+    cols = min(4, len(conditions))
+    rows = (len(conditions) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols + 0.6, 2.7 * rows + 1.1),
+                             sharex=True, sharey=True, squeeze=False)
+    for ax, c in zip(axes.flat, conditions):
+        ends = []  # (fraction finished at the limit, censored count, colour) per strategy
+        for strategy in s["strategies"]:
+            g = c["groups"][strategy]
+            if not g["n"]:
+                continue
+            color, _ = STYLE.get(strategy, (None, "o"))
+            curve = g["km_curve"]
+            t = [p[0] for p in curve] + [limit]
+            f = [p[1] for p in curve] + [curve[-1][1]]
+            ax.step(t, f, where="post", color=color, lw=1.6, label=LABELS.get(strategy, strategy))
+            marks = g["km_censored"]
+            if marks:
+                ax.plot([m[0] for m in marks], [m[1] for m in marks], marker="+", ms=8, mew=1.4,
+                        color=color, ls="none", clip_on=False)
+            if marks:
+                ends.append([f[-1], sum(m[2] for m in marks), color])
+        # The censored count beside each curve's end, spread apart where the ends coincide.
+        ends.sort(key=lambda e: e[0])
+        for i in range(1, len(ends)):
+            ends[i][0] = max(ends[i][0], ends[i - 1][0] + 0.09)
+        for y, count, color in ends:
+            ax.annotate(f"{count}c", (limit * 1.02, y), va="center", fontsize=7, color=color,
+                        annotation_clip=False)
+        ax.axhline(0.5, color="gray", lw=0.6, ls=":")
+        ax.set_title(condition_label(c), fontsize=8.5)
+        ax.set_xlim(0, limit * 1.12)
+        ax.set_ylim(-0.03, 1.05)
+        ax.grid(alpha=0.25)
+    for ax in axes.flat[len(conditions):]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("fraction of trials finished")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    handles.append(matplotlib.lines.Line2D([], [], color="k", marker="+", ms=8, mew=1.4, ls="none"))
+    labels.append(f"censored: still searching at the limit ({limit:g} s); 'Nc': how many")
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
+    fig.suptitle(f"{s['experiment']}: fraction of trials that found every target by time t "
+                 f"(1 - Kaplan-Meier), {s['trials_per_group']} trials per strategy\n"
+                 f"dotted: half finished (where a curve crosses it: the KM median)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    return fig
 
 
 def theory_figure(s, fig):
@@ -111,11 +226,17 @@ def main():
         fig = plt.figure(figsize=(15, 4.8))
         theory_figure(s, fig)
     else:
-        fig, ax = plt.subplots(figsize=(7.5, 5))
+        fig, ax = plt.subplots(figsize=(7.5, 5.6))
         swarm_figure(s, ax)
     fig.tight_layout()
+    save(fig, out, s["experiment"])
+    if s["kind"] == "swarm" and has_survival(s):
+        save(survival_figure(s), out, f"{s['experiment']}-survival")
+
+
+def save(fig, out, name):
     for ext in ("png", "svg"):
-        path = os.path.join(out, f"{s['experiment']}.{ext}")
+        path = os.path.join(out, f"{name}.{ext}")
         fig.savefig(path, dpi=130)
         print(path)
 

@@ -215,7 +215,7 @@ TEST(Rmst, CensoredAtTheLimitGivesTheMeanOfTheCappedTimes) {
   EXPECT_THROW(restricted_mean(kaplan_meier({1}, {true}), 0.0), std::invalid_argument);
 }
 
-TEST(LogRank, HandComputedTwoTrials) {
+TEST(LogRank, HandComputedSmallSamples) {
   // a finishes at 1, b at 2. At t = 1 two at risk, one event: E_a = 1/2, V = 1/4; at t = 2 one
   // at risk (no information). chi2 = (1 - 1/2)^2 / (1/4) = 1, p = P(chi2_1 > 1) = 0.3173.
   const LogRank lr = log_rank({1}, {true}, {2}, {true});
@@ -223,6 +223,13 @@ TEST(LogRank, HandComputedTwoTrials) {
   EXPECT_DOUBLE_EQ(lr.expected_a, 0.5);
   EXPECT_NEAR(lr.chi_square, 1.0, 1e-14);
   EXPECT_NEAR(lr.p, 0.31731050786291404, 1e-14);
+  // Tied finishes: a at 1, 1; b at 1, 2. At t = 1 four at risk, three finish: E_a = 3/2 and
+  // the hypergeometric V = (1/2)(1/2) 3 (4 - 3) / (4 - 1) = 1/4; chi2 = (2 - 3/2)^2 / (1/4) = 1
+  // (statsmodels' survdiff agrees).
+  const LogRank tied = log_rank({1, 1}, {true, true}, {1, 2}, {true, true});
+  EXPECT_DOUBLE_EQ(tied.expected_a, 1.5);
+  EXPECT_NEAR(tied.variance, 0.25, 1e-15);
+  EXPECT_NEAR(tied.chi_square, 1.0, 1e-14);
 }
 
 TEST(LogRank, SameSamplesGiveNoEvidenceAndOrderDoesNotMatter) {

@@ -7,7 +7,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "agent_node.h"
+#include "atomic_file.h"
+#include "embedded_run.h"
 #include "process_flags.h"
 
 int main(int argc, char** argv) {
@@ -30,6 +34,10 @@ int main(int argc, char** argv) {
   cli::add_override_flags(app, overrides);
   cli::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  std::string counters_file;
+  app.add_option("--counters", counters_file,
+                 "at the end, write each hosted robot's controller counters and time in each "
+                 "mode to this JSON file (atomically; levyswarm run merges them into its result)");
   CLI11_PARSE(app, argc, argv);
   const auto& stop = cli::install_stop_signals();
   std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
@@ -49,6 +57,12 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(stats.frames),
                    static_cast<unsigned long long>(stats.claims),
                    stats.ack_timeouts ? ", some claims never acknowledged" : "");
+    if (!counters_file.empty()) {
+      nlohmann::ordered_json robots = nlohmann::ordered_json::array();
+      for (const auto& [robot, counters] : stats.controller)
+        robots.push_back({{"id", robot}, {"counters", cli::counters_json(counters)}});
+      cli::write_file_atomically(counters_file, nlohmann::ordered_json{{"robots", robots}}.dump() + "\n");
+    }
     if (stats.rejected_frames)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed sensor frames refused\n", who.c_str(),
                    static_cast<unsigned long long>(stats.rejected_frames));

@@ -1,5 +1,7 @@
 #include "agent_node.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <condition_variable>
 #include <memory>
@@ -157,7 +159,11 @@ class Node {
 
   AgentStats stats() {
     std::lock_guard lock(mutex_);
-    return stats_;
+    AgentStats out = stats_;
+    for (const auto& b : brains_) out.controller.emplace_back(b->id, b->state.counters);
+    std::sort(out.controller.begin(), out.controller.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    return out;
   }
 
  private:

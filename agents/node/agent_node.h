@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "levyswarm/agents/controller.h"
@@ -28,6 +29,8 @@ struct AgentStats {
   uint64_t claims = 0;
   uint64_t ack_timeouts = 0;
   uint64_t superseded = 0;        ///< held commands dropped for a newer frame (real-time bodies)
+  /// Each hosted robot's controller counters at the end, by ascending robot id.
+  std::vector<std::pair<int32_t, agents::ControllerCounters>> controller;
 };
 
 /// Serves until the world reports the run finished or failed, or stop is set. Throws

@@ -26,16 +26,17 @@ std::string_view to_string(PheromoneModel m) {
     case PheromoneModel::kAvoid: return "avoid";
     case PheromoneModel::kDisperse: return "disperse";
     case PheromoneModel::kDecay: return "decay";
+    case PheromoneModel::kReflect: return "reflect";
   }
   return "?";
 }
 
 PheromoneModel pheromone_model_from_string(std::string_view name) {
   for (PheromoneModel m : {PheromoneModel::kOff, PheromoneModel::kAvoid, PheromoneModel::kDisperse,
-                           PheromoneModel::kDecay})
+                           PheromoneModel::kDecay, PheromoneModel::kReflect})
     if (name == to_string(m)) return m;
   throw std::invalid_argument("unknown pheromone model '" + std::string(name) +
-                              "' (allowed: off, avoid, disperse, decay)");
+                              "' (allowed: off, avoid, disperse, decay, reflect)");
 }
 
 namespace {
@@ -299,13 +300,14 @@ Catching update_catching(const ControllerParams& p, ControllerState& s, const Cl
   return Catching::kApproach;
 }
 
-// Disperse model: the repelling signals heard now that were not heard at the last step, as a
-// direction away from them (nearer ones weigh more), in the body frame; zero when none is new.
-// Every model but disperse returns zero.
+// Disperse and reflect models: the repelling signals heard now that were not heard at the last
+// step, as a direction away from them (nearer ones weigh more), in the body frame; zero when
+// none is new. The other models return zero.
 Eigen::Vector3d newly_entered_signals(const ControllerParams& p, ControllerState& s,
                                       const CleanFrame& f) {
   Eigen::Vector3d away = Eigen::Vector3d::Zero();
-  if (p.pheromone.model != PheromoneModel::kDisperse) return away;
+  if (p.pheromone.model != PheromoneModel::kDisperse && p.pheromone.model != PheromoneModel::kReflect)
+    return away;
   std::vector<int32_t> heard;
   for (const auto& b : f.beacons) {
     if (!b.repelling) continue;
@@ -365,10 +367,12 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
     return bound_command(c, p);
   }
 
-  // Disperse: entering a signal's radius turns the vehicle away, then a fresh step.
+  // Entering a signal's radius ends the step: a fresh isotropic direction (disperse) or one
+  // whose azimuth faces away from the signal (reflect).
   if (entered.head<2>().squaredNorm() > 0.0) {
     ++s.counters.dispersals;
-    begin_turn_3d(p, s, rng, 0, std::atan2(entered.y(), entered.x()));
+    begin_turn_3d(p, s, rng, 0,
+                  p.pheromone.model == PheromoneModel::kReflect ? std::atan2(entered.y(), entered.x()) : nan);
     return bound_command(turning_command(s, dt_s), p);
   }
 
@@ -479,10 +483,14 @@ MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const Clean
     return drive(p, target->bearing_rad, p.speed_mps);
   }
 
-  // Disperse: entering a found target's signal turns the robot away from it, then a fresh step.
+  // Entering a found target's signal ends the step: a turn (disperse: eq. 9's Gaussian turn, as
+  // when a step ends; reflect: to face away from the signal), then a fresh step.
   if (entered.head<2>().squaredNorm() > 0.0) {
     ++s.counters.dispersals;
-    begin_turn_to(p, s, std::atan2(entered.y(), entered.x()));
+    if (p.pheromone.model == PheromoneModel::kReflect)
+      begin_turn_to(p, s, std::atan2(entered.y(), entered.x()));
+    else
+      begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
     return turning_command(s, dt_s);
   }
 
@@ -531,6 +539,19 @@ MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const Clean
 }
 
 }  // namespace
+
+void accumulate(ControllerCounters& total, const ControllerCounters& c) {
+  total.steps_started += c.steps_started;
+  total.steps_cut_short += c.steps_cut_short;
+  total.turns += c.turns;
+  total.field_entries += c.field_entries;
+  total.pheromone_entries += c.pheromone_entries;
+  total.claims_sent += c.claims_sent;
+  total.approaches_abandoned += c.approaches_abandoned;
+  total.invalid_readings += c.invalid_readings;
+  total.dispersals += c.dispersals;
+  for (int m = 0; m < kModeCount; ++m) total.time_in_mode_s[m] += c.time_in_mode_s[m];
+}
 
 Direction3 sample_isotropic_direction(Rng& rng) {
   const double z = rng.uniform(-1.0, 1.0);

@@ -283,7 +283,7 @@ void read_controller(Section c, RunConfig& run) {
 
   Section ph = c.child("pheromone");
   std::string model(agents::to_string(p.pheromone.model));
-  ph.read("model", model, {"off", "avoid", "disperse", "decay"});
+  ph.read("model", model, {"off", "avoid", "disperse", "decay", "reflect"});
   p.pheromone.model = agents::pheromone_model_from_string(model);
   // enabled: false (older files) is the model off; enabled: true keeps the model.
   bool enabled = true;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -127,7 +128,68 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   r.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
   fill_outcome(beacons, r);
   r.state_hash = final_hash(state, beacons);
+  agents::ControllerCounters total;
+  for (const auto& b : brains) agents::accumulate(total, b.counters);
+  r.controller = total;
   return r;
+}
+
+nlohmann::ordered_json counters_json(const agents::ControllerCounters& c) {
+  nlohmann::ordered_json j;
+  j["steps_started"] = c.steps_started;
+  j["steps_cut_short"] = c.steps_cut_short;
+  j["turns"] = c.turns;
+  j["field_entries"] = c.field_entries;
+  j["pheromone_entries"] = c.pheromone_entries;
+  j["dispersals"] = c.dispersals;
+  j["claims_sent"] = c.claims_sent;
+  j["approaches_abandoned"] = c.approaches_abandoned;
+  j["invalid_readings"] = c.invalid_readings;
+  nlohmann::ordered_json t;
+  for (int m = 0; m < agents::kModeCount; ++m)
+    t[std::string(agents::to_string(static_cast<agents::Mode>(m)))] = c.time_in_mode_s[m];
+  j["time_in_mode_s"] = t;
+  return j;
+}
+
+agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j) {
+  agents::ControllerCounters c;
+  auto count = [&](const char* key, uint64_t& out) {
+    if (!j.contains(key) || !j[key].is_number_unsigned())
+      throw std::runtime_error(std::string("controller counters: '") + key + "' missing or not a count");
+    out = j[key].get<uint64_t>();
+  };
+  count("steps_started", c.steps_started);
+  count("steps_cut_short", c.steps_cut_short);
+  count("turns", c.turns);
+  count("field_entries", c.field_entries);
+  count("pheromone_entries", c.pheromone_entries);
+  count("dispersals", c.dispersals);
+  count("claims_sent", c.claims_sent);
+  count("approaches_abandoned", c.approaches_abandoned);
+  count("invalid_readings", c.invalid_readings);
+  if (!j.contains("time_in_mode_s") || !j["time_in_mode_s"].is_object())
+    throw std::runtime_error("controller counters: 'time_in_mode_s' missing");
+  for (int m = 0; m < agents::kModeCount; ++m) {
+    const std::string name(agents::to_string(static_cast<agents::Mode>(m)));
+    const auto& t = j["time_in_mode_s"];
+    if (!t.contains(name) || !t[name].is_number())
+      throw std::runtime_error("controller counters: time_in_mode_s." + name + " missing");
+    c.time_in_mode_s[m] = t[name].get<double>();
+  }
+  return c;
+}
+
+std::string with_controller(const std::string& json_line, const agents::ControllerCounters& c) {
+  const auto in = nlohmann::ordered_json::parse(json_line);
+  nlohmann::ordered_json out;
+  for (auto it = in.begin(); it != in.end(); ++it) {
+    if (it.key() == "controller") continue;
+    if (it.key() == "wall_time_s") out["controller"] = counters_json(c);
+    out[it.key()] = it.value();
+  }
+  if (!out.contains("controller")) out["controller"] = counters_json(c);
+  return out.dump();
 }
 
 std::string to_json_line(const RunResult& r) {
@@ -160,6 +222,7 @@ std::string to_json_line(const RunResult& r) {
   j["rejected_commands"] = r.rejected_commands;
   j["claims_accepted"] = r.claims_accepted;
   j["claims_rejected"] = r.claims_rejected;
+  if (r.controller) j["controller"] = counters_json(*r.controller);
   j["wall_time_s"] = r.wall_time_s;
   char hash[19];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));

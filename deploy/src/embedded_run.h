@@ -5,8 +5,11 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "levyswarm/agents/controller.h"
 #include "levyswarm/config/loader.h"
@@ -52,6 +55,9 @@ struct RunResult {
   uint64_t claims_accepted = 0;
   uint64_t claims_rejected = 0;
   uint64_t state_hash = 0;   ///< hash of the final world and beacon state
+  /// The swarm's controller counters and time in each mode, summed over robots in id order;
+  /// absent when the launcher did not host every brain (agents started by hand elsewhere).
+  std::optional<agents::ControllerCounters> controller;
   std::vector<TargetOutcome> outcome;
 };
 
@@ -105,5 +111,16 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options = {
 
 /// The result as one line of JSON.
 std::string to_json_line(const RunResult& r);
+
+/// Counters as a JSON object (the run's "controller" field): integers, and time_in_mode_s by
+/// mode name.
+nlohmann::ordered_json counters_json(const agents::ControllerCounters& c);
+
+/// Inverse of counters_json; throws std::runtime_error naming a missing or mistyped field.
+agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j);
+
+/// The JSON line of a run with "controller" set to c (before "wall_time_s"), every other field
+/// as it was, bit for bit.
+std::string with_controller(const std::string& json_line, const agents::ControllerCounters& c);
 
 }  // namespace levyswarm::cli

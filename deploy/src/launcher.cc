@@ -13,7 +13,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -229,6 +232,38 @@ void stop_all(std::vector<Child>& children, int sig, std::chrono::milliseconds g
   }
 }
 
+// The world's result with the counters every agent wrote, summed in robot id order (the
+// embedded run's order); unchanged, with a warning, when a robot's counters are missing.
+std::string with_swarm_counters(const std::string& json_line, const std::vector<std::string>& files,
+                                int robots) {
+  std::vector<std::optional<agents::ControllerCounters>> by_robot(static_cast<size_t>(robots));
+  try {
+    for (const auto& file : files) {
+      std::ifstream in(file);
+      if (!in) continue;
+      const auto j = nlohmann::ordered_json::parse(in);
+      for (const auto& r : j.at("robots")) {
+        const int id = r.at("id").get<int>();
+        if (id >= 0 && id < robots) by_robot[static_cast<size_t>(id)] = counters_from_json(r.at("counters"));
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "levyswarm: the agents' controller counters are unreadable (%s); the "
+                         "result has no \"controller\" field\n", e.what());
+    return json_line;
+  }
+  agents::ControllerCounters total;
+  for (int id = 0; id < robots; ++id) {
+    if (!by_robot[static_cast<size_t>(id)]) {
+      std::fprintf(stderr, "levyswarm: robot %d's agent wrote no controller counters; the result "
+                           "has no \"controller\" field\n", id);
+      return json_line;
+    }
+    agents::accumulate(total, *by_robot[static_cast<size_t>(id)]);
+  }
+  return with_controller(json_line, total);
+}
+
 }  // namespace
 
 int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& json_line) {
@@ -273,6 +308,18 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     head.insert(head.end(), tail.begin(), tail.end());
     return head;
   };
+
+  // Each agent writes its brains' controller counters here at its end; the result sums them.
+  char counters_template[] = "/tmp/levyswarm-counters-XXXXXX";
+  const char* counters_dir = ::mkdtemp(counters_template);
+  struct RemoveDir {
+    const char* path;
+    ~RemoveDir() {
+      std::error_code ignored;
+      if (path) std::filesystem::remove_all(path, ignored);
+    }
+  } remove_counters{counters_dir};
+  std::vector<std::string> counter_files;
 
   int pipe_fds[2];
   if (::pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("cannot create a pipe");
@@ -327,6 +374,10 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
       if (first == last) tail = {"--id", std::to_string(first)};
       else tail = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
       if (!o.verbose_agents) tail.push_back("-q");
+      if (counters_dir) {
+        counter_files.push_back(std::string(counters_dir) + "/agent-" + std::to_string(first) + ".json");
+        tail.insert(tail.end(), {"--counters", counter_files.back()});
+      }
       start("agent " + tail[1], with({dir + "/levyswarm-agent"}, tail), -1);
     }
   } catch (...) {
@@ -387,6 +438,8 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const auto nl = out.find('\n');
   json_line = out.substr(0, nl);
   const Child& world = children[0];
+  if (!json_line.empty() && failure.empty() && !stop)
+    json_line = with_swarm_counters(json_line, counter_files, robots);
   if (!failure.empty()) throw std::runtime_error(failure + "; the run was stopped");
   if (!(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 0)) {
     if (stop) return 130;

@@ -219,7 +219,7 @@ TEST(Controller, PheromoneOffIgnoresRepellingBeacons) {
   EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
 }
 
-TEST(Controller, DisperseTurnsAwayOnceOnEnteringThenIgnoresTheSignalUntilLeft) {
+TEST(Controller, DisperseEndsTheStepOnEnteringThenIgnoresTheSignalUntilLeft) {
   ControllerParams p = fixed_params();
   p.steps.fixed_step_m = 30.0;  // one long step: any new step would show in steps_started
   ASSERT_EQ(p.pheromone.model, PheromoneModel::kDisperse) << "the default model";
@@ -230,15 +230,15 @@ TEST(Controller, DisperseTurnsAwayOnceOnEnteringThenIgnoresTheSignalUntilLeft) {
   MotionCommand c = dut.tick(f);
   EXPECT_EQ(dut.s.mode, Mode::kTurning);
   EXPECT_EQ(dut.s.counters.dispersals, 1u);
-  EXPECT_LT(c.angular_radps, 0.0) << "turns right, away from a signal on the left";
   EXPECT_EQ(c.linear_mps, 0.0);
-  // The turn faces away from the signal: pi - 0.5 rad at the fastest rate, then a fresh step.
+  // Eq. 9's turn phase: one Gaussian omega for turn_duration_s, then a fresh step.
+  const double omega = dut.s.turn_rate_radps;
   int turning = 1;
   while (dut.s.mode == Mode::kTurning && turning < 500) {
-    dut.tick(f);
+    EXPECT_EQ(dut.tick(f).angular_radps, omega);
     ++turning;
   }
-  EXPECT_NEAR(turning * kDt, (kPi - 0.5) / p.max_turn_rate_radps, 2 * kDt);
+  EXPECT_NEAR(turning * kDt, p.turn.turn_duration_s, 2 * kDt);
   EXPECT_EQ(dut.s.counters.steps_started, 2u);
   // Inside the disc the signal is ignored: it walks straight, even toward it.
   f.beacons = {{4, 2.0, 0.0, 0.0, true}};
@@ -256,9 +256,31 @@ TEST(Controller, DisperseTurnsAwayOnceOnEnteringThenIgnoresTheSignalUntilLeft) {
   EXPECT_EQ(dut.s.mode, Mode::kTurning);
 }
 
+TEST(Controller, ReflectTurnsToFaceAwayFromTheSignal) {
+  ControllerParams p = fixed_params();
+  p.steps.fixed_step_m = 30.0;
+  p.pheromone.model = PheromoneModel::kReflect;
+  Dut dut(p);
+  dut.tick();
+  SensorFrame f = clear_frame();
+  f.beacons = {{4, 2.9, 0.5, 0.0, true}};
+  const MotionCommand c = dut.tick(f);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning);
+  EXPECT_LT(c.angular_radps, 0.0) << "turns right, away from a signal on the left";
+  // pi - 0.5 rad at the fastest rate, then a fresh step.
+  int turning = 1;
+  while (dut.s.mode == Mode::kTurning && turning < 500) {
+    dut.tick(f);
+    ++turning;
+  }
+  EXPECT_NEAR(turning * kDt, (kPi - 0.5) / p.max_turn_rate_radps, 2 * kDt);
+  EXPECT_EQ(dut.s.counters.steps_started, 2u);
+  EXPECT_EQ(dut.s.counters.dispersals, 1u);
+}
+
 TEST(Controller, AnUnfoundTargetWinsOverThePheromoneInEveryModel) {
   for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse,
-                           PheromoneModel::kDecay, PheromoneModel::kOff}) {
+                           PheromoneModel::kDecay, PheromoneModel::kOff, PheromoneModel::kReflect}) {
     ControllerParams p = fixed_params();
     p.pheromone.model = m;
     Dut dut(p);
@@ -275,7 +297,7 @@ TEST(Controller, AnUnfoundTargetWinsOverThePheromoneInEveryModel) {
 
 TEST(Controller, PheromoneModelNames) {
   for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse,
-                           PheromoneModel::kDecay, PheromoneModel::kOff})
+                           PheromoneModel::kDecay, PheromoneModel::kOff, PheromoneModel::kReflect})
     EXPECT_EQ(pheromone_model_from_string(to_string(m)), m);
   EXPECT_THROW(pheromone_model_from_string("attract"), std::invalid_argument);
 }
@@ -327,7 +349,7 @@ TEST(Controller, TheApproachAvoidsObstaclesAndKeepsItsClock) {
 TEST(Controller, SteeringNeverTurnsAndTranslatesAtOnceIn2D) {
   // Eq. 9: x' = L k cos(theta), theta' = (1 - L) omega.
   for (Strategy strategy : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed}) {
-    for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse}) {
+    for (PheromoneModel m : {PheromoneModel::kAvoid, PheromoneModel::kDisperse, PheromoneModel::kReflect}) {
       ControllerParams p = preset(strategy);
       p.pheromone.model = m;
       Dut dut(p, 5);

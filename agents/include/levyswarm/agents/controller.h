@@ -55,11 +55,12 @@ struct CatchParams {
 enum class PheromoneModel : uint8_t {
   kOff,       ///< the signal is ignored
   kAvoid,     ///< steer away while any signal is heard (a found target fences off its disc)
-  kDisperse,  ///< on entering a signal's radius turn away and start a fresh step; then ignore
-              ///< that signal until the robot has left its radius
+  kDisperse,  ///< entering a signal's radius ends the step: eq. 9's turn and a fresh step; that
+              ///< signal is then ignored until the robot has left its radius
   kDecay,     ///< as kAvoid, with a signal whose radius fades (sensors.targets half-life)
+  kReflect,   ///< as kDisperse, but the turn faces away from the signal (a reflecting edge)
 };
-/// "off", "avoid", "disperse", "decay".
+/// "off", "avoid", "disperse", "decay", "reflect".
 std::string_view to_string(PheromoneModel m);
 /// Inverse of to_string; throws std::invalid_argument naming the allowed values.
 PheromoneModel pheromone_model_from_string(std::string_view name);
@@ -125,6 +126,10 @@ struct ControllerCounters {
   /// Simulated time spent in each Mode (indexed by its value), in seconds.
   std::array<double, kModeCount> time_in_mode_s{};
 };
+
+/// total += c, field by field (a swarm's totals; summed in robot id order, the sum is the same
+/// bits in every way of running).
+void accumulate(ControllerCounters& total, const ControllerCounters& c);
 
 /// Everything the controller remembers between steps; exposed for observers and tests.
 struct ControllerState {

@@ -1,7 +1,7 @@
 // Embedded real-time factor of the world (physics + all sensors) at dt = 32 ms.
 //
 //   levyswarm_world_bench [--robots 10,100,1000,3000] [--threads 1] [--seconds 3] [--seed 1]
-//                         [--radius R] [--steps N]
+//                         [--radius R] [--steps N] [--line-of-sight 1]
 //
 // Robots follow a toy random walk (forward at k, a new Gaussian turn rate about once a second,
 // turn in place when the front IR sensors see something); the real controller is not part of
@@ -46,6 +46,7 @@ struct Options {
   uint64_t seed = 1;
   double radius_m = 0.0;  // 0: the default body, e-puck size only if that cannot be placed
   int steps = 0;          // > 0: exactly this many timed steps instead of --seconds
+  bool line_of_sight = true;  // neighbours and targets hidden by walls and obstacles
 };
 
 Options parse(int argc, char** argv) {
@@ -68,6 +69,9 @@ Options parse(int argc, char** argv) {
       o.radius_m = std::stod(value);
     } else if (flag == "--steps") {
       o.steps = std::stoi(value);
+    } else if (flag == "--line-of-sight") {
+      if (value != "0" && value != "1") throw std::invalid_argument("--line-of-sight takes 0 or 1");
+      o.line_of_sight = value == "1";
     } else {
       throw std::invalid_argument("unknown flag " + flag);
     }
@@ -95,6 +99,8 @@ BodyCommand drive(const ScenarioConfig& c, const SensorReadings& r, Walker& w) {
 void run(const Options& o, int n) {
   ScenarioConfig c;
   c.robot_count = n;
+  c.neighbours.line_of_sight = o.line_of_sight;
+  c.targets.line_of_sight = o.line_of_sight;
   if (o.radius_m > 0.0) c.robot.radius_m = o.radius_m;
   std::string body = "r = " + std::to_string(c.robot.radius_m).substr(0, 5) + " m";
   Scenario sc;

@@ -41,9 +41,13 @@ sensors:
     noise_stddev_m: 0.0
   neighbours:
     range_m: 1.5            # active range-and-bearing sensing
+    line_of_sight: true     # walls and obstacles hide a neighbour (IR does not pass them)
   targets:
     sensing_range_m: 1.0    # r_v: a target "transmits within the same range as robot sensor"
     pheromone_radius_m: 3.0 # "wider than the sensing range"
+    line_of_sight: true     # walls and obstacles hide an unfound target; the pheromone is a
+                            # radio message and is heard through them
+    pheromone_half_life_s: 0  # 0: the pheromone never fades (else its radius halves per half-life)
 
 controller:
   speed_mps: 0.6            # k = 60 cm/s (section V-A)

@@ -38,6 +38,8 @@ sensors:
   targets:
     sensing_range_m: 1.5    # 3D detection radius
     pheromone_radius_m: 4.0 # 3D radius of a found target's repelling signal
+    line_of_sight: true     # a rock hides an unfound target; the pheromone (radio) passes rock
+    pheromone_half_life_s: 0  # 0: never fades
 
 underwater:
   enabled: true
@@ -58,6 +60,7 @@ underwater:
     elevation_noise_stddev_rad: 0.05
     dropout_probability: 0.1
     update_period_s: 0.512
+    line_of_sight: true     # a rock between two AUVs hides them from each other
   target_detection_probability: 0.8   # per control step within the detection radius
   rocks:
     min_height_m: 0.5

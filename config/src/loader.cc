@@ -152,6 +152,7 @@ void read_underwater(Section u, world::UnderwaterConfig& w, bool present) {
   r.read("elevation_noise_stddev_rad", w.ranging.elevation_noise_stddev_rad, non_negative());
   r.read("dropout_probability", w.ranging.dropout_probability, closed(0.0, 1.0));
   r.read("update_period_s", w.ranging.update_period_s, non_negative());
+  r.read("line_of_sight", w.ranging.line_of_sight);
   r.finish();
   u.read("target_detection_probability", w.target_detection_probability, closed(0.0, 1.0));
   Section rocks = u.child("rocks");
@@ -221,10 +222,13 @@ void read_scenario(Section& root, world::ScenarioConfig& sc) {
   nb.read("range_m", sc.neighbours.range_m, non_negative());
   nb.read("range_noise_stddev_m", sc.neighbours.range_noise_stddev_m, non_negative());
   nb.read("bearing_noise_stddev_rad", sc.neighbours.bearing_noise_stddev_rad, non_negative());
+  nb.read("line_of_sight", sc.neighbours.line_of_sight);
   nb.finish();
   Section tg = sensors.child("targets");
   tg.read("sensing_range_m", sc.targets.sensing_range_m, positive());
   tg.read("pheromone_radius_m", sc.targets.pheromone_radius_m, non_negative());
+  tg.read("line_of_sight", sc.targets.line_of_sight);
+  tg.read("pheromone_half_life_s", sc.targets.pheromone_half_life_s, non_negative());
   tg.finish();
   sensors.finish();
 }

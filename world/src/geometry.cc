@@ -130,6 +130,58 @@ double ray_cast(const StaticShape& s, double ox, double oy, double dx, double dy
   return std::max(t_near, 0.0);
 }
 
+bool segment_blocked(const StaticShape& s, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax;
+  const double dy = by - ay;
+  const double length = std::sqrt(dx * dx + dy * dy);
+  if (length == 0.0) return signed_distance(s, ax, ay) <= 0.0;
+  return ray_cast(s, ax, ay, dx / length, dy / length) <= length;
+}
+
+bool segment_interval(const StaticShape& s, double ax, double ay, double dx, double dy,
+                      double& t0, double& t1) {
+  double lo = 0.0;
+  double hi = 1.0;
+  if (s.kind == ShapeKind::kCylinder) {
+    // |m + t d|^2 <= r^2 with m = a - c: a quadratic in t.
+    const double mx = ax - s.cx;
+    const double my = ay - s.cy;
+    const double a = dx * dx + dy * dy;
+    const double b = mx * dx + my * dy;
+    const double c = mx * mx + my * my - s.radius * s.radius;
+    if (a == 0.0) {
+      if (c > 0.0) return false;
+    } else {
+      const double disc = b * b - a * c;
+      if (disc < 0.0) return false;
+      const double root = std::sqrt(disc);
+      lo = std::max(lo, (-b - root) / a);
+      hi = std::min(hi, (-b + root) / a);
+    }
+  } else {
+    double lx, ly;
+    to_local(s, ax, ay, lx, ly);
+    const double o[2] = {lx, ly};
+    const double d[2] = {s.cos_yaw * dx + s.sin_yaw * dy, -s.sin_yaw * dx + s.cos_yaw * dy};
+    const double h[2] = {s.hx, s.hy};
+    for (int k = 0; k < 2; ++k) {
+      if (d[k] == 0.0) {
+        if (std::abs(o[k]) > h[k]) return false;
+        continue;
+      }
+      double e0 = (-h[k] - o[k]) / d[k];
+      double e1 = (h[k] - o[k]) / d[k];
+      if (e0 > e1) std::swap(e0, e1);
+      lo = std::max(lo, e0);
+      hi = std::min(hi, e1);
+    }
+  }
+  if (lo > hi) return false;
+  t0 = lo;
+  t1 = hi;
+  return true;
+}
+
 double fast_atan2(double y, double x) {
   // Cephes atan.c (S. Moshier), accurate to about 1 ulp, with the range reduction written
   // without branches: bearings of neighbours are random, so branches would mispredict.

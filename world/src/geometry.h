@@ -56,6 +56,27 @@ inline double ray_circle(double cx, double cy, double radius, double ox, double 
   return -b - std::sqrt(disc);
 }
 
+/// True if the segment from (ax, ay) to (bx, by) meets the shape (touching counts): the first
+/// hit of the ray from a towards b lies no farther than b (ray_cast's exact geometry). A
+/// segment of length 0 is blocked only by a shape containing it. The line-of-sight sensors
+/// call it per pair.
+bool segment_blocked(const StaticShape& shape, double ax, double ay, double bx, double by);
+
+/// The part of the segment a + t (dx, dy), t in [0, 1], inside the shape (closed): writes
+/// [t0, t1] and returns true, or returns false if they do not meet. The 3D line of sight uses
+/// it for a rock's footprint.
+bool segment_interval(const StaticShape& shape, double ax, double ay, double dx, double dy,
+                      double& t0, double& t1);
+
+/// A found target's pheromone radius at time_s, in metres: radius_m halved every half_life_s
+/// since found_at_s (never grows before found_at_s); half_life_s <= 0 returns radius_m as is.
+inline double pheromone_radius(double radius_m, double found_at_s, double time_s,
+                               double half_life_s) {
+  if (!(half_life_s > 0.0)) return radius_m;
+  const double elapsed = time_s > found_at_s ? time_s - found_at_s : 0.0;
+  return radius_m * std::exp2(-elapsed / half_life_s);
+}
+
 /// atan2(y, x) in (-pi, pi], within a few ulp of std::atan2 but about twice as fast (Cephes'
 /// rational atan after range reduction); the neighbour and beacon sensors call it per pair.
 double fast_atan2(double y, double x);

@@ -168,6 +168,8 @@ void ScenarioConfig::validate() const {
           "targets.sensing_range_m", targets.sensing_range_m, "must be in (0, 1000]");
   require(targets.pheromone_radius_m >= 0.0 && targets.pheromone_radius_m <= 10000.0,
           "targets.pheromone_radius_m", targets.pheromone_radius_m, "must be in [0, 10000]");
+  require(targets.pheromone_half_life_s >= 0.0 && std::isfinite(targets.pheromone_half_life_s),
+          "targets.pheromone_half_life_s", targets.pheromone_half_life_s, "must be >= 0");
 
   require(robot_count >= 1 && robot_count <= 1000000, "robot_count", robot_count,
           "must be in [1, 1000000]");

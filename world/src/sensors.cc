@@ -8,6 +8,11 @@
 // kept by advancing a count), bearings are computed four at a time by a kernel that performs
 // fast_atan2's exact operations (geometry.h), and IR rays skip robots that provably cannot
 // change a reading. tests/unit/world checks the results against the plain definitions.
+//
+// Line of sight (sensors.*.line_of_sight): neighbours and unfound targets are kept only if the
+// segment between the centres meets no static shape; the candidates are the statics from one
+// tree query per robot, each tested by its box before the exact ray cast. Off, the code path
+// is the one of before, so readings are the same bits.
 
 #include "levyswarm/world/sensors.h"
 
@@ -127,7 +132,33 @@ struct Scratch {
   std::vector<double> nb_dx, nb_dy, nb_d2, nb_bearing;
   std::vector<double> close_x, close_y;
   std::vector<double> ray_ox, ray_oy, ray_dx, ray_dy;
+  // Line of sight: the statics whose boxes meet this robot's sensing box, with their boxes.
+  std::vector<int> blockers;
+  std::vector<Aabb2> blocker_box;
 };
+
+// Collects the static shapes that could block a segment from (x, y) to a point within `reach`.
+void gather_blockers(const internal::Physics& ph, double x, double y, double reach, Scratch& s) {
+  s.blockers.clear();
+  s.blocker_box.clear();
+  query_tree(ph.static_tree(), Aabb2{x - reach, y - reach, x + reach, y + reach}, s.stack,
+             [&](int k) {
+               s.blockers.push_back(k);
+               s.blocker_box.push_back(internal::shape_aabb(ph.statics()[k]));
+             });
+}
+
+// True if a gathered static blocks the segment (ax, ay) - (bx, by): the segment's box is tested
+// against each shape's box first, and the first exact hit ends the search.
+bool occluded(const internal::Physics& ph, const Scratch& s, double ax, double ay, double bx,
+              double by) {
+  const Aabb2 seg{std::min(ax, bx), std::min(ay, by), std::max(ax, bx), std::max(ay, by)};
+  for (size_t m = 0; m < s.blockers.size(); ++m) {
+    if (!internal::boxes_meet(seg, s.blocker_box[m])) continue;
+    if (internal::segment_blocked(ph.statics()[s.blockers[m]], ax, ay, bx, by)) return true;
+  }
+  return false;
+}
 
 void grow(std::vector<double>& v, size_t n) {
   if (v.size() < n) v.resize(n);
@@ -225,6 +256,29 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
     }
   }
 
+  // Line of sight: one tree query per robot gathers the statics near it; with none, nothing
+  // is hidden and nothing more is done. Kept neighbours stay in grid order.
+  const bool nb_sight = c.neighbours.line_of_sight;
+  const bool tg_sight = c.targets.line_of_sight;
+  if (nb_sight || tg_sight) {
+    const double reach = std::max(nb_sight ? c.neighbours.range_m : 0.0,
+                                  tg_sight ? c.targets.sensing_range_m : 0.0);
+    gather_blockers(ph, me.x_m, me.y_m, reach, s);
+  }
+  if (nb_sight && !s.blockers.empty()) {
+    int kept = 0;
+    for (int k = 0; k < neighbours; ++k) {
+      const BodyState& other = state.bodies[s.nb_id[k]];
+      if (occluded(ph, s, me.x_m, me.y_m, other.x_m, other.y_m)) continue;
+      s.nb_id[kept] = s.nb_id[k];
+      s.nb_dx[kept] = s.nb_dx[k];
+      s.nb_dy[kept] = s.nb_dy[k];
+      s.nb_d2[kept] = s.nb_d2[k];
+      ++kept;
+    }
+    neighbours = kept;
+  }
+
   // Bearing of each offset turned into the body frame: already in (-pi, pi].
   internal::body_bearings(cy, sy, s.nb_dx.data(), s.nb_dy.data(), s.nb_bearing.data(),
                           neighbours);
@@ -279,14 +333,20 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
                });
              });
 
-  // Beacons: unfound ones within the sensing range, found ones within their pheromone radius.
+  // Beacons: unfound ones within the sensing range and in sight (when line_of_sight), found
+  // ones within their (fading) pheromone radius; the pheromone is radio and passes obstacles.
   const double sensing = c.targets.sensing_range_m;
+  const double half_life = c.targets.pheromone_half_life_s;
+  const bool hide_targets = tg_sight && !s.blockers.empty();
   for (const Target& t : beacons.targets()) {
     const double dx = t.x_m - me.x_m;
     const double dy = t.y_m - me.y_m;
     const double d2 = dx * dx + dy * dy;
-    const double radius = t.found ? t.repel_radius_m : sensing;
+    const double radius =
+        t.found ? internal::pheromone_radius(t.repel_radius_m, t.found_at_s, state.time_s, half_life)
+                : sensing;
     if (d2 > radius * radius) continue;
+    if (!t.found && hide_targets && occluded(ph, s, me.x_m, me.y_m, t.x_m, t.y_m)) continue;
     out.beacons.push_back(
         {t.id, std::sqrt(d2), internal::fast_atan2(cy * dy - sy * dx, cy * dx + sy * dy), t.found});
   }

@@ -40,6 +40,10 @@ Underwater::Underwater(const Scenario& sc, std::vector<BodyState>& bodies)
   sim.add_static_plane(0, -1, 0, -c.arena.height_m);
   for (const Obstacle& o : sc.obstacles) {
     const double h = std::min(o.height_m, depth);
+    rocks.push_back(make_static_shape(o));
+    rock_box.push_back(shape_aabb(rocks.back()));
+    rock_bottom_z.push_back(-depth);
+    rock_top_z.push_back(-depth + h);
     if (o.kind == ShapeKind::kBox)
       sim.add_static_box(o.x_m, o.y_m, -depth + 0.5 * h, o.half_x_m, o.half_y_m, 0.5 * h, o.yaw_rad);
     else
@@ -69,6 +73,24 @@ void Underwater::copy_bodies(std::vector<BodyState>& bodies) const {
   }
 }
 
+bool Underwater::rock_between(const std::array<double, 3>& a, const std::array<double, 3>& b) const {
+  const Aabb2 seg{std::min(a[0], b[0]), std::min(a[1], b[1]), std::max(a[0], b[0]),
+                  std::max(a[1], b[1])};
+  const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+  for (size_t k = 0; k < rocks.size(); ++k) {
+    const Aabb2& r = rock_box[k];
+    if (seg.min_x > r.max_x || r.min_x > seg.max_x || seg.min_y > r.max_y || r.min_y > seg.max_y)
+      continue;
+    double t0, t1;
+    if (!segment_interval(rocks[k], a[0], a[1], dx, dy, t0, t1)) continue;
+    // z is linear in t: over [t0, t1] above the footprint it spans [min, max] of the ends.
+    const double z0 = a[2] + t0 * dz;
+    const double z1 = a[2] + t1 * dz;
+    if (std::min(z0, z1) <= rock_top_z[k] && std::max(z0, z1) >= rock_bottom_z[k]) return true;
+  }
+  return false;
+}
+
 void Underwater::refresh_ranging(const Scenario& sc, uint64_t step) {
   const RangingConfig& r = sc.config.underwater.ranging;
   const int n = sim.body_count();
@@ -91,6 +113,7 @@ void Underwater::refresh_ranging(const Scenario& sc, uint64_t step) {
       const double drop = rng.uniform01();
       const double nr = rng.normal(), nb = rng.normal(), ne = rng.normal();
       if (drop < r.dropout_probability) continue;
+      if (r.line_of_sight && rock_between(s[i].position_m, s[j].position_m)) continue;
       NeighbourReading m;
       m.id = j;
       m.range_m = std::max(0.0, std::sqrt(d2) + r.range_noise_stddev_m * nr);
@@ -156,15 +179,20 @@ void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconS
 
   out.neighbours = w.ranging[robot];
 
-  // Targets: an unfound one is detected with a probability within the sensing radius; a found
-  // one's pheromone is heard within its radius. One draw per target in range, in id order.
+  // Targets: an unfound one is detected with a probability within the sensing radius if no
+  // rock hides it (line_of_sight); a found one's pheromone (radio) is heard within its fading
+  // radius through rock. One draw per unfound target in range, in id order, hidden or not.
   out.beacons.clear();
   for (const Target& t : beacons.targets()) {
     const double dx = t.x_m - b.x_m, dy = t.y_m - b.y_m, dz = t.z_m - b.z_m;
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double radius = t.found ? t.repel_radius_m : c.targets.sensing_range_m;
+    const double radius =
+        t.found ? pheromone_radius(t.repel_radius_m, t.found_at_s, state.time_s,
+                                   c.targets.pheromone_half_life_s)
+                : c.targets.sensing_range_m;
     if (d > radius) continue;
     if (!t.found && !(rng.uniform01() < c.underwater.target_detection_probability)) continue;
+    if (!t.found && c.targets.line_of_sight && w.rock_between(p, {t.x_m, t.y_m, t.z_m})) continue;
     BeaconReading r;
     r.target_id = t.id;
     r.range_m = d;

@@ -3,10 +3,12 @@
 // bodies and static geometry (underwater.h), and the acoustic ranging readings held between
 // updates. Internal to the world library.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "geometry.h"
 #include "levyswarm/world/scenario.h"
 #include "levyswarm/world/sensors.h"
 #include "levyswarm/world/underwater.h"
@@ -23,6 +25,14 @@ class Underwater {
   std::vector<std::vector<NeighbourReading>> ranging;
   /// Physics steps between ranging updates, >= 1.
   uint64_t ranging_period_steps = 1;
+  /// The rocks for line of sight: footprints, their boxes, and their extent in z (seabed to
+  /// top), in metres. Walls, seabed and surface never lie between two points in the water.
+  std::vector<StaticShape> rocks;
+  std::vector<Aabb2> rock_box;
+  std::vector<double> rock_bottom_z, rock_top_z;
+
+  /// True if a rock meets the 3D segment from a to b (touching counts).
+  bool rock_between(const std::array<double, 3>& a, const std::array<double, 3>& b) const;
 
   /// Takes a new set of ranging readings for every robot at `step`.
   void refresh_ranging(const Scenario& scenario, uint64_t step);

@@ -7,3 +7,6 @@ levyswarm_add_test(NAME world_geometry_test SOURCES geometry_test.cc LIBS levysw
 target_include_directories(world_geometry_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../world/src)
 levyswarm_add_test(NAME world_underwater_test SOURCES underwater_test.cc LIBS levyswarm::world)
 levyswarm_add_test(NAME world_underwater_world_test SOURCES underwater_world_test.cc LIBS levyswarm::world)
+levyswarm_add_test(NAME world_line_of_sight_test SOURCES line_of_sight_test.cc LIBS levyswarm::world levyswarm::beacon)
+# Brute force over internal geometry (world/src), as the geometry test.
+target_include_directories(world_line_of_sight_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../world/src)

@@ -74,6 +74,10 @@ struct NeighbourSensorConfig {
   double range_m = 1.5;                  ///< communication range, centre to centre, in metres
   double range_noise_stddev_m = 0.0;     ///< Gaussian noise on each range, in metres
   double bearing_noise_stddev_rad = 0.0; ///< Gaussian noise on each bearing, in radians
+  /// true: another robot is sensed only if the segment between the two centres meets no wall
+  /// or obstacle (real IR and camera boards do not see through them); other robots never
+  /// block. false: sensed through everything (the readings of before this option, bit for bit).
+  bool line_of_sight = true;
 };
 
 /// Target beacons as heard by a robot.
@@ -81,6 +85,13 @@ struct TargetSensorConfig {
   double sensing_range_m = 1.0;     ///< r_v: an unfound target is detected within it, in metres
   /// A found target's repelling signal is heard within it, in metres (wider than r_v).
   double pheromone_radius_m = 3.0;
+  /// true: an unfound target is detected only if the segment from the robot's centre to the
+  /// target meets no wall or obstacle (underwater: no rock). A found target's pheromone is a
+  /// radio message and is heard through everything either way.
+  bool line_of_sight = true;
+  /// The pheromone's radius halves every half-life after the target is found:
+  /// r(t) = pheromone_radius_m * 2^(-(t - found_at) / half_life), in seconds (0: never fades).
+  double pheromone_half_life_s = 0.0;
 };
 
 /// A robot's pose in the plane.
@@ -110,6 +121,9 @@ struct RangingConfig {
   /// A new set of readings every period (every step if shorter than dt); between updates a
   /// robot reads the last set, in seconds.
   double update_period_s = 0.5;
+  /// true: a neighbour is ranged only if the 3D segment between the two centres meets no rock
+  /// (blue light and high-frequency acoustics are shadowed by rock); other AUVs never block.
+  bool line_of_sight = true;
 };
 
 /// The 3D underwater world: a water column from the seabed (z = -depth_m) to the surface

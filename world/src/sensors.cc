@@ -260,9 +260,11 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
   // is hidden and nothing more is done. Kept neighbours stay in grid order.
   const bool nb_sight = c.neighbours.line_of_sight;
   const bool tg_sight = c.targets.line_of_sight;
-  if (nb_sight || tg_sight) {
-    const double reach = std::max(nb_sight ? c.neighbours.range_m : 0.0,
-                                  tg_sight ? c.targets.sensing_range_m : 0.0);
+  const bool sight = nb_sight || tg_sight;
+  if (sight) {
+    // The IR rays' reach too: the IR step below then reads this list instead of the tree.
+    const double reach = std::max({nb_sight ? c.neighbours.range_m : 0.0,
+                                   tg_sight ? c.targets.sensing_range_m : 0.0, ir_reach});
     gather_blockers(ph, me.x_m, me.y_m, reach, s);
   }
   if (nb_sight && !s.blockers.empty()) {
@@ -322,16 +324,24 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
   }
 
   // Walls and obstacles.
-  query_tree(ph.static_tree(),
-             Aabb2{me.x_m - ir_reach, me.y_m - ir_reach, me.x_m + ir_reach, me.y_m + ir_reach},
-             s.stack, [&](int k) {
-               const internal::StaticShape& shape = ph.statics()[k];
-               // One distance test spares the rays of a shape whose box is near but not it.
-               if (internal::signed_distance(shape, me.x_m, me.y_m) > ir_reach) return;
-               cast_all([&](double ox, double oy, double rdx, double rdy) {
-                 return internal::ray_cast(shape, ox, oy, rdx, rdy);
-               });
-             });
+  const Aabb2 ir_box{me.x_m - ir_reach, me.y_m - ir_reach, me.x_m + ir_reach, me.y_m + ir_reach};
+  auto cast_shape = [&](int k) {
+    const internal::StaticShape& shape = ph.statics()[k];
+    // One distance test spares the rays of a shape whose box is near but not it.
+    if (internal::signed_distance(shape, me.x_m, me.y_m) > ir_reach) return;
+    cast_all([&](double ox, double oy, double rdx, double rdy) {
+      return internal::ray_cast(shape, ox, oy, rdx, rdy);
+    });
+  };
+  if (sight) {
+    // The gathered list holds every shape the tree would give for the IR box (and more); the
+    // extra ones fail the distance test, and a minimum does not depend on the order.
+    for (size_t m = 0; m < s.blockers.size(); ++m) {
+      if (internal::boxes_meet(ir_box, s.blocker_box[m])) cast_shape(s.blockers[m]);
+    }
+  } else {
+    query_tree(ph.static_tree(), ir_box, s.stack, cast_shape);
+  }
 
   // Beacons: unfound ones within the sensing range and in sight (when line_of_sight), found
   // ones within their (fading) pheromone radius; the pheromone is radio and passes obstacles.

@@ -152,6 +152,8 @@ TEST(LineOfSight, NeighboursAndTargetsAgreeWithABruteForceOverEveryShape) {
         else EXPECT_EQ(blocked, s == Sampled::kBlocked) << "seed " << seed << " " << i << "-" << j;
       }
       EXPECT_EQ(neighbour_ids(seen[i]), expected) << "seed " << seed << " robot " << i;
+      // IR rays are not affected: the same bits either way.
+      EXPECT_EQ(seen[i].ir_ranges_m, all[i].ir_ranges_m) << "seed " << seed << " robot " << i;
       EXPECT_EQ(neighbour_ids(all[i]), in_range) << "seed " << seed << " robot " << i;
 
       std::set<int> targets, targets_in_range;

@@ -10,7 +10,7 @@
 
 namespace levyswarm::world {
 
-/// Another robot within communication range.
+/// Another robot within communication range (and in sight, with line_of_sight).
 struct NeighbourReading {
   int32_t id = -1;           ///< the other robot's id
   double range_m = 0.0;      ///< centre-to-centre distance, in metres
@@ -42,10 +42,17 @@ struct SensorReadings {
   double clearance_above_m = 1.0e9;
 };
 
+/// In the plane: IR ranges (rays against walls, obstacles and robots); neighbours within
+/// sensors.neighbours.range_m; unfound targets within sensors.targets.sensing_range_m; found
+/// targets' pheromone within its radius (fading with pheromone_half_life_s, from found_at_s).
+/// With line_of_sight (the default) a neighbour or an unfound target is read only if the
+/// segment between the centres meets no wall or obstacle; robots never block, and the
+/// pheromone (a radio message) is never blocked.
 /// Underwater (scenario.config.underwater.enabled) the readings are: IR ranges from horizontal
 /// sonar rays at the IR layout's angles (from the hull's rim, as in 2D); neighbours from
 /// acoustic ranging (RangingConfig: the last update's readings, with range, bearing, elevation,
-/// noise and dropouts); targets by 3D distance with a detection probability; clearances.
+/// noise and dropouts; hidden by rocks with ranging.line_of_sight); targets by 3D distance with
+/// a detection probability (hidden by rocks with sensors.targets.line_of_sight); clearances.
 /// Fills out[i] with robot i's readings (out is resized; its vectors' capacity is reused).
 /// Noise comes from a stream derived from (seed, robot, step), so the result does not depend on
 /// evaluation order or on thread_count (>= 1; robots are split into contiguous chunks).

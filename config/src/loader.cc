@@ -371,6 +371,9 @@ void validate(const RunConfig& run) {
   if (!sc.underwater.enabled && c.potential_field.rho0_m > sc.neighbours.range_m)
     throw ConfigError("controller.potential_field.rho0_m must not exceed sensors.neighbours.range_m: "
                       "a neighbour beyond the sensor's range cannot be felt");
+  if (c.pheromone.model == agents::PheromoneModel::kDecay && !(sc.targets.pheromone_half_life_s > 0.0))
+    throw ConfigError("controller.pheromone.model: decay needs sensors.targets.pheromone_half_life_s > 0 "
+                      "(the signal's half-life, in seconds)");
   if (c.speed_mps > sc.robot.max_speed_mps)
     throw ConfigError("controller.speed_mps must not exceed robot.max_speed_mps");
   if (c.avoidance.ir_threshold_m > sc.ir.max_range_m)

@@ -10,6 +10,7 @@ set(levyswarm_system_tests
   cli_errors_are_one_line
   picture_and_trajectory
   discovery_barrier_waits_while_robots_join
+  golden_hash
 )
 # Two build trees testing at once on one host give each its own base (cmake
 # -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+29 are used.

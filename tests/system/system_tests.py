@@ -174,6 +174,29 @@ def test_distributed_equals_embedded(r):
     return n
 
 
+# The README's example, config/paper.yaml seed 1 run to the end. A change that moves it on purpose
+# (the controller, the sensors, the scenario's defaults) updates this hash in the same commit.
+GOLDEN_PAPER_SEED1 = "4035747d12e5cdff"
+
+
+def test_golden_hash(r):
+    """config/paper.yaml seed 1 ends with the pinned hash, embedded and distributed, and both
+    carry the same controller counters."""
+    emb = r.run_json([r.exe("levyswarm"), "run", PAPER, "--embedded", "-q"])
+    dist = r.run_json([r.exe("levyswarm"), "run", PAPER, "-q", "--domain", str(r.domain)],
+                      timeout=300)
+    for name, result in (("embedded", emb), ("distributed", dist)):
+        check(result["hash"] == GOLDEN_PAPER_SEED1,
+              f"{name}: hash {result['hash']}, pinned {GOLDEN_PAPER_SEED1}: a deliberate change "
+              f"updates GOLDEN_PAPER_SEED1 (and README.md) in the same commit")
+        check(result["all_found"], f"{name}: the README's example no longer finds every target")
+        modes = result["controller"]["time_in_mode_s"]
+        check(abs(sum(modes.values()) - result["robots"] * result["sim_time_s"]) < 1e-6,
+              f"{name}: time in modes {sum(modes.values())} != robots x sim time")
+    check(comparable(emb) == comparable(dist), f"embedded and distributed differ:\n{emb}\n{dist}")
+    return 2
+
+
 def test_distributed_levers(r):
     """Several robots per agent process and a longer control period keep the equality."""
     common = [PAPER, "--seed", "4", "--robots", "12", "--max-time", "40", "-q", "--control-period", "2"]

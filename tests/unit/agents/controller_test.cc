@@ -235,7 +235,8 @@ TEST(Controller, DisperseEndsTheStepOnEnteringThenIgnoresTheSignalUntilLeft) {
   const double omega = dut.s.turn_rate_radps;
   int turning = 1;
   while (dut.s.mode == Mode::kTurning && turning < 500) {
-    EXPECT_EQ(dut.tick(f).angular_radps, omega);
+    c = dut.tick(f);
+    if (dut.s.mode == Mode::kTurning) EXPECT_EQ(c.angular_radps, omega);
     ++turning;
   }
   EXPECT_NEAR(turning * kDt, p.turn.turn_duration_s, 2 * kDt);

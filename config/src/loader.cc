@@ -1,5 +1,6 @@
 #include "levyswarm/config/loader.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -22,6 +23,23 @@ using internal::Section;
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// A setting's value as a YAML node; throws ConfigError "--set KEY: problem".
+YAML::Node setting_value(const KeySetting& s) {
+  const std::string flag = "--set " + s.key;
+  YAML::Node value;
+  try {
+    value = YAML::Load(s.value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("", 0, flag, "'" + s.value + "' is not valid YAML: " + e.msg);
+  }
+  try {
+    internal::check_unique_keys(value, flag, "");
+  } catch (const ConfigError& e) {
+    throw ConfigError("", 0, flag, e.key() + ": " + e.problem());
+  }
+  return value;
+}
 
 void read_degrees(Section& s, std::string_view key, double& out_rad, const Range& deg_range) {
   double deg = out_rad / kDegToRad;
@@ -287,18 +305,36 @@ void read_controller(Section c, RunConfig& run) {
 
 }  // namespace
 
-RunConfig parse_run_config(std::string_view yaml, std::string_view source_name) {
-  auto file = std::make_shared<const std::string>(source_name);
-  YAML::Node doc;
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(message), problem_(message) {}
+
+ConfigError::ConfigError(std::string_view file, int line, std::string_view key, std::string_view problem)
+    : std::runtime_error(internal::located(file, line, key, problem)),
+      key_(key),
+      problem_(problem) {}
+
+KeySetting parse_key_setting(std::string_view text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos)
+    throw ConfigError("", 0, "--set " + std::string(text),
+                      "expected KEY=VALUE, e.g. controller.potential_field.k_rep=2");
+  KeySetting s{internal::trimmed(text.substr(0, eq)), internal::trimmed(text.substr(eq + 1))};
+  const std::string flag = "--set " + s.key;
   try {
-    doc = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(*file + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                      internal::printable(e.msg));
+    internal::split_key_path(s.key);
+  } catch (const ConfigError& e) {
+    throw ConfigError("", 0, flag, e.problem());
   }
+  if (s.value.empty()) throw ConfigError("", 0, flag, "expected a value after '=' (YAML: 2, cms, [1, 2], {a: 1})");
+  setting_value(s);
+  return s;
+}
+
+namespace {
+
+// The whole file after its keys are checked and the settings applied.
+RunConfig read_run(const YAML::Node& doc, const std::shared_ptr<const std::string>& file) {
   RunConfig run;
-  run.source = std::string(source_name);
-  run.source_hash = hash_name(yaml);
+  run.source = *file;
   Section root(doc, file, "");
   root.read("seed", run.seed);
   std::string strategy(agents::to_string(run.strategy));
@@ -321,17 +357,84 @@ RunConfig parse_run_config(std::string_view yaml, std::string_view source_name) 
   try {
     validate(run);
   } catch (const ConfigError& e) {
-    throw ConfigError(*file + ": " + e.what());
+    throw ConfigError(*file, 0, "", e.what());
   }
   return run;
 }
 
-RunConfig load_run_config(const std::filesystem::path& path) {
+}  // namespace
+
+RunConfig parse_run_config(std::string_view yaml, std::string_view source_name,
+                           const std::vector<KeySetting>& settings) {
+  auto file = std::make_shared<const std::string>(source_name);
+  YAML::Node doc = internal::load_document(yaml, *file);
+  // Before the settings: a key the file gives twice is the file's error, not the setting's.
+  internal::check_unique_keys(doc, *file, "");
+  std::vector<std::string> keys;
+  for (const KeySetting& s : settings) {
+    keys.push_back(s.key);
+    try {
+      internal::set_key_path(doc, s.key, setting_value(s));
+    } catch (const ConfigError& e) {
+      throw ConfigError("", 0, "--set " + s.key, e.problem());
+    }
+  }
+  try {
+    RunConfig run = read_run(doc, file);
+    run.source_hash = hash_name(yaml);
+    run.settings = settings;
+    return run;
+  } catch (const ConfigError& e) {
+    const int i = error_key_index(e, keys);
+    if (i < 0) throw;
+    const std::string& key = keys[static_cast<std::size_t>(i)];
+    throw ConfigError("", 0, "--set " + key,
+                      (e.key().empty() || e.key() == key ? "" : e.key() + ": ") + e.problem());
+  }
+}
+
+RunConfig load_run_config(const std::filesystem::path& path, const std::vector<KeySetting>& settings) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path.string() + ": cannot open the scenario file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_run_config(text.str(), path.string());
+  return parse_run_config(text.str(), path.string(), settings);
+}
+
+int error_key_index(const ConfigError& error, const std::vector<std::string>& keys) {
+  const std::string& ek = error.key();
+  auto starts = [](const std::string& s, const std::string& prefix) {
+    return s.size() > prefix.size() && s.compare(0, prefix.size(), prefix) == 0 &&
+           (s[prefix.size()] == '.' || s[prefix.size()] == '[');
+  };
+  if (!ek.empty()) {
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (ek == keys[i] || starts(ek, keys[i]) || starts(keys[i], ek)) return static_cast<int>(i);
+    return -1;
+  }
+  // A constraint between keys names them in its text, the agents' checks without the first
+  // component ("potential_field.rho_min_m"): try each key, then its shorter dotted tails.
+  // A one-word tail counts only as the head of a longer path ("potential_field.rho_min_m").
+  const std::string& text = error.problem();
+  auto names = [&text](const std::string& k, bool path_only) {
+    auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (std::size_t p = text.find(k); p != std::string::npos; p = text.find(k, p + 1)) {
+      const std::size_t end = p + k.size();
+      const bool left = p == 0 || (!word(text[p - 1]) && text[p - 1] != '.');
+      const bool right = end == text.size() || !word(text[end]);
+      const bool path = end + 1 < text.size() && text[end] == '.' && word(text[end + 1]);
+      if (left && right && (!path_only || path)) return true;
+    }
+    return false;
+  };
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (names(keys[i], false)) return static_cast<int>(i);
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t dot = keys[i].find('.'); dot != std::string::npos; dot = keys[i].find('.', dot + 1)) {
+      const std::string tail = keys[i].substr(dot + 1);
+      if (names(tail, tail.find('.') == std::string::npos)) return static_cast<int>(i);
+    }
+  return -1;
 }
 
 void validate(const RunConfig& run) {
@@ -375,6 +478,10 @@ uint64_t run_hash(const RunConfig& run) {
   add_double(sc.max_time_s);
   add_double(sc.dt_s);
   add(static_cast<uint64_t>(run.control_period_steps));
+  for (const KeySetting& s : run.settings) {
+    add(hash_name(s.key));
+    add(hash_name(s.value));
+  }
   return h;
 }
 

@@ -1,6 +1,7 @@
 #include "yaml_section.h"
 
 #include <charconv>
+#include <map>
 #include <sstream>
 
 namespace levyswarm::config::internal {
@@ -11,7 +12,40 @@ std::string number_text(double v) {
   s << v;
   return s.str();
 }
+std::string join_path(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// The keys of one mapping, each once; yaml-cpp keeps a repeated key and reads its first value.
+void check_keys_once(const YAML::Node& map, const std::string& file, const std::string& path) {
+  std::map<std::string, int, std::less<>> first_line;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) continue;
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), line);
+    if (!fresh)
+      throw ConfigError(file, line, join_path(path, kv.first.Scalar()),
+                        "key given twice in one mapping (first on line " + std::to_string(it->second) + ")");
+  }
+}
+
 }  // namespace
+
+std::string located(std::string_view file, int line, std::string_view key, std::string_view problem) {
+  std::string out(file);
+  if (!out.empty() && line > 0) out += ":" + std::to_string(line);
+  if (!out.empty()) out += ": ";
+  if (!key.empty()) out += std::string(key) + ": ";
+  out += problem;
+  return printable(out);
+}
+
+std::string trimmed(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return "";
+  const std::size_t last = text.find_last_not_of(" \t");
+  return std::string(text.substr(first, last - first + 1));
+}
 
 std::string Range::describe(std::string_view noun) const {
   const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
@@ -39,6 +73,7 @@ Section::Section(YAML::Node node, std::shared_ptr<const std::string> file, std::
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
   if (node_ && !node_.IsNull() && !node_.IsMap())
     fail("", "expected a mapping of keys to values");
+  if (node_ && node_.IsMap()) check_keys_once(node_, *file_, path_);
 }
 
 std::string Section::key_path(std::string_view key) const {
@@ -57,11 +92,11 @@ int Section::line_of(std::string_view key) const {
 }
 
 void Section::fail(std::string_view key, const std::string& message) const {
-  std::string where = *file_;
-  const int line = line_of(key);
-  if (line > 0) where += ":" + std::to_string(line);
-  const std::string k = key_path(key);
-  throw ConfigError(printable(where + ": " + (k.empty() ? "" : k + ": ") + message));
+  throw ConfigError(*file_, line_of(key), key_path(key), message);
+}
+
+void Section::fail_at(const YAML::Node& at, std::string_view key, const std::string& message) const {
+  throw ConfigError(*file_, at.Mark().line + 1, key_path(key), message);
 }
 
 // Const access: yaml-cpp's non-const operator[] inserts the key it looks up.
@@ -187,10 +222,63 @@ void Section::finish() const {
     if (read_.count(k)) continue;
     std::string allowed;
     for (const auto& r : read_) allowed += (allowed.empty() ? "" : ", ") + r;
-    std::string where = *file_ + ":" + std::to_string(kv.first.Mark().line + 1);
-    throw ConfigError(where + ": " + printable(key_path(k)) + ": unknown key (allowed here: " + allowed +
-                      ")");
+    throw ConfigError(*file_, kv.first.Mark().line + 1, key_path(k),
+                      "unknown key (allowed here: " + allowed + ")");
   }
+}
+
+YAML::Node load_document(std::string_view yaml, const std::string& file) {
+  try {
+    return YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+}
+
+void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsMap()) {
+    check_keys_once(node, file, path);
+    for (const auto& kv : node) check_unique_keys(kv.second, file, join_path(path, kv.first.Scalar()));
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_unique_keys(node[i], file, path + "[" + std::to_string(i) + "]");
+  }
+}
+
+std::vector<std::string> split_key_path(std::string_view dotted) {
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  for (;;) {
+    const std::size_t dot = dotted.find('.', pos);
+    parts.emplace_back(dotted.substr(pos, dot == std::string_view::npos ? std::string_view::npos : dot - pos));
+    if (parts.back().empty())
+      throw ConfigError("", 0, dotted, "expected a dotted key such as controller.potential_field.k_rep");
+    if (dot == std::string_view::npos) return parts;
+    pos = dot + 1;
+  }
+}
+
+void set_key_path(YAML::Node& root, std::string_view dotted, const YAML::Node& value) {
+  const std::vector<std::string> parts = split_key_path(dotted);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError("", 0, dotted, "the document is not a mapping of keys");
+  // yaml-cpp: `a = b` assigns b's value into a's node; reset() rebinds a to b's node.
+  YAML::Node at;
+  at.reset(root);
+  std::string walked;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    walked = join_path(walked, parts[i]);
+    YAML::Node next = at[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      next = YAML::Node(YAML::NodeType::Map);
+    } else if (!next.IsMap()) {
+      throw ConfigError("", 0, dotted,
+                        walked + " holds " + (next.IsSequence() ? "a list" : "a value") +
+                            ", not a mapping of keys");
+    }
+    at.reset(next);
+  }
+  at[parts.back()] = value;
 }
 
 }  // namespace levyswarm::config::internal

@@ -35,6 +35,12 @@ inline std::string printable(std::string_view text) {
   return out;
 }
 
+/// "FILE:LINE: KEY: problem", leaving out an empty file, a line <= 0 and an empty key; one line.
+std::string located(std::string_view file, int line, std::string_view key, std::string_view problem);
+
+/// text without leading and trailing blanks.
+std::string trimmed(std::string_view text);
+
 /// Allowed interval of a number; open ends exclude the bound.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -52,7 +58,7 @@ Range left_open(double lo, double hi);  // (lo, hi]
 
 class Section {
  public:
-  /// node must be a map (or null: an absent section reads as empty).
+  /// node must be a map (or null: an absent section reads as empty) with no key given twice.
   Section(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
 
   bool has(std::string_view key) const;
@@ -73,6 +79,8 @@ class Section {
 
   /// Throws ConfigError "FILE:LINE: PATH.KEY: message".
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  /// The same with the line of `at` (e.g. an item of a list) instead of the key's.
+  [[noreturn]] void fail_at(const YAML::Node& at, std::string_view key, const std::string& message) const;
   std::string key_path(std::string_view key) const;
   const std::shared_ptr<const std::string>& file() const { return file_; }
 
@@ -86,5 +94,22 @@ class Section {
   std::string path_;
   std::set<std::string, std::less<>> read_;
 };
+
+/// Parses YAML text; a syntax error is a ConfigError "FILE:LINE: not valid YAML: ...".
+YAML::Node load_document(std::string_view yaml, const std::string& file);
+
+/// Throws ConfigError "FILE:LINE: PATH.KEY: given twice (first on line N)" for the first key
+/// that occurs twice in one mapping of node, at any depth (yaml-cpp keeps both and reads the
+/// first). Section checks its own mapping; this is for values read raw.
+void check_unique_keys(const YAML::Node& node, const std::string& file, const std::string& path);
+
+/// The components of a dotted key path ("controller.potential_field.k_rep"); throws
+/// ConfigError (key = the path) for an empty path or an empty component.
+std::vector<std::string> split_key_path(std::string_view dotted);
+
+/// Sets root's value at the dotted path to value, creating the maps on the way that are absent
+/// (or null). Throws ConfigError (key = the path) where the way crosses a value that is not a
+/// mapping. A null or undefined root becomes a mapping.
+void set_key_path(YAML::Node& root, std::string_view dotted, const YAML::Node& value);
 
 }  // namespace levyswarm::config::internal

@@ -136,6 +136,152 @@ TEST(Loader, EachBadFileGivesOneClearLine) {
   }
 }
 
+TEST(Loader, AKeyGivenTwiceNamesItsSecondLine) {
+  // yaml-cpp keeps both and reads the first: "robots: 10" then "robots: 12" ran with 10.
+  EXPECT_EQ(error_of("robots: 10\nrobots: 12\n"),
+            "bad.yaml:2: robots: key given twice in one mapping (first on line 1)");
+  const BadCase cases[] = {
+      {"controller:\n  steps:\n    alpha: 1\n    mu: 2\n    alpha: 1.5\n",
+       {"bad.yaml:5: controller.steps.alpha", "given twice", "line 3"}},
+      {"placements:\n  targets:\n    - {x_m: 1, x_m: 2}\n", {"bad.yaml:3: placements.targets[0].x_m", "given twice", ""}},
+      {"arena: {width_m: 20}\narena: {height_m: 20}\n", {"bad.yaml:2: arena", "given twice", "line 1"}},
+  };
+  for (const BadCase& c : cases) {
+    const std::string msg = error_of(c.yaml);
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    for (const char* part : c.must_contain)
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
+  // The same key in two mappings is not a repeat.
+  EXPECT_EQ(error_of("robot: {max_turn_rate_radps: 3}\ncontroller: {max_turn_rate_radps: 2}\n"), "");
+}
+
+TEST(Loader, ErrorsCarryTheirKeyAndProblem) {
+  try {
+    parse_run_config("arena: {width_m: -1}\n", "bad.yaml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "arena.width_m");
+    EXPECT_EQ(e.problem(), "expected a number in (0, 10000], got -1");
+    EXPECT_EQ(std::string(e.what()), "bad.yaml:1: arena.width_m: " + e.problem());
+  }
+  const ConfigError plain("something is wrong");
+  EXPECT_EQ(plain.key(), "");
+  EXPECT_EQ(plain.problem(), "something is wrong");
+}
+
+// The message of the ConfigError that parsing with settings gives, or "" if it parses.
+std::string set_error_of(const std::string& yaml, const std::vector<KeySetting>& settings) {
+  try {
+    parse_run_config(yaml, "base.yaml", settings);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Loader, SettingsApplyToTheYamlBeforeItIsRead) {
+  const RunConfig paper = load_run_config(LEVYSWARM_CONFIG_DIR "/paper.yaml");
+  const RunConfig set = load_run_config(LEVYSWARM_CONFIG_DIR "/paper.yaml",
+                                        {{"controller.potential_field.k_rep", "2"},
+                                         {"sensors.targets.pheromone_radius_m", "1.5"},
+                                         {"controller.steps.generator", "cms"},
+                                         {"robots", "4"},
+                                         {"robots", "5"}});  // the later one wins
+  EXPECT_NE(paper.controller.potential_field.k_rep, 2.0);
+  EXPECT_DOUBLE_EQ(set.controller.potential_field.k_rep, 2.0);
+  EXPECT_DOUBLE_EQ(set.scenario.targets.pheromone_radius_m, 1.5);
+  EXPECT_EQ(set.controller.steps.generator, agents::StepGenerator::kCms);
+  EXPECT_EQ(set.scenario.robot_count, 5);
+  EXPECT_EQ(set.controller.steps.mantegna_n, paper.controller.steps.mantegna_n) << "the rest is the file's";
+  EXPECT_EQ(set.settings.size(), 5u);
+  // Absent maps are created; a whole flow value replaces the key's.
+  const RunConfig empty = parse_run_config("{}", "empty.yaml", {{"controller.potential_field.k_rep", "3"}});
+  EXPECT_DOUBLE_EQ(empty.controller.potential_field.k_rep, 3.0);
+  const RunConfig map = parse_run_config("", "empty.yaml", {{"arena", "{width_m: 30, height_m: 10}"}});
+  EXPECT_DOUBLE_EQ(map.scenario.arena.width_m, 30.0);
+  EXPECT_DOUBLE_EQ(map.scenario.arena.height_m, 10.0);
+}
+
+TEST(Loader, SettingsEnterTheRunHash) {
+  const std::string file = LEVYSWARM_CONFIG_DIR "/paper.yaml";
+  const uint64_t plain = run_hash(load_run_config(file));
+  const uint64_t k2 = run_hash(load_run_config(file, {{"controller.potential_field.k_rep", "2"}}));
+  const uint64_t k3 = run_hash(load_run_config(file, {{"controller.potential_field.k_rep", "3"}}));
+  EXPECT_NE(plain, k2);
+  EXPECT_NE(k2, k3);
+  EXPECT_EQ(k2, run_hash(load_run_config(file, {{"controller.potential_field.k_rep", "2"}})));
+  EXPECT_EQ(plain, run_hash(load_run_config(file, {})));
+}
+
+TEST(Loader, ParsesKeySettings) {
+  const KeySetting a = parse_key_setting("controller.potential_field.k_rep=2");
+  EXPECT_EQ(a.key, "controller.potential_field.k_rep");
+  EXPECT_EQ(a.value, "2");
+  const KeySetting b = parse_key_setting(" arena = {width_m: 30, height_m: 10} ");
+  EXPECT_EQ(b.key, "arena");
+  EXPECT_EQ(b.value, "{width_m: 30, height_m: 10}");
+  EXPECT_EQ(parse_key_setting("description=a=b").value, "a=b") << "split at the first '='";
+  const std::pair<const char*, const char*> bad[] = {
+      {"robots", "--set robots: expected KEY=VALUE"},
+      {"a..b=1", "--set a..b: expected a dotted key"},
+      {"=1", "expected a dotted key"},
+      {"robots=", "--set robots: expected a value"},
+      {"robots=[1,", "--set robots: '[1,' is not valid YAML"},
+      {"arena={width_m: 1, width_m: 2}", "--set arena: width_m: key given twice"},
+  };
+  for (const auto& [text, part] : bad) {
+    try {
+      parse_key_setting(text);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+    }
+  }
+}
+
+TEST(Loader, ABadSettingIsOneLineNamingIt) {
+  EXPECT_EQ(set_error_of("{}", {{"controller.potential_field.k_rep", "-1"}}),
+            "--set controller.potential_field.k_rep: expected a number > 0, got -1");
+  const std::pair<KeySetting, const char*> cases[] = {
+      {{"controller.potential_field.k_rpe", "1"}, "--set controller.potential_field.k_rpe: unknown key (allowed here: k_rep"},
+      {{"controller.nowhere.k_rep", "1"}, "--set controller.nowhere.k_rep: controller.nowhere: unknown key"},
+      {{"robots", "many"}, "--set robots: expected an integer in [1, 100000], got 'many'"},
+      {{"robots.x", "1"}, "--set robots.x: robots holds a value, not a mapping"},
+      {{"controller.catching.catch_range_m", "5"}, "--set controller.catching.catch_range_m: controller.catching.catch_range_m ("},
+      {{"controller.potential_field", "{rho_min_m: 5}"}, "--set controller.potential_field: potential_field.rho_min_m must be below"},
+      {{"arena", "{width_m: 30, depth_m: 2}"}, "--set arena: arena.depth_m: unknown key"},
+  };
+  for (const auto& [setting, expected] : cases) {
+    const std::string msg = set_error_of("robots: 3\n", {{"seed", "4"}, setting});
+    EXPECT_EQ(msg.rfind(expected, 0), 0u) << "expected '" << expected << "...', got: " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  // An error of the file itself still names the file and its line, not a setting.
+  EXPECT_EQ(set_error_of("robots: 3\nrobots: 0\n", {{"seed", "4"}}).rfind("base.yaml:2: robots", 0), 0u);
+  EXPECT_EQ(set_error_of("targets: -1\n", {{"controller.potential_field.k_rep", "2"}}).rfind("base.yaml:1: targets", 0), 0u);
+}
+
+TEST(Loader, ErrorKeyIndexFindsTheKeyAnErrorIsAbout) {
+  const std::vector<std::string> keys = {"robots", "controller.potential_field", "sensors.targets.pheromone_radius_m"};
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "robots", "x"), keys), 0);
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "controller.potential_field.k_rep", "x"), keys), 1);  // inside
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "sensors.targets", "x"), keys), 2);  // holds it
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "sensors.targets_x", "x"), keys), -1);
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "controller", "x"), keys), 1);
+  EXPECT_EQ(error_key_index(ConfigError("f", 1, "targets", "x"), keys), -1);
+  // No key: the one its text names, whole words only, then by dotted tail.
+  EXPECT_EQ(error_key_index(ConfigError("sensors.targets.pheromone_radius_m must be small"), keys), 2);
+  EXPECT_EQ(error_key_index(ConfigError("too many robots for the arena"), keys), 0);
+  EXPECT_EQ(error_key_index(ConfigError("robots_x is wrong"), keys), -1);
+  EXPECT_EQ(error_key_index(ConfigError("targets.pheromone_radius_m must be small"), keys), 2);
+  EXPECT_EQ(error_key_index(ConfigError("nothing named"), keys), -1);
+  EXPECT_EQ(error_key_index(ConfigError("potential_field.rho_min_m must be below rho0_m"), keys), 1);
+  EXPECT_EQ(error_key_index(ConfigError("the potential_field is off"), keys), -1) << "a one-word tail alone";
+}
+
 TEST(Loader, UnderwaterScenarioSwitchesWorldAndController) {
   const RunConfig run = load_run_config(LEVYSWARM_CONFIG_DIR "/underwater.yaml");
   const auto& u = run.scenario.underwater;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "levyswarm/agents/controller.h"
 #include "levyswarm/world/scenario.h"
@@ -17,8 +18,30 @@ namespace levyswarm::config {
 /// Bad configuration; what() is one line: "FILE:LINE: KEY: problem (allowed: ...)".
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// An error as one line of text, with no key of its own.
+  explicit ConfigError(const std::string& message);
+  /// "FILE:LINE: KEY: problem"; an empty file, a line <= 0 or an empty key is left out.
+  ConfigError(std::string_view file, int line, std::string_view key, std::string_view problem);
+
+  /// The dotted path of the key the error is about ("controller.steps.alpha"); may be empty.
+  const std::string& key() const { return key_; }
+  /// The message without "FILE:LINE: KEY: " (all of it when there is no key).
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string key_;
+  std::string problem_;
 };
+
+/// One `--set KEY=VALUE` of the command line: a scenario key, set in the file's YAML before it
+/// is read.
+struct KeySetting {
+  std::string key;    ///< dotted path, e.g. "controller.potential_field.k_rep"
+  std::string value;  ///< YAML text: a scalar ("2", "cms", "true") or flow ("[1, 2]", "{a: 1}")
+};
+
+/// Parses "KEY=VALUE" (split at the first '='); throws ConfigError "--set KEY: problem".
+KeySetting parse_key_setting(std::string_view text);
 
 /// Wall-clock limits of the distributed lockstep (they never change a result that completes;
 /// a robot that misses a deadline is held still for that step and counted).
@@ -48,17 +71,27 @@ struct RunConfig {
   LockstepConfig lockstep;
   /// Hash of the file's text, so that processes can check they run the same scenario.
   uint64_t source_hash = 0;
+  /// The --set settings applied to the file's YAML, in order (later ones win).
+  std::vector<KeySetting> settings;
 };
 
-/// Hash of everything that decides a run (the file's text and every override); processes of
-/// one distributed run compare it to refuse a mismatched configuration.
+/// Hash of everything that decides a run (the file's text, its --set settings and every
+/// override); processes of one distributed run compare it to refuse a mismatched configuration.
 uint64_t run_hash(const RunConfig& run);
 
-/// Parses a scenario file. Throws ConfigError.
-RunConfig load_run_config(const std::filesystem::path& file);
+/// Parses a scenario file with `settings` applied to its YAML. Throws ConfigError; an error
+/// about a set key reads "--set KEY: problem".
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<KeySetting>& settings = {});
 
 /// Parses YAML text; source_name stands for the file in messages. Throws ConfigError.
-RunConfig parse_run_config(std::string_view yaml, std::string_view source_name);
+RunConfig parse_run_config(std::string_view yaml, std::string_view source_name,
+                           const std::vector<KeySetting>& settings = {});
+
+/// Which of `keys` (dotted paths) an error is about: the first that equals the error's key,
+/// holds it or lies inside it; for an error with no key (a constraint between keys), the first
+/// named in its message. -1 if none.
+int error_key_index(const ConfigError& error, const std::vector<std::string>& keys);
 
 /// The controller every robot of the run uses: the strategy applied, the IR layout taken from
 /// the body, and an auto alpha resolved from target density (targets per arena area) and the

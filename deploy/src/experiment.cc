@@ -121,6 +121,7 @@ Json factors_json(const ExperimentSpec& spec, const Condition& c) {
     } else if (c.alpha) {
       f["alpha"] = *c.alpha;
     }
+    for (const FactorSetting& s : c.settings) f[s.key] = Json::parse(s.json);
   } else {
     f["lambda_over_rv"] = c.lambda_over_rv;
     f["mu"] = c.mu;
@@ -164,9 +165,10 @@ Json manifest(const ExperimentSpec& spec) {
   return m;
 }
 
-// The scenario file a condition runs (a derived copy in DIR/scenarios when it sets alpha).
+// The scenario file a condition runs (a derived copy in DIR/scenarios when it sets alpha or a
+// key of factors:).
 fs::path scenario_for(const ExperimentSpec& spec, const Condition& c, const fs::path& out) {
-  if (!c.alpha && !c.alpha_auto) return fs::absolute(spec.scenario_file);
+  if (!has_derived_scenario(c)) return fs::absolute(spec.scenario_file);
   return fs::absolute(out / "scenarios" / (c.id + ".yaml"));
 }
 
@@ -196,7 +198,7 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
   if (spec.kind == Kind::kSwarm) {
     cli::write_file_atomically(out / "scenario.yaml", spec.scenario_text);
     for (const auto& c : spec.conditions) {
-      if (!c.alpha && !c.alpha_auto) continue;
+      if (!has_derived_scenario(c)) continue;
       fs::create_directories(out / "scenarios");
       cli::write_file_atomically(scenario_for(spec, c, out), condition_scenario_text(spec, c));
     }

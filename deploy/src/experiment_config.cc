@@ -1,12 +1,16 @@
 #include "experiment_config.h"
 
+#include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "levyswarm/agents/rng.h"
@@ -21,6 +25,7 @@ using config::internal::closed;
 using config::internal::left_open;
 using config::internal::positive;
 using config::internal::Section;
+using Json = nlohmann::ordered_json;
 
 namespace {
 
@@ -84,6 +89,7 @@ std::vector<std::string> read_strategies(Section& s) {
 struct AlphaValue {
   double alpha = 0;
   bool is_auto = false;
+  int line = 0;  // of the item in the experiment file
 };
 std::vector<AlphaValue> read_alphas(Section& s) {
   std::vector<AlphaValue> out;
@@ -93,17 +99,242 @@ std::vector<AlphaValue> read_alphas(Section& s) {
   if (!list.IsSequence() || list.size() == 0) s.fail("alpha", std::string("expected ") + allowed);
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string v = list[i].IsScalar() ? list[i].Scalar() : "";
+    const int line = list[i].Mark().line + 1;
     if (v == "auto") {
-      out.push_back({0, true});
+      out.push_back({0, true, line});
       continue;
     }
     char* end = nullptr;
     const double a = std::strtod(v.c_str(), &end);
     if (v.empty() || *end != '\0' || !(a > 0 && a <= 2))
       s.fail("alpha", "item " + std::to_string(i) + ": expected " + allowed + ", got '" + v + "'");
-    out.push_back({a, false});
+    out.push_back({a, false, line});
   }
   return out;
+}
+
+// One key is the other or lies inside it ("controller.steps" and "controller.steps.alpha").
+bool overlaps(const std::string& a, const std::string& b) {
+  auto inside = [](const std::string& k, const std::string& p) {
+    return k.size() > p.size() && k.compare(0, p.size(), p) == 0 && k[p.size()] == '.';
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+void set_flow_style(YAML::Node n) {
+  if (n.IsSequence()) {
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (std::size_t i = 0; i < n.size(); ++i) set_flow_style(n[i]);
+  } else if (n.IsMap()) {
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto kv : n) set_flow_style(kv.second);
+  }
+}
+
+// A value as one line of YAML that reads back as the same value.
+std::string flow_text(const YAML::Node& n) {
+  YAML::Node copy = YAML::Clone(n);
+  set_flow_style(copy);
+  YAML::Emitter out;
+  out << copy;
+  return out.c_str();
+}
+
+bool is_quoted(const YAML::Node& n) { return n.Tag() == "!"; }
+
+// A plain scalar that reads as a number, e.g. "0.5", "10", "1e3".
+std::optional<double> plain_number(const YAML::Node& n) {
+  if (!n.IsScalar() || is_quoted(n)) return std::nullopt;
+  const std::string& t = n.Scalar();
+  double v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+// The JSON of a YAML value: numbers, true/false and null typed, quoted text as text.
+Json json_of(const YAML::Node& n) {
+  if (n.IsSequence()) {
+    Json a = Json::array();
+    for (std::size_t i = 0; i < n.size(); ++i) a.push_back(json_of(n[i]));
+    return a;
+  }
+  if (n.IsMap()) {
+    Json o = Json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = json_of(kv.second);
+    return o;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& t = n.Scalar();
+  if (is_quoted(n)) return t;
+  if (t == "true" || t == "True" || t == "TRUE") return true;
+  if (t == "false" || t == "False" || t == "FALSE") return false;
+  long long i = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), i);
+  if (ec == std::errc() && end == t.data() + t.size()) return i;
+  if (const std::optional<double> v = plain_number(n)) return *v;
+  return t;
+}
+
+// A `factors:` entry: a scenario key, its levels and each level's part of a condition id.
+struct Factor {
+  std::string key;
+  std::vector<FactorSetting> levels;
+  std::vector<std::string> id_parts;
+};
+
+// Why a key cannot be a factor (the trial overrides or another factor set it), or "".
+std::string reserved_reason(const std::string& key, const ExperimentSpec& spec, bool alpha_swept) {
+  if (key == "robots" || key == "targets") return "use the experiment's " + key + ": list (it is a factor already)";
+  if (key == "seed") return "every trial's seed comes from first_seed: (the same across conditions)";
+  if (key == "strategy") return "use strategies:";
+  if (key == "max_time_s") return "the experiment's max_time_s: sets every trial's limit";
+  if (key == "control_period_steps" && spec.control_period_steps)
+    return "the experiment's control_period_steps: sets it";
+  if (alpha_swept && overlaps(key, "controller.steps.alpha")) return "alpha: sweeps controller.steps.alpha already";
+  return "";
+}
+
+// The shortest dotted tail of each key that no other key ends with: "k_rep", or
+// "targets.range_m" beside "neighbours.range_m".
+std::vector<std::string> short_names(const std::vector<std::string>& keys) {
+  auto ends_with = [](const std::string& key, const std::string& tail) {
+    return key == tail || (key.size() > tail.size() && key.compare(key.size() - tail.size(), tail.size(), tail) == 0 &&
+                           key[key.size() - tail.size() - 1] == '.');
+  };
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    std::string name = keys[i];
+    for (std::size_t dot = keys[i].rfind('.'); dot != std::string::npos && dot > 0;
+         dot = keys[i].rfind('.', dot - 1)) {
+      const std::string tail = keys[i].substr(dot + 1);
+      bool unique = true;
+      for (std::size_t k = 0; k < keys.size(); ++k)
+        if (k != i && ends_with(keys[k], tail)) unique = false;
+      if (unique) {
+        name = tail;
+        break;
+      }
+    }
+    out.push_back(name);
+  }
+  return out;
+}
+
+// Each level's part of a condition id: NAME + number ("k_rep0.5"), NAME_text ("generator_cms"),
+// or NAME_vI (the I-th value, 1-based) for lists, maps, long texts, and texts that would clash.
+std::vector<std::string> id_parts(const std::string& name, const std::vector<YAML::Node>& values) {
+  std::vector<std::string> labels;
+  bool by_position = false;
+  for (const YAML::Node& v : values) {
+    if (const std::optional<double> x = plain_number(v)) {
+      labels.push_back(number_id(*x));
+      continue;
+    }
+    if (!v.IsScalar()) by_position = true;
+    std::string text = v.IsScalar() ? v.Scalar() : "";
+    for (char& ch : text)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '+' || ch == '-')) ch = '_';
+    if (text.empty() || text.size() > 32) by_position = true;
+    labels.push_back("_" + text);
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (labels[i] == labels[k]) by_position = true;
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    out.push_back(name + (by_position ? "_v" + std::to_string(i + 1) : labels[i]));
+  return out;
+}
+
+std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool alpha_swept) {
+  std::vector<Factor> out;
+  YAML::Node map = root.raw("factors");
+  if (!map) return out;
+  if (!map.IsMap() || map.size() == 0)
+    root.fail("factors", "expected a mapping of scenario keys to lists of values, e.g. "
+                         "controller.potential_field.k_rep: [0.5, 2]");
+  Section section(map, root.file(), "factors");  // refuses a key given twice
+  std::vector<std::vector<YAML::Node>> values;
+  for (const auto& kv : map) {
+    Factor f;
+    f.key = kv.first.Scalar();
+    try {
+      config::internal::split_key_path(f.key);
+    } catch (const ConfigError& e) {
+      section.fail(f.key, e.problem());
+    }
+    if (const std::string why = reserved_reason(f.key, spec, alpha_swept); !why.empty()) section.fail(f.key, why);
+    for (const Factor& g : out)
+      if (overlaps(g.key, f.key)) section.fail(f.key, "overlaps factors." + g.key + ": set each key once");
+    const YAML::Node list = kv.second;
+    if (!list.IsSequence() || list.size() == 0)
+      section.fail(f.key, "expected a list of values, e.g. [0.5, 2] (one condition each)");
+    values.emplace_back();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node v = list[i];
+      config::internal::check_unique_keys(v, *root.file(), section.key_path(f.key) + "[" + std::to_string(i) + "]");
+      FactorSetting level{f.key, flow_text(v), json_of(v).dump(), v.Mark().line + 1};
+      for (const FactorSetting& seen : f.levels)
+        if (seen.yaml == level.yaml)
+          section.fail_at(v, f.key, "item " + std::to_string(i) + ": " + level.yaml + " is listed twice");
+      f.levels.push_back(level);
+      values.back().push_back(v);
+    }
+    out.push_back(f);
+  }
+  std::vector<std::string> keys;
+  for (const Factor& f : out) keys.push_back(f.key);
+  const std::vector<std::string> names = short_names(keys);
+  for (std::size_t j = 0; j < out.size(); ++j) out[j].id_parts = id_parts(names[j], values[j]);
+  return out;
+}
+
+// Loads a condition's derived scenario with its trials' overrides, for every strategy; an error
+// is reported at the line of the experiment's value it is about.
+void check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
+                     const Condition& c, int alpha_line) {
+  std::vector<std::string> keys;
+  std::vector<std::string> names;
+  std::vector<int> lines;
+  if (c.alpha || c.alpha_auto) {
+    keys.push_back("controller.steps.alpha");
+    names.push_back("alpha");
+    lines.push_back(alpha_line);
+  }
+  for (const FactorSetting& s : c.settings) {
+    keys.push_back(s.key);
+    names.push_back("factors." + s.key);
+    lines.push_back(s.line);
+  }
+  try {
+    config::RunConfig run =
+        has_derived_scenario(c)
+            ? config::parse_run_config(condition_scenario_text(spec, c),
+                                       spec.scenario_file.string() + " (condition " + c.id + ")")
+            : base;
+    run.scenario.robot_count = c.robots;
+    run.scenario.target_count = c.targets;
+    run.scenario.max_time_s = spec.max_time_s;
+    if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
+    for (const std::string& strategy : spec.strategies) {
+      run.strategy = agents::strategy_from_string(strategy);
+      config::validate(run);
+    }
+  } catch (const ConfigError& e) {
+    const int i = config::error_key_index(e, keys);
+    std::string problem = e.problem();
+    if (!e.key().empty() && (i < 0 || e.key() != keys[static_cast<std::size_t>(i)]))
+      problem = e.key() + ": " + problem;
+    // A constraint between keys may hold for other combinations: name this one.
+    if (e.key().empty() || i < 0) problem += " (condition " + c.id + ")";
+    if (i >= 0) {
+      const auto k = static_cast<std::size_t>(i);
+      throw ConfigError(*root.file(), lines[k], names[k], problem);
+    }
+    // Not about a key the experiment sets: the robot or target count with the base scenario.
+    root.fail(root.has("robots") ? "robots" : root.has("targets") ? "targets" : "scenario", problem);
+  }
 }
 
 void read_swarm(Section& root, ExperimentSpec& spec) {
@@ -113,7 +344,7 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
   spec.scenario_file = spec.file.parent_path() / scenario;
   spec.scenario_text = read_text(spec.scenario_file, "scenario file");
   // The base scenario must load on its own: its errors name its own file and line.
-  config::parse_run_config(spec.scenario_text, spec.scenario_file.string());
+  const config::RunConfig base = config::parse_run_config(spec.scenario_text, spec.scenario_file.string());
   spec.strategies = read_strategies(root);
   root.read("max_time_s", spec.max_time_s, positive());
   if (root.has("control_period_steps")) {
@@ -121,7 +352,6 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
     root.read("control_period_steps", period, closed(1, 1000));
     spec.control_period_steps = period;
   }
-  const config::RunConfig base = config::parse_run_config(spec.scenario_text, spec.scenario_file.string());
   std::vector<int> robots = {base.scenario.robot_count};
   std::vector<int> targets = {base.scenario.target_count};
   if (root.has("robots")) robots = read_int_list(root, "robots", 1, 100000);
@@ -129,24 +359,74 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
   std::vector<AlphaValue> alphas = read_alphas(root);
   const bool sweep_alpha = !alphas.empty();
   if (!sweep_alpha) alphas.push_back({});
+  const std::vector<Factor> factors = read_factors(root, spec, sweep_alpha);
+  for (const Factor& f : factors) spec.factor_keys.push_back(f.key);
+
   spec.x_factor = robots.size() > 1 ? "robots" : targets.size() > 1 ? "targets" : sweep_alpha ? "alpha" : "robots";
-  root.read("x", spec.x_factor, {"robots", "targets", "alpha"});
-  for (int r : robots)
-    for (int t : targets)
-      for (const AlphaValue& a : alphas) {
-        Condition c;
-        c.robots = r;
-        c.targets = t;
-        c.id = "r" + std::to_string(r) + "-t" + std::to_string(t);
-        if (sweep_alpha) {
-          c.alpha_auto = a.is_auto;
-          if (!a.is_auto) c.alpha = a.alpha;
-          // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "-a" + std::string here.
-          c.id += "-a";
-          c.id += a.is_auto ? std::string("auto") : number_id(a.alpha);
-        }
-        spec.conditions.push_back(c);
+  if (robots.size() == 1 && targets.size() == 1 && !sweep_alpha)
+    for (const Factor& f : factors)
+      if (f.levels.size() > 1) {
+        spec.x_factor = f.key;
+        break;
       }
+  if (root.has("x")) {
+    std::vector<std::string> allowed = {"robots", "targets", "alpha"};
+    allowed.insert(allowed.end(), spec.factor_keys.begin(), spec.factor_keys.end());
+    std::string x;
+    read_text_key(root, "x", x);
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    if (std::find(allowed.begin(), allowed.end(), x) == allowed.end())
+      root.fail("x", "expected one of: " + list + "; got '" + x + "'");
+    spec.x_factor = x;
+  } else {
+    root.raw("x");
+  }
+
+  // The grid: axes robots, targets, alpha, then each factor; x varies fastest.
+  std::vector<std::size_t> sizes = {robots.size(), targets.size(), alphas.size()};
+  for (const Factor& f : factors) sizes.push_back(f.levels.size());
+  std::size_t x_axis = spec.x_factor == "robots" ? 0 : spec.x_factor == "targets" ? 1 : 2;
+  for (std::size_t j = 0; j < factors.size(); ++j)
+    if (factors[j].key == spec.x_factor) x_axis = 3 + j;
+  std::vector<std::size_t> order;
+  for (std::size_t a = 0; a < sizes.size(); ++a)
+    if (a != x_axis) order.push_back(a);
+  order.push_back(x_axis);
+  std::vector<std::size_t> at(sizes.size(), 0);
+  std::set<std::string> ids;
+  for (bool more = true; more;) {
+    Condition c;
+    c.robots = robots[at[0]];
+    c.targets = targets[at[1]];
+    c.id = "r" + std::to_string(c.robots) + "-t" + std::to_string(c.targets);
+    const AlphaValue& a = alphas[at[2]];
+    if (sweep_alpha) {
+      c.alpha_auto = a.is_auto;
+      if (!a.is_auto) c.alpha = a.alpha;
+      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "-a" + std::string here.
+      c.id += "-a";
+      c.id += a.is_auto ? std::string("auto") : number_id(a.alpha);
+    }
+    for (std::size_t j = 0; j < factors.size(); ++j) {
+      c.settings.push_back(factors[j].levels[at[3 + j]]);
+      c.id += "-";
+      c.id += factors[j].id_parts[at[3 + j]];
+    }
+    if (!ids.insert(c.id).second)
+      root.fail("factors", "two conditions get the id '" + c.id + "': give the values distinct names");
+    check_condition(root, spec, base, c, a.line);
+    spec.conditions.push_back(c);
+    // The next grid point, the last axis of `order` fastest.
+    more = false;
+    for (std::size_t k = order.size(); k-- > 0;) {
+      if (++at[order[k]] < sizes[order[k]]) {
+        more = true;
+        break;
+      }
+      at[order[k]] = 0;
+    }
+  }
 }
 
 void read_theory(Section& root, ExperimentSpec& spec) {
@@ -178,13 +458,8 @@ void read_theory(Section& root, ExperimentSpec& spec) {
 
 ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::path& file) {
   auto name = std::make_shared<const std::string>(file.string());
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(*name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                      config::internal::printable(e.msg));
-  }
+  const YAML::Node doc = config::internal::load_document(yaml, *name);
+  config::internal::check_unique_keys(doc, *name, "");
   if (!doc.IsMap()) throw ConfigError(*name + ": expected a mapping of experiment keys");
   ExperimentSpec spec;
   spec.file = file;
@@ -232,15 +507,24 @@ std::vector<TrialSpec> enumerate_trials(const ExperimentSpec& spec) {
   return out;
 }
 
+bool has_derived_scenario(const Condition& c) { return c.alpha || c.alpha_auto || !c.settings.empty(); }
+
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c) {
-  if (!c.alpha && !c.alpha_auto) return spec.scenario_text;
+  if (!has_derived_scenario(c)) return spec.scenario_text;
   YAML::Node doc = YAML::Load(spec.scenario_text);
-  doc["controller"]["steps"]["alpha"] = c.alpha_auto ? std::string("auto") : number_id(*c.alpha);
+  std::string sets;
+  if (c.alpha || c.alpha_auto) {
+    doc["controller"]["steps"]["alpha"] = c.alpha_auto ? std::string("auto") : number_id(*c.alpha);
+    sets = std::string("controller.steps.alpha: ") + (c.alpha_auto ? "auto" : number_id(*c.alpha));
+  }
+  for (const FactorSetting& s : c.settings) {
+    config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
+    sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
+  }
   YAML::Emitter out;
   out << doc;
-  return std::string("# ") + spec.scenario_file.filename().string() + " with controller.steps.alpha: " +
-         (c.alpha_auto ? "auto" : number_id(*c.alpha)) + " (experiment " + spec.name + ")\n" +
-         out.c_str() + "\n";
+  return std::string("# ") + spec.scenario_file.filename().string() + " with " + sets + " (experiment " +
+         spec.name + ")\n" + out.c_str() + "\n";
 }
 
 cli::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {

@@ -1,6 +1,6 @@
 #pragma once
-// Experiment files (config/experiments/*.yaml): a base scenario, the factors swept, the
-// strategies, trials and seeds. Loaded with the scenario loader's checks: an unknown key, a wrong
+// Experiment files (config/experiments/*.yaml): a base scenario, the factors swept (robots,
+// targets, alpha and any scenario key), the strategies, trials and seeds. Loaded with the scenario loader's checks: an unknown key, a wrong
 // type or an out-of-range value is a config::ConfigError "FILE:LINE: KEY: problem (allowed: ...)".
 
 #include <cstdint>
@@ -20,14 +20,24 @@ enum class Kind {
   kTheory,  ///< Viswanathan's idealised search (experiment_theory.h)
 };
 
-/// One condition: a point of the factor grid (swarm: robots x targets x alpha; theory:
-/// lambda/r_v x mu).
+/// One level of a `factors:` entry: a scenario key and the value a condition gives it.
+struct FactorSetting {
+  std::string key;   ///< dotted path into the scenario YAML, e.g. "controller.potential_field.k_rep"
+  std::string yaml;  ///< the value as one line of YAML (flow), as written into the scenario
+  std::string json;  ///< the value as JSON text (number, true/false, string, list or object)
+  int line = 0;      ///< line of the value in the experiment file
+};
+
+/// One condition: a point of the factor grid (swarm: robots x targets x alpha x factors;
+/// theory: lambda/r_v x mu).
 struct Condition {
-  std::string id;             ///< e.g. "r10-t8", "r10-t8-a1.5", "lr100-mu2.00"
+  std::string id;             ///< e.g. "r10-t8", "r10-t8-a1.5", "r10-t8-k_rep2", "lr100-mu2.00"
   int robots = 0;             ///< swarm
   int targets = 0;            ///< swarm
   std::optional<double> alpha;  ///< swarm: stability index; unset = the scenario's (or auto)
   bool alpha_auto = false;    ///< swarm: alpha "auto" (eqs. 3-5)
+  /// swarm: the scenario keys of `factors:` this condition sets, in the file's order.
+  std::vector<FactorSetting> settings;
   double lambda_over_rv = 0;  ///< theory
   double mu = 0;              ///< theory
 };
@@ -42,7 +52,9 @@ struct ExperimentSpec {
   uint64_t hash = 0;           ///< hash of the experiment's text and its scenario's
   int trials = 20;             ///< per condition and strategy
   uint64_t first_seed = 1;     ///< trial i (0-based) has seed first_seed + i, for every strategy
-  std::string x_factor;        ///< the figures' x axis: robots | targets | alpha | mu
+  /// The figures' x axis: robots | targets | alpha | a key of factors: | mu. The conditions
+  /// are ordered with it varying fastest, so that neighbours along x are adjacent.
+  std::string x_factor;
   std::vector<Condition> conditions;
 
   // Swarm experiments.
@@ -51,6 +63,7 @@ struct ExperimentSpec {
   std::vector<std::string> strategies;  ///< "levy+apf", "levy", "fixed"
   double max_time_s = 3600;             ///< each trial's time limit, in simulated seconds
   std::optional<int> control_period_steps;
+  std::vector<std::string> factor_keys;  ///< the scenario keys of `factors:`, in the file's order
 
   // Theory experiments: every param except mu and lambda/r_v, which the conditions set.
   TheoryParams theory;
@@ -73,8 +86,12 @@ struct TrialSpec {
 /// Every trial of the experiment, condition-major, then strategy, then seed.
 std::vector<TrialSpec> enumerate_trials(const ExperimentSpec& spec);
 
-/// The scenario YAML a swarm condition runs: the base scenario's text, with
-/// controller.steps.alpha replaced when the condition sets alpha (else the text unchanged).
+/// Whether a swarm condition runs a derived scenario (it sets alpha or a key of factors:).
+bool has_derived_scenario(const Condition& c);
+
+/// The scenario YAML a swarm condition runs: the base scenario's YAML with controller.steps.alpha
+/// and the condition's factor keys set (maps created where absent), under a comment that says
+/// so; the base scenario's text unchanged when the condition sets nothing.
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c);
 
 /// The command-line overrides of a swarm trial (seed, robots, targets, strategy, max time).

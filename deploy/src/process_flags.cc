@@ -29,6 +29,7 @@ std::vector<std::string> RunOverrides::as_args() const {
   if (max_time_s) a.insert(a.end(), {"--max-time", number(*max_time_s)});
   if (control_period_steps)
     a.insert(a.end(), {"--control-period", std::to_string(*control_period_steps)});
+  for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
   return a;
 }
 
@@ -43,6 +44,11 @@ void add_override_flags(CLI::App& app, RunOverrides& o) {
   app.add_option("--control-period", o.control_period_steps,
                  "physics steps per control step (sensors and commands)")
       ->check(CLI::Range(1, 1000));
+  app.add_option("--set", o.sets,
+                 "KEY=VALUE: set a scenario key (dotted path, e.g. controller.potential_field.k_rep=2; "
+                 "VALUE is YAML: 2, cms, [1, 2], {a: 1}) before the file is read; repeatable")
+      ->allow_extra_args(false)  // one KEY=VALUE per --set: a scenario after it stays positional
+      ->take_all();
 }
 
 void add_bus_flags(CLI::App& app, bus::BusOptions& o) {
@@ -73,7 +79,9 @@ std::vector<std::string> bus_args(const bus::BusOptions& o) {
 }
 
 config::RunConfig resolve_run_config(const std::string& file, const RunOverrides& o) {
-  config::RunConfig run = config::load_run_config(file);
+  std::vector<config::KeySetting> settings;
+  for (const std::string& s : o.sets) settings.push_back(config::parse_key_setting(s));
+  config::RunConfig run = config::load_run_config(file, settings);
   if (o.seed) run.seed = *o.seed;
   if (o.robots) run.scenario.robot_count = *o.robots;
   if (o.targets) run.scenario.target_count = *o.targets;

@@ -23,6 +23,9 @@ struct RunOverrides {
   std::optional<std::string> strategy;
   std::optional<double> max_time_s;
   std::optional<int> control_period_steps;
+  /// `--set KEY=VALUE` (repeatable): scenario keys set in the file's YAML before it is read,
+  /// in order; the flags above win over them.
+  std::vector<std::string> sets;
 
   /// The same overrides as flags, to hand to a child process.
   std::vector<std::string> as_args() const;
@@ -33,7 +36,8 @@ void add_bus_flags(CLI::App& app, bus::BusOptions& o);
 /// The bus options as flags, to hand to a child process.
 std::vector<std::string> bus_args(const bus::BusOptions& o);
 
-/// The scenario file with the overrides applied and validated; throws ConfigError.
+/// The scenario file with the --set settings and the overrides applied and validated; throws
+/// ConfigError (a bad setting: "--set KEY: problem").
 config::RunConfig resolve_run_config(const std::string& file, const RunOverrides& o);
 
 /// SIGINT and SIGTERM set the returned flag (a clean stop); SIGPIPE is ignored.

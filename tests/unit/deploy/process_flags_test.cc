@@ -36,6 +36,40 @@ TEST(ProcessFlags, OverridesRoundTripThroughArguments) {
   EXPECT_FALSE(back.targets.has_value());
 }
 
+TEST(ProcessFlags, SetFlagsRoundTripInOrderAndDecideTheHash) {
+  RunOverrides o;
+  o.sets = {"controller.potential_field.k_rep=2", "arena={width_m: 30, height_m: 30}", "robots=4"};
+  o.robots = 6;
+  const auto args = o.as_args();
+  CLI::App app;
+  RunOverrides back;
+  add_override_flags(app, back);
+  std::string scenario;
+  app.add_option("scenario", scenario);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  reversed.insert(reversed.begin(), "paper.yaml");  // a positional after the flags stays one
+  app.parse(reversed);
+  EXPECT_EQ(back.sets, o.sets);
+  EXPECT_EQ(scenario, "paper.yaml");
+  const std::string file = LEVYSWARM_CONFIG_DIR "/paper.yaml";
+  const config::RunConfig run = resolve_run_config(file, back);
+  EXPECT_DOUBLE_EQ(run.controller.potential_field.k_rep, 2.0);
+  EXPECT_DOUBLE_EQ(run.scenario.arena.width_m, 30.0);
+  EXPECT_EQ(run.scenario.robot_count, 6) << "--robots wins over --set robots";
+  RunOverrides other = back;
+  other.sets[0] = "controller.potential_field.k_rep=3";
+  EXPECT_NE(config::run_hash(run), config::run_hash(resolve_run_config(file, other)));
+  EXPECT_EQ(config::run_hash(run), config::run_hash(resolve_run_config(file, back)));
+  RunOverrides bad;
+  bad.sets = {"controller.potential_field.k_rep=-1"};
+  try {
+    resolve_run_config(file, bad);
+    ADD_FAILURE() << "accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set controller.potential_field.k_rep: expected a number > 0, got -1");
+  }
+}
+
 TEST(ProcessFlags, OverridesApplyAndChangeTheRunHash) {
   const std::string file = LEVYSWARM_CONFIG_DIR "/paper.yaml";
   const config::RunConfig plain = resolve_run_config(file, {});

@@ -1,9 +1,16 @@
 #include "experiment_config.h"
 
+#include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "experiment.h"
 
 namespace levyswarm::experiment {
 namespace {
@@ -71,6 +78,198 @@ TEST(ExperimentConfig, ErrorsAreOneLineWithFileLineAndKey) {
   EXPECT_NE(error_of("name: x\nkind: theory\nmu: [0.9]\nlambda_over_rv: [10]\n").find("mu"), std::string::npos);
   for (const auto& e : {error_of(base + "trails: 20\n"), error_of("name: x\n")})
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+// The condition ids and scenario texts of the code before `factors:` (commit e75f071),
+// recomputed here: robots x targets x alpha, alpha written into controller.steps.
+struct OldCondition {
+  std::string id;
+  std::string text;
+};
+std::vector<OldCondition> old_conditions(const std::filesystem::path& file) {
+  const YAML::Node doc = YAML::LoadFile(file.string());
+  const std::filesystem::path scenario_file = file.parent_path() / doc["scenario"].as<std::string>();
+  std::ifstream in(scenario_file);
+  std::ostringstream scenario_text;
+  scenario_text << in.rdbuf();
+  const YAML::Node base = YAML::Load(scenario_text.str());
+  std::vector<int> robots = {base["robots"].as<int>()};
+  std::vector<int> targets = {base["targets"].as<int>()};
+  if (doc["robots"]) robots = doc["robots"].as<std::vector<int>>();
+  if (doc["targets"]) targets = doc["targets"].as<std::vector<int>>();
+  std::vector<std::string> alphas = {""};
+  if (doc["alpha"]) alphas = doc["alpha"].as<std::vector<std::string>>();
+  std::vector<OldCondition> out;
+  for (int r : robots)
+    for (int t : targets)
+      for (const std::string& a : alphas) {
+        OldCondition c{"r" + std::to_string(r) + "-t" + std::to_string(t), scenario_text.str()};
+        if (!a.empty()) {
+          // The old number_id: the shortest decimal text that reads back the same.
+          std::string text = a;
+          if (a != "auto") {
+            char buf[32];
+            for (int d = 0; d <= 6; ++d) {
+              std::snprintf(buf, sizeof buf, "%.*f", d, std::stod(a));
+              if (std::stod(buf) == std::stod(a)) break;
+            }
+            text = buf;
+          }
+          c.id += "-a" + text;
+          YAML::Node d = YAML::Load(scenario_text.str());
+          d["controller"]["steps"]["alpha"] = text;
+          YAML::Emitter e;
+          e << d;
+          c.text = "# " + scenario_file.filename().string() + " with controller.steps.alpha: " + text +
+                   " (experiment " + doc["name"].as<std::string>() + ")\n" + e.c_str() + "\n";
+        }
+        out.push_back(c);
+      }
+  return out;
+}
+
+TEST(ExperimentConfig, TodaysFilesKeepTheirConditionsAndScenarios) {
+  for (const char* name : {"fig8.yaml", "fig9.yaml", "alpha.yaml", "underwater.yaml"}) {
+    const ExperimentSpec s = load_experiment(kDir / name);
+    const std::vector<OldCondition> old = old_conditions(kDir / name);
+    ASSERT_EQ(s.conditions.size(), old.size()) << name;
+    for (std::size_t i = 0; i < old.size(); ++i) {
+      EXPECT_EQ(s.conditions[i].id, old[i].id) << name;
+      EXPECT_EQ(condition_scenario_text(s, s.conditions[i]), old[i].text) << name << " " << old[i].id;
+      EXPECT_TRUE(s.conditions[i].settings.empty());
+    }
+  }
+}
+
+// An experiment on ../paper.yaml with these lines added.
+std::string sweep(const std::string& lines) {
+  return "name: sweep\nscenario: ../paper.yaml\nstrategies: [levy+apf, levy]\ntrials: 3\nfirst_seed: 7\n" + lines;
+}
+
+TEST(ExperimentConfig, FactorsAreACrossProductWithTheirOwnIds) {
+  const ExperimentSpec s = parse_experiment(sweep("robots: [5, 10]\n"
+                                                  "factors:\n"
+                                                  "  controller.potential_field.k_rep: [0.5, 2, 8]\n"
+                                                  "  sensors.targets.pheromone_radius_m: [1, 3]\n"
+                                                  "x: controller.potential_field.k_rep\n"),
+                                            kDir / "sweep.yaml");
+  EXPECT_EQ(s.x_factor, "controller.potential_field.k_rep");
+  EXPECT_EQ(s.factor_keys, (std::vector<std::string>{"controller.potential_field.k_rep",
+                                                     "sensors.targets.pheromone_radius_m"}));
+  ASSERT_EQ(s.conditions.size(), 2u * 3u * 2u);
+  std::set<std::tuple<int, double, double>> seen;
+  std::set<std::string> ids;
+  for (const Condition& c : s.conditions) {
+    ASSERT_EQ(c.settings.size(), 2u);
+    // The derived scenario, read by the scenario loader, holds the condition's values.
+    const config::RunConfig run = config::parse_run_config(condition_scenario_text(s, c), c.id);
+    seen.insert({c.robots, run.controller.potential_field.k_rep, run.scenario.targets.pheromone_radius_m});
+    ids.insert(c.id);
+    EXPECT_EQ(run.scenario.robot_count, 10) << "robots stay an override of the trial";
+  }
+  EXPECT_EQ(seen.size(), 12u) << "every combination once";
+  EXPECT_EQ(ids.size(), 12u);
+  EXPECT_TRUE(ids.count("r10-t8-k_rep0.5-pheromone_radius_m3")) << *ids.begin();
+  // x varies fastest: each run of three neighbours shares everything else.
+  for (std::size_t i = 0; i < s.conditions.size(); i += 3)
+    for (std::size_t k = 1; k < 3; ++k) {
+      EXPECT_EQ(s.conditions[i + k].robots, s.conditions[i].robots);
+      EXPECT_EQ(s.conditions[i + k].settings[1].yaml, s.conditions[i].settings[1].yaml);
+      EXPECT_NE(s.conditions[i + k].settings[0].yaml, s.conditions[i].settings[0].yaml);
+    }
+  const std::string text = condition_scenario_text(s, s.conditions[0]);
+  EXPECT_EQ(text.rfind("# paper.yaml with controller.potential_field.k_rep: 0.5, "
+                       "sensors.targets.pheromone_radius_m: 1 (experiment sweep)\n", 0), 0u) << text;
+}
+
+TEST(ExperimentConfig, SeedsArePairedAcrossEveryCondition) {
+  const ExperimentSpec s = parse_experiment(
+      sweep("targets: [4, 8]\nfactors:\n  controller.potential_field.k_rep: [0.5, 2]\n"), kDir / "sweep.yaml");
+  ASSERT_EQ(s.conditions.size(), 4u);
+  std::map<std::pair<std::size_t, std::string>, std::vector<uint64_t>> seeds;
+  for (const TrialSpec& t : enumerate_trials(s)) seeds[{t.condition, t.strategy}].push_back(t.seed);
+  ASSERT_EQ(seeds.size(), 4u * 2u);
+  for (const auto& [group, list] : seeds) EXPECT_EQ(list, (std::vector<uint64_t>{7, 8, 9}));
+}
+
+TEST(ExperimentConfig, FactorIdsStayReadableAndUnique) {
+  const ExperimentSpec s = parse_experiment(
+      sweep("factors:\n"
+            "  controller.max_turn_rate_radps: [1, 1.5]\n"
+            "  robot.max_turn_rate_radps: [3]\n"
+            "  controller.steps.generator: [cms, mantegna]\n"
+            "  controller.pheromone.enabled: [true, false]\n"
+            "  controller.potential_field: [{k_rep: 1}, {k_rep: 2, rho0_m: 1}]\n"),
+      kDir / "sweep.yaml");
+  ASSERT_EQ(s.conditions.size(), 2u * 2u * 2u * 2u);
+  EXPECT_EQ(s.x_factor, "controller.max_turn_rate_radps") << "the first factor with more than one value";
+  std::set<std::string> ids;
+  for (const Condition& c : s.conditions) {
+    ids.insert(c.id);
+    for (char ch : c.id)
+      EXPECT_TRUE(std::isalnum(static_cast<unsigned char>(ch)) || std::string("-_.+").find(ch) != std::string::npos)
+          << c.id;
+  }
+  EXPECT_EQ(ids.size(), s.conditions.size());
+  EXPECT_TRUE(ids.count("r10-t8-controller.max_turn_rate_radps1.5-robot.max_turn_rate_radps3-generator_cms-"
+                        "enabled_false-potential_field_v2"))
+      << *ids.begin();
+  // Values keep their type in the records: numbers, true/false, text, objects.
+  const Condition& c = s.conditions.back();
+  const nlohmann::json f = nlohmann::json::parse(trial_record(s, enumerate_trials(s).back(), "{\"all_found\": true}"))["factors"];
+  EXPECT_EQ(f["robots"], c.robots);
+  EXPECT_TRUE(f["controller.max_turn_rate_radps"].is_number());
+  EXPECT_TRUE(f["controller.pheromone.enabled"].is_boolean());
+  EXPECT_TRUE(f["controller.steps.generator"].is_string());
+  EXPECT_EQ(f["controller.potential_field"], nlohmann::json::parse(R"({"k_rep": 2, "rho0_m": 1})"));
+  const config::RunConfig run = config::parse_run_config(condition_scenario_text(s, c), c.id);
+  EXPECT_DOUBLE_EQ(run.controller.potential_field.rho0_m, 1.0);
+  EXPECT_DOUBLE_EQ(run.controller.max_turn_rate_radps, 1.5);
+}
+
+TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      // line 6 is the first line after sweep()'s five
+      {"factors:\n  controller.potential_field.k_rep:\n    - 0.5\n    - -2\n",
+       {"sweep.yaml:9: factors.controller.potential_field.k_rep: expected a number > 0, got -2"}},
+      {"factors:\n  controller.potential_field.k_rpe: [1]\n",
+       {"sweep.yaml:7: factors.controller.potential_field.k_rpe: unknown key", "k_rep"}},
+      {"factors:\n  controller.steps.generator: [cms, gauss]\n",
+       {"sweep.yaml:7: factors.controller.steps.generator: ", "mantegna", "gauss"}},
+      {"factors:\n  controller.pheromone.enabled: [maybe]\n",
+       {"sweep.yaml:7: factors.controller.pheromone.enabled: expected true or false"}},
+      {"factors:\n  controller.nowhere.k: [1]\n",
+       {"sweep.yaml:7: factors.controller.nowhere.k: controller.nowhere: unknown key"}},
+      {"factors:\n  controller.catching.catch_range_m: [0.5, 5]\n",
+       {"sweep.yaml:7: factors.controller.catching.catch_range_m:", "sensing_range_m", "(condition r10-t8-catch_range_m5)"}},
+      {"factors:\n  robots.x: [1]\n", {"sweep.yaml:7: factors.robots.x: robots holds a value"}},
+      {"factors:\n  robots: [1, 2]\n", {"sweep.yaml:7: factors.robots: use the experiment's robots: list"}},
+      {"alpha: [1]\nfactors:\n  controller.steps: [{alpha: 1}]\n", {"sweep.yaml:8: factors.controller.steps:", "alpha:"}},
+      {"factors:\n  controller.potential_field.k_rep: 2\n", {"sweep.yaml:7: factors.controller.potential_field.k_rep: expected a list"}},
+      {"factors:\n  controller.potential_field.k_rep: [2, 2]\n", {"sweep.yaml:7:", "listed twice"}},
+      {"factors:\n  controller.potential_field.k_rep: [2]\n  controller.potential_field.k_rep: [3]\n",
+       {"sweep.yaml:8: factors.controller.potential_field.k_rep: key given twice in one mapping (first on line 7)"}},
+      {"factors:\n  controller.potential_field: [{k_rep: 1}]\n  controller.potential_field.k_rep: [3]\n",
+       {"sweep.yaml:8: factors.controller.potential_field.k_rep: overlaps factors.controller.potential_field"}},
+      {"factors:\n  controller.potential_field: [{k_rep: 1,\n     k_rep: 2}]\n",
+       {"sweep.yaml:8: factors.controller.potential_field[0].k_rep: key given twice"}},
+      {"factors:\n  a..b: [1]\n", {"sweep.yaml:7: factors.a..b: expected a dotted key"}},
+      {"factors:\n  controller.potential_field.k_rep: [2]\nx: k_rep\n",
+       {"sweep.yaml:8: x: expected one of: robots, targets, alpha, controller.potential_field.k_rep"}},
+      {"trials: 4\n", {"sweep.yaml:6: trials: key given twice in one mapping (first on line 4)"}},
+  };
+  for (const auto& [lines, parts] : cases) {
+    std::string msg;
+    try {
+      parse_experiment(sweep(lines), kDir / "sweep.yaml");
+    } catch (const config::ConfigError& e) {
+      msg = e.what();
+    }
+    ASSERT_FALSE(msg.empty()) << "accepted: " << lines;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_EQ(msg.rfind((kDir / "sweep.yaml").string(), 0), 0u) << msg;
+    for (const std::string& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+  }
 }
 
 }  // namespace

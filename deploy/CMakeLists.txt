@@ -52,6 +52,7 @@ add_library(levyswarm_experiment STATIC
   src/experiment_config.cc
   src/experiment.cc
   src/report.cc
+  src/reproduce_command.cc
 )
 add_library(levyswarm::experiment ALIAS levyswarm_experiment)
 target_include_directories(levyswarm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -61,6 +62,7 @@ target_link_libraries(levyswarm_experiment
   PUBLIC levyswarm::cli levyswarm::stats
   PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(levyswarm_experiment PRIVATE
-  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
+  LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 levyswarm_warnings(levyswarm_experiment)
 target_link_libraries(levyswarm PRIVATE levyswarm::experiment)

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -134,17 +135,27 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   return r;
 }
 
+namespace {
+
+// The integer counters in the order of the JSON object: written and read from one list.
+using Counters = agents::ControllerCounters;
+constexpr std::pair<const char*, uint64_t Counters::*> kCounts[] = {
+    {"steps_started", &Counters::steps_started},
+    {"steps_cut_short", &Counters::steps_cut_short},
+    {"turns", &Counters::turns},
+    {"field_entries", &Counters::field_entries},
+    {"pheromone_entries", &Counters::pheromone_entries},
+    {"dispersals", &Counters::dispersals},
+    {"claims_sent", &Counters::claims_sent},
+    {"approaches_abandoned", &Counters::approaches_abandoned},
+    {"invalid_readings", &Counters::invalid_readings},
+};
+
+}  // namespace
+
 nlohmann::ordered_json counters_json(const agents::ControllerCounters& c) {
   nlohmann::ordered_json j;
-  j["steps_started"] = c.steps_started;
-  j["steps_cut_short"] = c.steps_cut_short;
-  j["turns"] = c.turns;
-  j["field_entries"] = c.field_entries;
-  j["pheromone_entries"] = c.pheromone_entries;
-  j["dispersals"] = c.dispersals;
-  j["claims_sent"] = c.claims_sent;
-  j["approaches_abandoned"] = c.approaches_abandoned;
-  j["invalid_readings"] = c.invalid_readings;
+  for (const auto& [name, field] : kCounts) j[name] = c.*field;
   nlohmann::ordered_json t;
   for (int m = 0; m < agents::kModeCount; ++m)
     t[std::string(agents::to_string(static_cast<agents::Mode>(m)))] = c.time_in_mode_s[m];
@@ -154,25 +165,16 @@ nlohmann::ordered_json counters_json(const agents::ControllerCounters& c) {
 
 agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j) {
   agents::ControllerCounters c;
-  auto count = [&](const char* key, uint64_t& out) {
-    if (!j.contains(key) || !j[key].is_number_unsigned())
-      throw std::runtime_error(std::string("controller counters: '") + key + "' missing or not a count");
-    out = j[key].get<uint64_t>();
-  };
-  count("steps_started", c.steps_started);
-  count("steps_cut_short", c.steps_cut_short);
-  count("turns", c.turns);
-  count("field_entries", c.field_entries);
-  count("pheromone_entries", c.pheromone_entries);
-  count("dispersals", c.dispersals);
-  count("claims_sent", c.claims_sent);
-  count("approaches_abandoned", c.approaches_abandoned);
-  count("invalid_readings", c.invalid_readings);
+  for (const auto& [name, field] : kCounts) {
+    if (!j.contains(name) || !j[name].is_number_unsigned())
+      throw std::runtime_error(std::string("controller counters: '") + name + "' missing or not a count");
+    c.*field = j[name].get<uint64_t>();
+  }
   if (!j.contains("time_in_mode_s") || !j["time_in_mode_s"].is_object())
     throw std::runtime_error("controller counters: 'time_in_mode_s' missing");
+  const auto& t = j["time_in_mode_s"];
   for (int m = 0; m < agents::kModeCount; ++m) {
     const std::string name(agents::to_string(static_cast<agents::Mode>(m)));
-    const auto& t = j["time_in_mode_s"];
     if (!t.contains(name) || !t[name].is_number())
       throw std::runtime_error("controller counters: time_in_mode_s." + name + " missing");
     c.time_in_mode_s[m] = t[name].get<double>();

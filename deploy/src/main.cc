@@ -16,6 +16,7 @@
 #include "keys_command.h"
 #include "process_flags.h"
 #include "report.h"
+#include "reproduce_command.h"
 #include "run_command.h"
 #include "sample_steps.h"
 
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   CLI::App* experiment_cmd = levyswarm::experiment::add_experiment(app, experiment);
   levyswarm::experiment::ReportOptions report;
   CLI::App* report_cmd = levyswarm::experiment::add_report(app, report);
+  levyswarm::experiment::ReproduceOptions reproduce;
+  CLI::App* reproduce_cmd = levyswarm::experiment::add_reproduce(app, reproduce);
   levyswarm::cli::DiscoveryServerOptions discovery;
   CLI::App* discovery_cmd = levyswarm::cli::add_discovery_server(app, discovery);
   levyswarm::cli::ViewOptions view;
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return levyswarm::cli::run_command(run, stop);
     if (*experiment_cmd) return levyswarm::experiment::run_experiment_command(experiment, stop);
     if (*report_cmd) return levyswarm::experiment::run_report_command(report);
+    if (*reproduce_cmd) return levyswarm::experiment::run_reproduce_command(reproduce, stop);
     if (*discovery_cmd) return levyswarm::cli::run_discovery_server(discovery, stop);
     if (*view_cmd) return levyswarm::cli::run_view_command(view, stop);
     if (*replay_cmd) return levyswarm::cli::run_replay_command(replay, stop);

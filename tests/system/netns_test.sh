@@ -138,7 +138,9 @@ overrides=(--seed "$seed" --max-time "$max_time")
   fail "the embedded run failed"
 say "embedded reference: $(cat "$work/embedded.json")"
 
-same_result() {  # file: the JSON equals the embedded one but for mode and wall_time_s
+# file: the JSON equals the embedded one but for mode and wall_time_s, and has no "controller"
+# (the swarm's counters come from agents that levyswarm run started; these were started by hand).
+same_result() {
   /usr/bin/python3 - "$work/embedded.json" "$1" <<'EOF'
 import json, sys
 def load(path):
@@ -148,6 +150,9 @@ def load(path):
     r = json.loads(lines[0])
     return {k: v for k, v in r.items() if k not in ("mode", "wall_time_s")}
 a, b = load(sys.argv[1]), load(sys.argv[2])
+if "controller" in b:
+    sys.exit("a world whose agents were started by hand reports controller counters")
+a.pop("controller", None)
 if a != b:
     diff = {k: (a.get(k), b.get(k)) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)}
     sys.exit(f"differs from the embedded run: {diff}")

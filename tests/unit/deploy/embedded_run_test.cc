@@ -119,5 +119,44 @@ TEST(AtomicFile, CommitReplacesAndAbandonLeavesNothing) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(EmbeddedRun, ReportsTheSwarmsCountersAndTimeInEachMode) {
+  const RunResult r = run_embedded(make_trial(small_run(4)));
+  ASSERT_TRUE(r.controller.has_value());
+  double total = 0;
+  for (double t : r.controller->time_in_mode_s) total += t;
+  // Every robot's controller runs every control step: robots x steps x dt in all.
+  EXPECT_NEAR(total, r.robots * r.sim_time_s, 1e-6);
+  EXPECT_GT(r.controller->steps_started, 0u);
+  EXPECT_EQ(r.controller->claims_sent > 0, r.claims_accepted > 0);
+  const auto j = nlohmann::json::parse(to_json_line(r));
+  EXPECT_EQ(j["controller"]["steps_started"].get<uint64_t>(), r.controller->steps_started);
+}
+
+TEST(EmbeddedRun, CountersRoundTripAndLandBeforeTheWallTime) {
+  agents::ControllerCounters c;
+  c.steps_started = 7;
+  c.dispersals = 2;
+  c.invalid_readings = 1;
+  c.time_in_mode_s[1] = 0.1 + 0.2;  // not a short decimal: must come back bit for bit
+  const agents::ControllerCounters back = counters_from_json(nlohmann::ordered_json::parse(counters_json(c).dump()));
+  EXPECT_EQ(back.steps_started, 7u);
+  EXPECT_EQ(back.dispersals, 2u);
+  EXPECT_EQ(back.invalid_readings, 1u);
+  EXPECT_EQ(back.time_in_mode_s[1], c.time_in_mode_s[1]);
+  EXPECT_THROW(counters_from_json(nlohmann::ordered_json::parse(R"({"steps_started": 1})")), std::runtime_error);
+
+  RunResult r;
+  r.search_time_s = 52.352000000000004;
+  const std::string line = to_json_line(r);
+  const std::string merged = with_controller(line, c);
+  EXPECT_LT(merged.find("\"controller\""), merged.find("\"wall_time_s\""));
+  EXPECT_LT(merged.find("\"claims_rejected\""), merged.find("\"controller\""));
+  // Every other field is the world's, to the letter.
+  auto without = nlohmann::ordered_json::parse(merged);
+  without.erase("controller");
+  EXPECT_EQ(without.dump(), line);
+  EXPECT_EQ(with_controller(merged, c), merged) << "merging twice changes nothing";
+}
+
 }  // namespace
 }  // namespace levyswarm::cli

@@ -231,7 +231,7 @@ TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
   const std::pair<std::string, std::vector<std::string>> cases[] = {
       // line 6 is the first line after sweep()'s five
       {"factors:\n  controller.potential_field.k_rep:\n    - 0.5\n    - -2\n",
-       {"sweep.yaml:9: factors.controller.potential_field.k_rep: expected a number > 0, got -2"}},
+       {"sweep.yaml:9: factors.controller.potential_field.k_rep: expected a number >= 0, got -2"}},
       {"factors:\n  controller.potential_field.k_rpe: [1]\n",
        {"sweep.yaml:7: factors.controller.potential_field.k_rpe: unknown key", "k_rep"}},
       {"factors:\n  controller.steps.generator: [cms, gauss]\n",

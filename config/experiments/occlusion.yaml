@@ -1,0 +1,16 @@
+# Sensitivity: sensing through obstacles or not (docs/experiments.md, "What the sensors see"),
+# 10 robots, 8 targets, every strategy.
+name: occlusion
+description: search time with and without line of sight for the neighbour and target sensors
+kind: swarm
+scenario: ../paper.yaml
+strategies: [levy+apf, levy, fixed]
+robots: [10]
+targets: [8]
+factors:
+  sensors.targets.line_of_sight: [true, false]
+  sensors.neighbours.line_of_sight: [true, false]
+x: sensors.targets.line_of_sight
+trials: 20
+first_seed: 1
+max_time_s: 3600

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -192,22 +193,95 @@ Json compare(const std::vector<Trial>& a, const std::vector<Trial>& b, bool pair
   return j;
 }
 
-double x_value(const Json& factors, const std::string& x, double alpha_resolved) {
+// A factor's value as text: strings as they are, numbers shortest (%g), others as JSON.
+std::string factor_text(const Json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+
+// The x axis: a number per condition, or (a value that is not a number: text, true/false, a
+// map) categories, placed at their index in first-seen order.
+struct XAxis {
+  bool categorical = false;
+  std::vector<Json> levels;  // categorical: the distinct values, first seen first
+};
+
+XAxis x_axis(const Json& conditions, const std::string& x) {
+  XAxis a;
+  if (x == "robots" || x == "targets" || x == "alpha" || x == "mu") return a;
+  for (const auto& c : conditions)
+    if (!c["factors"][x].is_number()) a.categorical = true;
+  if (!a.categorical) return a;
+  for (const auto& c : conditions)
+    if (std::find(a.levels.begin(), a.levels.end(), c["factors"][x]) == a.levels.end())
+      a.levels.push_back(c["factors"][x]);
+  return a;
+}
+
+double x_value(const Json& factors, const std::string& x, const XAxis& axis, double alpha_resolved) {
+  if (axis.categorical)
+    return static_cast<double>(std::find(axis.levels.begin(), axis.levels.end(), factors[x]) -
+                               axis.levels.begin());
   if (x == "alpha") return factors["alpha"].is_string() ? alpha_resolved : factors["alpha"].get<double>();
   return factors[x].get<double>();
+}
+
+// The factors whose value differs between conditions, in the manifest's order.
+std::vector<std::string> varying_factors(const Json& conditions) {
+  std::vector<std::string> out;
+  if (conditions.empty()) return out;
+  for (const auto& [key, value] : conditions[0]["factors"].items())
+    for (const auto& c : conditions)
+      if (c["factors"].contains(key) && c["factors"][key] != value) {
+        out.push_back(key);
+        break;
+      }
+  return out;
+}
+
+// A condition's scenario as its trials ran it (the derived copy in DIR/scenarios, else the
+// base); none where neither file is there any more.
+std::optional<config::RunConfig> condition_config(const fs::path& dir, const std::string& condition_id,
+                                                  const Json& manifest, const Json& factors) {
+  fs::path scenario = dir / "scenarios" / (condition_id + ".yaml");
+  if (!fs::exists(scenario)) scenario = manifest.value("scenario_file", "");
+  if (!fs::exists(scenario)) return std::nullopt;
+  cli::RunOverrides o;
+  o.robots = factors.value("robots", 1);
+  o.targets = factors.value("targets", 1);
+  return cli::resolve_run_config(scenario.string(), o);
 }
 
 // The alpha a condition's scenario resolves to (auto: eqs. 3-5 for its targets and arena).
 double resolved_alpha(const fs::path& dir, const std::string& condition_id, const Json& manifest,
                       const Json& factors) {
-  fs::path scenario = dir / "scenarios" / (condition_id + ".yaml");
-  if (!fs::exists(scenario)) scenario = manifest.value("scenario_file", "");
-  if (!fs::exists(scenario)) return std::nan("");
-  cli::RunOverrides o;
-  o.robots = factors.value("robots", 1);
-  o.targets = factors.value("targets", 1);
-  const config::RunConfig run = cli::resolve_run_config(scenario.string(), o);
-  return config::controller_for(run).steps.alpha;
+  const auto run = condition_config(dir, condition_id, manifest, factors);
+  return run ? config::controller_for(*run).steps.alpha : std::nan("");
+}
+
+// Whether two conditions that differ only in x share each seed's layout, and why.
+struct Pairing {
+  bool paired = false;
+  std::string why;
+};
+
+Pairing x_pairing(const std::string& x, bool robots_clear_of_targets) {
+  if (x == "mu") return {true, "paired by seed: a seed fixes the target field at every mu"};
+  if (x == "alpha")
+    return {true, "paired by seed: alpha changes the controller only, so a seed gives the same "
+                  "obstacles, targets and starts"};
+  if (changes_seed_layout(x, robots_clear_of_targets))
+    return {false, "unpaired: " + x + " changes the layout a seed produces (the arena, obstacles, "
+                   "targets or starts: keys under robots, targets, arena, obstacles, placements, "
+                   "robot.radius_m, the underwater depths, and sensors.targets.sensing_range_m "
+                   "where robots start clear of targets)"};
+  return {true, "paired by seed: " + x + " leaves the layout a seed produces (obstacles, targets, "
+                "starts) unchanged"};
 }
 
 std::string fmt(const char* f, double v) {
@@ -231,6 +305,21 @@ std::string with_ci(const Json& estimate, const Json& ci) {
 }
 
 }  // namespace
+
+bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets) {
+  // a == b, or b lies under a.
+  const auto covers = [](const std::string& a, const std::string& b) {
+    return a == b || (b.size() > a.size() && b.compare(0, a.size(), a) == 0 && b[a.size()] == '.');
+  };
+  // What world::build_scenario reads (the planar layout; add_depths for the 3D one).
+  std::vector<std::string> layout = {"robots", "targets", "arena", "obstacles", "placements",
+                                     "robot.radius_m", "underwater.enabled", "underwater.depth_m",
+                                     "underwater.rocks", "underwater.targets", "underwater.start_depth"};
+  if (robots_clear_of_targets) layout.push_back("sensors.targets.sensing_range_m");
+  for (const auto& l : layout)
+    if (covers(l, key) || covers(key, l)) return true;
+  return false;
+}
 
 std::string summarize_dir(const fs::path& dir) {
   const Json manifest = read_json(dir / "experiment.json");
@@ -284,7 +373,14 @@ std::string summarize_dir(const fs::path& dir) {
   int trials_total = 0;
   int censored_total = 0;
   Json conditions = Json::array();
-  std::vector<double> xs;
+  const XAxis axis = x_axis(manifest["conditions"], x);
+  out["varying_factors"] = varying_factors(manifest["conditions"]);
+  out["x_categorical"] = axis.categorical;
+  if (axis.categorical) {
+    Json labels = Json::array();
+    for (const auto& v : axis.levels) labels.push_back(factor_text(v));
+    out["x_labels"] = labels;  // the tick labels at x_value 0, 1, ...
+  }
   for (const auto& c : manifest["conditions"]) {
     const std::string id = c["id"];
     const Json& factors = c["factors"];
@@ -296,7 +392,8 @@ std::string summarize_dir(const fs::path& dir) {
       alpha_res = resolved_alpha(dir, id, manifest, factors);
       jc["alpha_resolved"] = alpha_res;
     }
-    jc["x_value"] = x_value(factors, x, alpha_res);
+    jc["x_value"] = x_value(factors, x, axis, alpha_res);
+    if (axis.categorical) jc["x_label"] = factor_text(factors[x]);
     if (!swarm) {
       const double ratio = factors["lambda_over_rv"];
       jc["mean_field_eta_lambda"] =
@@ -334,25 +431,49 @@ std::string summarize_dir(const fs::path& dir) {
     conditions.push_back(jc);
   }
 
-  // Along x, for each strategy: neighbouring conditions. Paired only when the placements are
-  // the same (alpha or mu changes, robots and targets or lambda/r_v do not).
+  // Along x, for each strategy: within each run of conditions that share every other factor
+  // (x varies fastest), the neighbours; all pairs where x is categorical (no order).
+  // Paired by seed unless x changes the layout a seed produces (x_pairing).
   Json trends = Json::array();
   const auto& mc = manifest["conditions"];
-  for (std::size_t i = 0; i + 1 < mc.size(); ++i) {
-    const Json& f0 = mc[i]["factors"];
-    const Json& f1 = mc[i + 1]["factors"];
-    bool same_group = true;  // every factor but x equal
-    for (const auto& [key, value] : f0.items())
-      if (key != x && f1.contains(key) && f1[key] != value) same_group = false;
-    if (!same_group) continue;
-    const bool paired = x == "alpha" || x == "mu";
-    for (const auto& s : strategies) {
-      Json t = compare(groups[mc[i]["id"]][s], groups[mc[i + 1]["id"]][s], paired);
-      t["strategy"] = s.empty() ? "theory" : s;
-      t["a"] = mc[i]["id"];
-      t["b"] = mc[i + 1]["id"];
-      trends.push_back(t);
+  // Only the targets' sensing range needs the scenario: does it keep robots clear of targets?
+  const bool needs_scenario = changes_seed_layout(x, true) != changes_seed_layout(x, false);
+  const auto robots_clear = [&](const Json& c) {
+    if (!needs_scenario) return false;
+    const auto run = condition_config(dir, c["id"], manifest, c["factors"]);
+    return run ? run->scenario.robots_clear_of_targets : true;  // unknown: the cautious choice
+  };
+  std::set<std::string> pairing_texts;
+  for (std::size_t begin = 0; begin < mc.size();) {
+    std::size_t end = begin + 1;
+    for (; end < mc.size(); ++end) {
+      bool same_group = true;  // every factor but x equal
+      for (const auto& [key, value] : mc[begin]["factors"].items())
+        if (key != x && mc[end]["factors"].contains(key) && mc[end]["factors"][key] != value)
+          same_group = false;
+      if (!same_group) break;
     }
+    for (std::size_t i = begin; i < end; ++i)
+      for (std::size_t k = i + 1; k < (axis.categorical ? end : std::min(i + 2, end)); ++k) {
+        const Pairing pairing = x_pairing(x, robots_clear(mc[i]) || robots_clear(mc[k]));
+        pairing_texts.insert(pairing.why);
+        for (const auto& s : strategies) {
+          Json t = compare(groups[mc[i]["id"]][s], groups[mc[k]["id"]][s], pairing.paired);
+          t["strategy"] = s.empty() ? "theory" : s;
+          t["a"] = mc[i]["id"];
+          t["b"] = mc[k]["id"];
+          t["paired_design"] = pairing.paired;
+          trends.push_back(t);
+        }
+      }
+    begin = end;
+  }
+  if (!pairing_texts.empty()) {
+    std::string note;
+    for (const auto& text : pairing_texts) note += (note.empty() ? "" : "; ") + text;
+    if (pairing_texts.size() > 1) note = "per trend (paired_design): " + note;
+    out["trend_pairing"] = note + ". A paired comparison falls back to Mann-Whitney where the "
+                                  "seeds differ (missing trials).";
   }
   out["conditions"] = conditions;
   out["trends"] = trends;
@@ -419,9 +540,83 @@ std::string summarize_dir(const fs::path& dir) {
   return out.dump(2) + "\n";
 }
 
+namespace {
+
+// The table columns of the varying factors: each key's last part, the whole key where two
+// would read alike.
+std::vector<std::string> factor_headers(const std::vector<std::string>& keys) {
+  const auto last = [](const std::string& k) { return k.substr(k.rfind('.') + 1); };
+  std::vector<std::string> out;
+  for (const auto& k : keys) {
+    const bool clash = std::count_if(keys.begin(), keys.end(),
+                                     [&](const std::string& o) { return last(o) == last(k); }) > 1;
+    out.push_back(clash ? k : last(k));
+  }
+  return out;
+}
+
+std::string header_cells(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += "| " + n + " ";
+  return out;
+}
+
+// A condition's value of a factor for a table cell; alpha auto with the value it resolved to.
+std::string factor_value(const Json& c, const std::string& key) {
+  const Json& f = c["factors"];
+  std::string v = f.contains(key) ? factor_text(f[key]) : "-";
+  if (key == "alpha" && f.contains(key) && f[key].is_string() && c.contains("alpha_resolved"))
+    v += " (" + fmt("%.3f", c["alpha_resolved"]) + ")";
+  std::string cell;
+  for (char ch : v) cell += ch == '|' ? std::string("\\|") : std::string(1, ch);  // a table's bar
+  return cell;
+}
+
+std::string factor_cells(const Json& c, const std::vector<std::string>& keys) {
+  std::string out;
+  for (const auto& k : keys) out += "| " + factor_value(c, k) + " ";
+  return out;
+}
+
+// A table row of these cells, and a header's rule of n columns.
+std::string table_row(const std::vector<std::string>& cells) {
+  std::string out;
+  for (const auto& c : cells) out += "| " + c + " ";
+  return out + "|\n";
+}
+
+std::string table_rule(std::size_t n) {
+  std::string out;
+  for (std::size_t i = 0; i < n; ++i) out += "|---";
+  return out + "|\n";
+}
+
+// The leading cells that name a condition: a column per varying factor, else its id.
+struct ConditionColumns {
+  std::vector<std::string> keys;
+
+  std::string header() const { return keys.empty() ? "| condition " : header_cells(factor_headers(keys)); }
+  std::string rule() const {
+    std::string out;
+    for (std::size_t i = 0; i < std::max<std::size_t>(keys.size(), 1); ++i) out += "|---";
+    return out;
+  }
+  std::string cells(const Json& c) const {
+    if (!keys.empty()) return factor_cells(c, keys);
+    std::string out = "| " + c["id"].get<std::string>();
+    if (c.contains("alpha_resolved") && c["factors"]["alpha"].is_string())
+      out += " (alpha " + fmt("%.3f", c["alpha_resolved"]) + ")";
+    return out + " ";
+  }
+};
+
+}  // namespace
+
 std::string markdown_report(const std::string& summary_text) {
   const Json s = Json::parse(summary_text);
   const bool swarm = s["kind"] == "swarm";
+  const std::string x = s["x"];
+  const ConditionColumns columns{s.value("varying_factors", std::vector<std::string>{})};
   std::ostringstream md;
   md << "# Experiment " << s["experiment"].get<std::string>() << "\n\n";
   if (!s["description"].get<std::string>().empty()) md << s["description"].get<std::string>() << "\n\n";
@@ -435,18 +630,15 @@ std::string markdown_report(const std::string& summary_text) {
 
   const std::string unit = swarm ? " (s)" : "";
   md << "## Per condition\n\n";
-  md << "| condition | " << (swarm ? "strategy | " : "") << "n | mean" << unit << " | median" << unit
+  md << columns.header() << "| " << (swarm ? "strategy | " : "") << "n | mean" << unit << " | median" << unit
      << " | sd | 95% CI of the mean (t) | censored" << (swarm ? " (counted at the limit)" : "")
      << (swarm ? " | KM median [95% CI] (s) | RMST to the limit [95% CI] (s)" : "") << " |\n";
-  md << "|---|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (swarm ? "---|---|" : "")
+  md << columns.rule() << "|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (swarm ? "---|---|" : "")
      << "\n";
   const char* f = swarm ? "%.1f" : "%.4f";
   for (const auto& c : s["conditions"]) {
     for (const auto& [strategy, g] : c["groups"].items()) {
-      md << "| " << c["id"].get<std::string>();
-      if (c.contains("alpha_resolved") && c["factors"]["alpha"].is_string())
-        md << " (alpha " << fmt("%.3f", c["alpha_resolved"]) << ")";
-      md << " | ";
+      md << columns.cells(c) << "| ";
       if (swarm) md << strategy << " | ";
       md << g["n"].get<int>();
       if (g["n"] != g["expected"]) md << " of " << g["expected"];
@@ -464,11 +656,11 @@ std::string markdown_report(const std::string& summary_text) {
   }
   if (swarm) {
     md << "\n## Strategies compared within each condition\n\n";
-    md << "| condition | A | B | test | n | statistic | A lower in | median A - B (s) | p | log-rank p |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|\n";
+    md << columns.header() << "| A | B | test | n | statistic | A lower in | median A - B (s) | p | log-rank p |\n";
+    md << columns.rule() << "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : s["conditions"])
       for (const auto& t : c["tests"]) {
-        md << "| " << c["id"].get<std::string>() << " | " << t["a"].get<std::string>() << " | "
+        md << columns.cells(c) << "| " << t["a"].get<std::string>() << " | "
            << t["b"].get<std::string>() << " | "
            << (t["test"] == "wilcoxon-signed-rank" ? "Wilcoxon" : "Mann-Whitney") << " | "
            << t["n"].get<int>() << " | " << fmt("%.1f", t["statistic"]) << " | ";
@@ -481,16 +673,44 @@ std::string markdown_report(const std::string& summary_text) {
            << p_text(t["logrank_p"]) << " |\n";
       }
   }
-  md << "\n## Neighbouring conditions along " << s["x"].get<std::string>() << "\n\n";
-  md << "| " << (swarm ? "strategy | " : "") << "A | B | test | n | median A - B | p |\n";
-  md << "|---|---|---|" << (swarm ? "---|" : "") << "---|---|---|\n";
+  // A trend's conditions share every factor but x: those columns once, then x of A and of B.
+  std::map<std::string, Json> by_id;
+  for (const auto& c : s["conditions"]) by_id[c["id"]] = c;
+  const auto x_at = std::find(columns.keys.begin(), columns.keys.end(), x);
+  const bool by_factors = x_at != columns.keys.end();
+  std::vector<std::string> others;
+  for (const auto& k : columns.keys)
+    if (k != x) others.push_back(k);
+  md << "\n## " << (s.value("x_categorical", false) ? "Pairs of conditions along " : "Neighbouring conditions along ")
+     << x << "\n\n";
+  if (s.contains("trend_pairing")) md << "**Pairing.** " << s["trend_pairing"].get<std::string>() << "\n\n";
+  std::vector<std::string> head;
+  if (swarm) head.push_back("strategy");
+  if (by_factors) {
+    const std::vector<std::string> names = factor_headers(columns.keys);
+    for (std::size_t i = 0; i < columns.keys.size(); ++i)
+      if (columns.keys[i] != x) head.push_back(names[i]);
+    const std::string x_name = names[static_cast<std::size_t>(x_at - columns.keys.begin())];
+    head.push_back("A: " + x_name);
+    head.push_back("B: " + x_name);
+  } else {
+    head.insert(head.end(), {"A", "B"});
+  }
+  head.insert(head.end(), {"test", "n", "median A - B", "p"});
+  md << table_row(head) << table_rule(head.size());
   for (const auto& t : s["trends"]) {
-    md << "| ";
-    if (swarm) md << t["strategy"].get<std::string>() << " | ";
-    md << t["a"].get<std::string>() << " | " << t["b"].get<std::string>() << " | "
-       << (t["test"] == "wilcoxon-signed-rank" ? "Wilcoxon" : "Mann-Whitney") << " | "
-       << t["n"].get<int>() << " | " << fmt(f, t["median_difference"]) << " | " << p_text(t["p"])
-       << " |\n";
+    std::vector<std::string> row;
+    if (swarm) row.push_back(t["strategy"]);
+    if (by_factors) {
+      for (const auto& k : others) row.push_back(factor_value(by_id[t["a"]], k));
+      row.push_back(factor_value(by_id[t["a"]], x));
+      row.push_back(factor_value(by_id[t["b"]], x));
+    } else {
+      row.insert(row.end(), {t["a"].get<std::string>(), t["b"].get<std::string>()});
+    }
+    row.insert(row.end(), {t["test"] == "wilcoxon-signed-rank" ? "Wilcoxon" : "Mann-Whitney",
+                           std::to_string(t["n"].get<int>()), fmt(f, t["median_difference"]), p_text(t["p"])});
+    md << table_row(row);
   }
   if (!swarm) {
     md << "\n## Optimal exponent\n\n";

@@ -17,6 +17,14 @@ struct ReportOptions {
 
 CLI::App* add_report(CLI::App& app, ReportOptions& options);
 
+/// Whether a scenario key (dotted, as in an experiment's factors:, or robots / targets) can change
+/// the layout a seed produces: walls, obstacles, targets, start poses (and underwater depths). A
+/// key's ancestor counts (its value may hold one). `robots_clear_of_targets`: the scenario's
+/// placements.robots_clear_of_targets, under which the targets' sensing range shapes the starts.
+/// Conditions that differ in such a key are compared unpaired; in any other key the same seed
+/// gives the same layout, and they are paired by seed.
+bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets);
+
 /// The summary of DIR as JSON text (pure function of the trial files and the manifest).
 std::string summarize_dir(const std::filesystem::path& dir);
 

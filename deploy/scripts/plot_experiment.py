@@ -39,12 +39,112 @@ def center_and_ci(g, survival):
     return g["mean"], g["ci95_low"], g["ci95_high"]
 
 
-def swarm_figure(s, ax):
+# Unit suffixes of the scenario's keys, longest first ("_mps" before "_s").
+UNITS = [("_mps_per_n", "m/s per N"), ("_kgpm3", "kg/m^3"), ("_mps2", "m/s^2"), ("_radps", "rad/s"),
+         ("_per_s", "1/s"), ("_mps", "m/s"), ("_deg", "deg"), ("_rad", "rad"), ("_m", "m"), ("_s", "s")]
+
+
+def name_and_unit(key):
+    """A dotted key's last component without its unit suffix, and the unit ('' if none)."""
+    last = key.rsplit(".", 1)[-1]
+    for suffix, unit in UNITS:
+        if last.endswith(suffix) and len(last) > len(suffix):
+            return last[: -len(suffix)], unit
+    return last, ""
+
+
+def short_label(key):
+    """'sensors.targets.pheromone_radius_m' -> 'pheromone_radius (m)'."""
+    name, unit = name_and_unit(key)
+    return f"{name} ({unit})" if unit else name
+
+
+def value_text(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return f"{v:g}"
+    if isinstance(v, str):
+        return v
+    return json.dumps(v, separators=(",", ":"))
+
+
+def setting_text(key, c):
+    """One factor of a condition for a title or legend: 'pheromone_radius 1.5 m', 'model off'."""
+    v = c["factors"][key]
+    name, unit = name_and_unit(key)
+    text = f"{name} {value_text(v)}" + (f" {unit}" if unit else "")
+    if key == "alpha" and v == "auto" and c.get("alpha_resolved") is not None:
+        text += f" ({c['alpha_resolved']:.3f})"
+    return text
+
+
+def varying(s):
+    """The factors that differ between conditions (summaries before report2 lack the list)."""
+    if "varying_factors" in s:
+        return s["varying_factors"]
+    first = s["conditions"][0]["factors"]
+    return [k for k in first if any(c["factors"].get(k) != first[k] for c in s["conditions"])]
+
+
+def series_groups(s):
+    """The conditions grouped by the values of the varying factors other than x, first seen
+    first: one panel each, so that a line runs along x only."""
+    others = [k for k in varying(s) if k != s["x"]]
+    groups = {}
+    for c in s["conditions"]:
+        groups.setdefault(tuple(json.dumps(c["factors"].get(k)) for k in others), []).append(c)
+    return others, list(groups.values())
+
+
+def x_scale(s):
+    """'categorical', 'log' (positive values spanning at least a factor of 10, not for targets
+    or alpha, whose paper axes are linear) or 'linear'."""
+    if s.get("x_categorical"):
+        return "categorical"
+    xs = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"]
+    if s["x"] not in ("targets", "alpha") and min(xs) > 0 and max(xs) >= 10 * min(xs):
+        return "log"
+    return "linear"
+
+
+def set_x_axis(s, ax, scale):
     x = s["x"]
+    plain = sorted({c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"})
+    if scale == "categorical":
+        labels = s["x_labels"]
+        ax.set_xticks(range(len(labels)))
+        ax.set_xticklabels(labels)
+        ax.set_xlim(-0.5, len(labels) - 0.5)
+    elif scale == "log":
+        ax.set_xscale("log")
+        ax.set_xticks(plain)
+        ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.get_xaxis().set_minor_formatter(matplotlib.ticker.NullFormatter())
+    else:
+        span = plain[-1] - plain[0]
+        gaps = [b - a for a, b in zip(plain, plain[1:])]
+        # The values themselves as ticks where they are few and far enough apart to read.
+        if span > 0 and len(plain) <= 10 and min(gaps) >= 0.04 * span:
+            ax.set_xticks(plain)
+            ax.set_xticklabels([f"{v:g}" for v in plain])
+        pad = 0.06 * span if span > 0 else 0.5
+        ax.set_xlim(plain[0] - pad, plain[-1] + pad)
+    if x in X_LABELS:
+        ax.set_xlabel(X_LABELS[x])
+    else:
+        ax.set_xlabel(short_label(x) + (f"  [{x}]" if "." in x else ""))
+
+
+def swarm_panel(s, ax, conditions, scale):
+    """Search time vs x per strategy for conditions that differ in x only. Returns whether a KM
+    median was not reached."""
     survival = has_survival(s)
     limit = s.get("max_time_s")
-    auto = [c for c in s["conditions"] if c["factors"].get("alpha") == "auto"]
-    plain = [c for c in s["conditions"] if c not in auto]
+    auto = [c for c in conditions if c["factors"].get("alpha") == "auto"]
+    plain = sorted((c for c in conditions if c not in auto), key=lambda c: c["x_value"])
+    all_x = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"]
+    span = (max(all_x) - min(all_x)) or 1.0
     n_strat = len(s["strategies"])
     median_not_reached = False
     for k, strategy in enumerate(s["strategies"]):
@@ -61,15 +161,18 @@ def swarm_figure(s, ax):
             hi.append(y_hi - y)
             cens.append(g["censored"])
             med.append(g.get("km_median_s"))
-        if not xs:
-            continue
         # Small horizontal offsets keep the error bars of the strategies apart.
-        span = (max(xs) - min(xs)) if len(xs) > 1 else 1.0
-        off = (k - (n_strat - 1) / 2) * 0.008 * span if x != "robots" else 0
-        xo = [v * (1 + (k - (n_strat - 1) / 2) * 0.03) if x == "robots" else v + off for v in xs]
-        ax.errorbar(xo, ys, yerr=[lo, hi], color=color, marker=marker, capsize=3, lw=1.5,
-                    label=LABELS.get(strategy, strategy))
-        if survival:
+        shift = k - (n_strat - 1) / 2
+        if scale == "log":
+            xo = [v * (1 + 0.03 * shift) for v in xs]
+        elif scale == "categorical":
+            xo = [v + 0.06 * shift for v in xs]
+        else:
+            xo = [v + 0.008 * span * shift for v in xs]
+        if xs:
+            ax.errorbar(xo, ys, yerr=[lo, hi], color=color, marker=marker, capsize=3, lw=1.5,
+                        label=LABELS.get(strategy, strategy))
+        if survival and xs:
             # KM median: hollow markers on a dashed line; not reached: a triangle at the limit.
             reached = [(xv, m) for xv, m in zip(xo, med) if m is not None]
             if reached:
@@ -80,11 +183,13 @@ def swarm_figure(s, ax):
                 median_not_reached = True
                 ax.plot(missing, [limit * 1.035] * len(missing), color=color, marker=NOT_REACHED,
                         ls="none", ms=12)
-        # Stacked per strategy: at the limit the points of all strategies coincide.
+        # Right of the point, left for every second strategy, and stacked: at the limit
+        # the points of all strategies coincide.
         for xv, yv, cv in zip(xo, ys, cens):
             if cv:
                 ax.annotate(f"{cv}c", (xv, yv), textcoords="offset points",
-                            xytext=(5, -3 - 9 * k), fontsize=7, color=color)
+                            xytext=(5 if k % 2 == 0 else -5, -3 - 9 * k), fontsize=7,
+                            color=color, ha="left" if k % 2 == 0 else "right")
         for c in auto:
             g = c["groups"][strategy]
             if g["n"]:
@@ -93,51 +198,104 @@ def swarm_figure(s, ax):
                             color=color, marker="*", ms=12, mfc="white", capsize=3, ls="none",
                             label=f"{LABELS.get(strategy, strategy)}, alpha auto "
                                   f"({c['alpha_resolved']:.3f}, eqs. 3-5)")
-    if x == "robots":
-        ax.set_xscale("log")
-        ax.set_xticks([c["x_value"] for c in plain])
-        ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.set_xlabel(X_LABELS.get(x, x))
-    ax.set_ylabel("time until all targets are found (s)")
     ax.set_ylim(bottom=0)
     if median_not_reached:
         ax.set_ylim(top=limit * 1.08)
-    if limit and any(g["max"] >= limit for c in s["conditions"] for g in c["groups"].values()):
+    if limit and any(g["max"] >= limit for c in conditions for g in c["groups"].values()):
         ax.axhline(limit, color="k", lw=0.8, ls=":", label=f"time limit {limit:g} s (censored: 'Nc')")
-    strategies_legend = ax.legend(fontsize=8, loc="best", title="strategy", title_fontsize=8)
-    if survival:
-        # A second legend says which statistic each mark is.
-        ax.add_artist(strategies_legend)
-        keys = [matplotlib.lines.Line2D([], [], color="k", marker="o", lw=1.5,
-                                        label="RMST to the limit, error bars its 95% CI"),
-                matplotlib.lines.Line2D([], [], color="k", marker="o", mfc="white", ls="--", lw=1,
-                                        label="Kaplan-Meier median")]
-        if median_not_reached:
-            keys.append(matplotlib.lines.Line2D([], [], color="k", marker=NOT_REACHED, ms=12,
-                                                ls="none", label="KM median not reached (> limit)"))
-        ax.legend(handles=keys, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13),
-                  ncol=len(keys), frameon=False)
-        shown = "RMST (restricted mean up to the limit) with 95% CI, and KM median"
-    else:
-        shown = "mean, error bars 95% CI (t)"
-    ax.set_title(f"{s['experiment']}: {s['description']}\n"
-                 f"{s['trials_per_group']} paired trials per point: {shown}", fontsize=10)
+        ax.set_ylim(top=max(ax.get_ylim()[1], limit * 1.04))  # the limit line in sight
     ax.grid(alpha=0.3)
+    return median_not_reached
 
 
-def condition_label(c):
-    f = c["factors"]
-    text = ", ".join(f"{k} {v}" for k, v in f.items())
-    if c.get("alpha_resolved") is not None and f.get("alpha") == "auto":
-        text += f" ({c['alpha_resolved']:.3f})"
-    return text
+def statistic_keys(median_not_reached):
+    """Legend entries that say which statistic each mark is."""
+    keys = [matplotlib.lines.Line2D([], [], color="k", marker="o", lw=1.5,
+                                    label="RMST to the limit, error bars its 95% CI"),
+            matplotlib.lines.Line2D([], [], color="k", marker="o", mfc="white", ls="--", lw=1,
+                                    label="Kaplan-Meier median")]
+    if median_not_reached:
+        keys.append(matplotlib.lines.Line2D([], [], color="k", marker=NOT_REACHED, ms=12,
+                                            ls="none", label="KM median not reached (> limit)"))
+    return keys
+
+
+def swarm_figure(s):
+    """Search time vs x per strategy; a panel per combination of the other varying factors."""
+    survival = has_survival(s)
+    scale = x_scale(s)
+    others, groups = series_groups(s)
+    n = len(groups)
+    cols = 1 if n == 1 else 2 if n in (2, 4) else 3
+    rows = (n + cols - 1) // cols
+    size = (7.5, 5.6) if n == 1 else (4.6 * cols + 0.4, 3.7 * rows + 1.6)
+    fig, axes = plt.subplots(rows, cols, figsize=size, sharex=True, sharey=True, squeeze=False)
+    not_reached = False
+    for ax, conditions in zip(axes.flat, groups):
+        not_reached |= swarm_panel(s, ax, conditions, scale)
+        set_x_axis(s, ax, scale)
+        if others:
+            ax.set_title(", ".join(setting_text(k, conditions[0]) for k in others), fontsize=9)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("time until all targets are found (s)")
+    if n > 1:
+        for ax in axes.flat:
+            ax.label_outer()  # shared axes: labels on the outer panels only
+        for ax in axes[-1]:
+            ax.xaxis.set_tick_params(labelbottom=True)
+    if not_reached:
+        for ax in axes.flat[:n]:
+            ax.set_ylim(top=s["max_time_s"] * 1.08)
+    # The strategies' legend and the statistics' key: in and under the one panel, or both
+    # under the figure where panels would hide data behind a legend.
+    handles, labels = [], []
+    for ax in axes.flat[:n]:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    keys = statistic_keys(not_reached) if survival else []
+    shown = ("RMST (restricted mean up to the limit) with 95% CI, and KM median" if survival
+             else "mean, error bars 95% CI (t)")
+    title = (f"{s['experiment']}: {s['description']}\n"
+             f"{s['trials_per_group']} paired trials per point: {shown}")
+    if n == 1:
+        axes[0, 0].legend(handles, labels, fontsize=8, loc="best", title="strategy", title_fontsize=8)
+        if keys:
+            fig.legend(handles=keys, fontsize=8, loc="lower center", ncol=len(keys), frameon=False)
+        axes[0, 0].set_title(title, fontsize=10)
+        fig.tight_layout(rect=(0, 0.05 if keys else 0, 1, 1))
+    else:
+        # A row of strategies above a row of the statistics' marks.
+        inch = 1 / fig.get_figheight()
+        fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=min(len(handles), 4),
+                   frameon=False, bbox_to_anchor=(0.5, 0.3 * inch if keys else 0))
+        if keys:
+            fig.legend(handles=keys, fontsize=8, loc="lower center", ncol=len(keys), frameon=False)
+        rows_of_legend = (len(handles) + 3) // 4 + (1 if keys else 0)
+        bottom = (0.1 + 0.3 * rows_of_legend) * inch
+        fig.suptitle(title + "\npanels: " + ", ".join(short_label(k) for k in others), fontsize=10)
+        fig.tight_layout(rect=(0, bottom, 1, 1))
+    return fig
+
+
+def condition_label(s, c):
+    """A survival panel's title: the values of the varying factors (all where none varies)."""
+    keys = varying(s) or list(c["factors"])
+    return ", ".join(setting_text(k, c) for k in keys)
 
 
 def survival_figure(s):
     """Fraction of trials finished vs time (1 - Kaplan-Meier), a panel per condition."""
     conditions = s["conditions"]
     limit = s["max_time_s"]
-    cols = min(4, len(conditions))
+    # A row per combination of the other factors, a column per x value, where that fits.
+    others, groups = series_groups(s)
+    per_row = len(groups[0])
+    cols = per_row if others and 2 <= per_row <= 5 and all(len(g) == per_row for g in groups) \
+        else min(4, len(conditions))
     rows = (len(conditions) + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols + 0.6, 2.7 * rows + 1.1),
                              sharex=True, sharey=True, squeeze=False)
@@ -166,7 +324,7 @@ def survival_figure(s):
             ax.annotate(f"{count}c", (limit * 1.02, y), va="center", fontsize=7, color=color,
                         annotation_clip=False)
         ax.axhline(0.5, color="gray", lw=0.6, ls=":")
-        ax.set_title(condition_label(c), fontsize=8.5)
+        ax.set_title(condition_label(s, c), fontsize=8.5)
         ax.set_xlim(0, limit * 1.12)
         ax.set_ylim(-0.03, 1.05)
         ax.grid(alpha=0.25)
@@ -225,10 +383,9 @@ def main():
     if s["kind"] == "theory":
         fig = plt.figure(figsize=(15, 4.8))
         theory_figure(s, fig)
+        fig.tight_layout()
     else:
-        fig, ax = plt.subplots(figsize=(7.5, 5.6))
-        swarm_figure(s, ax)
-    fig.tight_layout()
+        fig = swarm_figure(s)
     save(fig, out, s["experiment"])
     if s["kind"] == "swarm" and has_survival(s):
         save(survival_figure(s), out, f"{s['experiment']}-survival")

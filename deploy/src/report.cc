@@ -275,6 +275,8 @@ Pairing x_pairing(const std::string& x, bool robots_clear_of_targets) {
   if (x == "alpha")
     return {true, "paired by seed: alpha changes the controller only, so a seed gives the same "
                   "obstacles, targets and starts"};
+  if (x == "robots" || x == "targets")
+    return {false, "unpaired: the number of " + x + " changes the layout a seed produces"};
   if (changes_seed_layout(x, robots_clear_of_targets))
     return {false, "unpaired: " + x + " changes the layout a seed produces (the arena, obstacles, "
                    "targets or starts: keys under robots, targets, arena, obstacles, placements, "

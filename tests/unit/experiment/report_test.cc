@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -104,6 +106,174 @@ TEST(Report, SurvivalStatisticsPerGroupAndLogRankPerPair) {
   EXPECT_NE(md.find("| n.r. [15.0, n.r.] | 62.5 ["), std::string::npos) << md;
   EXPECT_NE(md.find("| 0.1250 | 0.1787 |"), std::string::npos) << md;
   fs::remove_all(dir);
+}
+
+
+// A swarm results folder of these conditions (id, factors), x, strategies and 4 seeds; every
+// (condition, seed) gets its own time, no trial censored. `scenario`: the manifest's
+// scenario_file (text written there; none: no file).
+struct HandCondition {
+  std::string id;
+  nlohmann::json factors;
+};
+
+fs::path make_factor_dir(const std::string& name, const std::string& x, const std::vector<HandCondition>& conditions,
+                         const std::string& scenario = "") {
+  const fs::path dir = fs::temp_directory_path() / ("report_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir / "trials");
+  nlohmann::ordered_json m = {{"name", name}, {"description", "d"}, {"kind", "swarm"}, {"trials", 4},
+                              {"first_seed", 1}, {"x", x}, {"strategies", {"levy+apf", "fixed"}},
+                              {"max_time_s", 1000}};
+  if (!scenario.empty()) {
+    write(dir / "base.yaml", scenario);
+    m["scenario_file"] = (dir / "base.yaml").string();
+  }
+  m["conditions"] = nlohmann::ordered_json::array();
+  for (const auto& c : conditions) m["conditions"].push_back({{"id", c.id}, {"factors", c.factors}});
+  write(dir / "experiment.json", m.dump());
+  for (std::size_t i = 0; i < conditions.size(); ++i)
+    for (const char* strategy : {"levy+apf", "fixed"})
+      for (int seed = 1; seed <= 4; ++seed) {
+        const double v = 10 + 7.0 * static_cast<double>(i) + 3.0 * seed + (std::string(strategy) == "fixed" ? 1 : 0);
+        const nlohmann::json j = {{"experiment", name}, {"condition", conditions[i].id}, {"strategy", strategy},
+                                  {"seed", seed}, {"censored", false},
+                                  {"run", {{"all_found", true}, {"search_time_s", v}}}};
+        write(dir / "trials" / (conditions[i].id + "-" + strategy + "-s" + std::to_string(seed) + ".json"), j.dump());
+      }
+  return dir;
+}
+
+nlohmann::ordered_json factors(const std::string& key, const nlohmann::json& value, const std::string& key2 = "",
+                               const nlohmann::json& value2 = nullptr) {
+  nlohmann::ordered_json f = {{"robots", 10}, {"targets", 4}, {key, value}};
+  if (!key2.empty()) f[key2] = value2;
+  return f;
+}
+
+// The pheromone model (text) along x, a second factor beside it: conditions in the order
+// the experiment writes them (x fastest).
+std::vector<HandCondition> model_by_radius() {
+  std::vector<HandCondition> out;
+  for (double r : {1.5, 3.0})
+    for (const char* model : {"disperse", "avoid", "off"})
+      out.push_back({std::string("m_") + model + "-r" + (r < 2 ? "1.5" : "3"),
+                     factors("controller.pheromone.model", model, "sensors.targets.pheromone_radius_m", r)});
+  return out;
+}
+
+TEST(Report, CategoricalXIsPlacedAtItsIndexWithItsLabels) {
+  const fs::path dir = make_factor_dir("cat", "controller.pheromone.model", model_by_radius());
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  EXPECT_TRUE(s["x_categorical"].get<bool>());
+  EXPECT_EQ(s["x_labels"], nlohmann::json::parse(R"(["disperse", "avoid", "off"])"));
+  EXPECT_EQ(s["varying_factors"],
+            nlohmann::json::parse(R"(["controller.pheromone.model", "sensors.targets.pheromone_radius_m"])"));
+  ASSERT_EQ(s["conditions"].size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(s["conditions"][i]["x_value"], static_cast<double>(i % 3)) << i;
+    EXPECT_EQ(s["conditions"][i]["x_label"], s["x_labels"][i % 3]) << i;
+  }
+  // No order among categories: every pair within each radius, per strategy (3 x 2 x 2).
+  ASSERT_EQ(s["trends"].size(), 12u);
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (const auto& t : s["trends"]) pairs.insert({t["a"].get<std::string>(), t["b"].get<std::string>()});
+  EXPECT_TRUE(pairs.count({"m_disperse-r1.5", "m_off-r1.5"}));
+  EXPECT_FALSE(pairs.count({"m_off-r1.5", "m_disperse-r3"})) << "the radius differs";
+  fs::remove_all(dir);
+
+  // true/false and maps are categories too; a number stays a number.
+  const fs::path flags = make_factor_dir("bool", "controller.pheromone.enabled",
+                                         {{"on", factors("controller.pheromone.enabled", true)},
+                                          {"off", factors("controller.pheromone.enabled", false)}});
+  const auto b = nlohmann::json::parse(summarize_dir(flags));
+  EXPECT_EQ(b["x_labels"], nlohmann::json::parse(R"(["true", "false"])"));
+  EXPECT_EQ(b["conditions"][1]["x_value"], 1.0);
+  fs::remove_all(flags);
+  const fs::path numbers = make_factor_dir("num", "controller.potential_field.k_rep",
+                                           {{"k8", factors("controller.potential_field.k_rep", 8)},
+                                            {"k0.5", factors("controller.potential_field.k_rep", 0.5)}});
+  const auto n = nlohmann::json::parse(summarize_dir(numbers));
+  EXPECT_FALSE(n["x_categorical"].get<bool>());
+  EXPECT_FALSE(n.contains("x_labels"));
+  EXPECT_EQ(n["conditions"][0]["x_value"], 8.0);
+  EXPECT_EQ(n["conditions"][1]["x_value"], 0.5);
+  fs::remove_all(numbers);
+}
+
+TEST(Report, KeysThatShapeASeedsLayoutAreTheOnesNotPaired) {
+  for (const char* key : {"robots", "targets", "arena.width_m", "obstacles.count", "obstacles",
+                          "placements.robots_clear_of_targets", "placements.targets", "robot.radius_m",
+                          "robot", "underwater", "underwater.depth_m", "underwater.rocks.max_height_m",
+                          "underwater.start_depth.min_m"})
+    EXPECT_TRUE(changes_seed_layout(key, false)) << key;
+  for (const char* key : {"controller.pheromone.model", "controller.potential_field.k_rep", "controller",
+                          "robot.max_speed_mps", "sensors.targets.pheromone_radius_m", "sensors.ir.max_range_m",
+                          "underwater.vehicle", "underwater.ranging.range_m", "arenas", "dt_s"})
+    EXPECT_FALSE(changes_seed_layout(key, true)) << key;
+  // The targets' sensing range keeps drawn robots away from targets only if asked to.
+  for (const char* key : {"sensors.targets.sensing_range_m", "sensors.targets", "sensors"}) {
+    EXPECT_TRUE(changes_seed_layout(key, true)) << key;
+    EXPECT_FALSE(changes_seed_layout(key, false)) << key;
+  }
+}
+
+// The trends' tests and pairing of a two-condition folder with x = key at values a and b.
+std::set<std::string> trend_tests(const std::string& key, const nlohmann::json& a, const nlohmann::json& b,
+                                  const std::string& scenario, bool paired_design) {
+  const fs::path dir = make_factor_dir("pair", key, {{"a", factors(key, a)}, {"b", factors(key, b)}}, scenario);
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  std::set<std::string> tests;
+  EXPECT_EQ(s["trends"].size(), 2u) << key;
+  for (const auto& t : s["trends"]) {
+    tests.insert(t["test"]);
+    EXPECT_EQ(t["paired_design"], paired_design) << key;
+  }
+  EXPECT_NE(s["trend_pairing"].get<std::string>().find(paired_design ? "paired by seed" : "unpaired"), std::string::npos)
+      << s["trend_pairing"];
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("**Pairing.** " + s["trend_pairing"].get<std::string>()), std::string::npos) << md;
+  fs::remove_all(dir);
+  return tests;
+}
+
+TEST(Report, TrendsArePairedBySeedUnlessXChangesTheLayout) {
+  const std::set<std::string> wilcoxon = {"wilcoxon-signed-rank"};
+  const std::set<std::string> mann_whitney = {"mann-whitney-u"};
+  EXPECT_EQ(trend_tests("controller.potential_field.k_rep", 0.5, 2, "", true), wilcoxon);
+  EXPECT_EQ(trend_tests("controller.pheromone.model", "avoid", "off", "", true), wilcoxon);
+  EXPECT_EQ(trend_tests("arena.width_m", 20, 30, "", false), mann_whitney);
+  EXPECT_EQ(trend_tests("obstacles.count", 0, 20, "", false), mann_whitney);
+  // The sensing range: it depends on the scenario's placements (unknown: unpaired).
+  const std::string range = "sensors.targets.sensing_range_m";
+  EXPECT_EQ(trend_tests(range, 0.5, 1, "placements: {robots_clear_of_targets: false}\n", true), wilcoxon);
+  EXPECT_EQ(trend_tests(range, 0.5, 1, "placements: {robots_clear_of_targets: true}\n", false), mann_whitney);
+  EXPECT_EQ(trend_tests(range, 0.5, 1, "", false), mann_whitney);
+}
+
+TEST(Report, TablesHaveAColumnPerVaryingFactor) {
+  const fs::path dir = make_factor_dir("cols", "controller.pheromone.model", model_by_radius());
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("| model | pheromone_radius_m | strategy | n | mean (s) |"), std::string::npos) << md;
+  // Condition 4 (avoid, 3 m): levy+apf takes 10 + 7 x 4 + 3 x seed, seeds 1-4: mean 45.5.
+  EXPECT_NE(md.find("| avoid | 3 | levy+apf | 4 | 45.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| model | pheromone_radius_m | A | B | test |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| disperse | 1.5 | levy+apf | fixed | Wilcoxon |"), std::string::npos) << md;
+  // Trends: the shared factors once, then x of A and of B; each pair 7 s apart per step.
+  EXPECT_NE(md.find("| strategy | pheromone_radius_m | A: model | B: model | test |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| fixed | 3 | disperse | off | Wilcoxon | 4 | -14.0 |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("m_avoid-r3"), std::string::npos) << "factor columns instead of ids";
+  fs::remove_all(dir);
+
+  // Two keys that end alike are shown whole; a key that does not vary gets no column.
+  const fs::path turn = make_factor_dir("turn", "controller.max_turn_rate_radps",
+                                        {{"a", factors("controller.max_turn_rate_radps", 1, "robot.max_turn_rate_radps", 3)},
+                                         {"b", factors("controller.max_turn_rate_radps", 2, "robot.max_turn_rate_radps", 4)}});
+  const std::string md2 = markdown_report(summarize_dir(turn));
+  EXPECT_NE(md2.find("| controller.max_turn_rate_radps | robot.max_turn_rate_radps | strategy |"), std::string::npos)
+      << md2;
+  EXPECT_EQ(md2.find("| robots |"), std::string::npos) << md2;
+  fs::remove_all(turn);
 }
 
 }  // namespace

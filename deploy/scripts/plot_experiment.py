@@ -103,6 +103,8 @@ def x_scale(s):
     if s.get("x_categorical"):
         return "categorical"
     xs = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"]
+    if not xs:  # alpha auto alone
+        return "linear"
     if s["x"] not in ("targets", "alpha") and min(xs) > 0 and max(xs) >= 10 * min(xs):
         return "log"
     return "linear"
@@ -121,7 +123,7 @@ def set_x_axis(s, ax, scale):
         ax.set_xticks(plain)
         ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
         ax.get_xaxis().set_minor_formatter(matplotlib.ticker.NullFormatter())
-    else:
+    elif plain:
         span = plain[-1] - plain[0]
         gaps = [b - a for a, b in zip(plain, plain[1:])]
         # The values themselves as ticks where they are few and far enough apart to read.
@@ -143,7 +145,7 @@ def swarm_panel(s, ax, conditions, scale):
     limit = s.get("max_time_s")
     auto = [c for c in conditions if c["factors"].get("alpha") == "auto"]
     plain = sorted((c for c in conditions if c not in auto), key=lambda c: c["x_value"])
-    all_x = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"]
+    all_x = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"] or [0]
     span = (max(all_x) - min(all_x)) or 1.0
     n_strat = len(s["strategies"])
     median_not_reached = False

@@ -66,6 +66,46 @@ TEST(Loader, AutoAlphaUsesEquations3To5) {
   EXPECT_NEAR(controller_for(run).steps.alpha, 1.0 - delta, 1e-12);
 }
 
+TEST(Loader, FixedLengthWalksTheLevyMeanStepUnlessGiven) {
+  RunConfig run = parse_run_config("strategy: fixed\n", "fl.yaml");
+  EXPECT_FALSE(run.fixed_step_given);
+  const agents::ControllerParams fl = controller_for(run);
+  ASSERT_EQ(fl.steps.generator, agents::StepGenerator::kFixed);
+  EXPECT_EQ(fl.steps.fixed_step_m, agents::mean_step_m(levy_controller_for(run).steps));
+  EXPECT_GT(fl.steps.fixed_step_m, 2.0) << "the capped Cauchy walk's mean is 2.77 m";
+  // "mean" says the same; a number overrides; a Levy strategy is untouched.
+  EXPECT_EQ(controller_for(parse_run_config("strategy: fixed\ncontroller: {steps: {fixed_step_m: mean}}\n", "m.yaml"))
+                .steps.fixed_step_m,
+            fl.steps.fixed_step_m);
+  run = parse_run_config("strategy: fixed\ncontroller: {steps: {fixed_step_m: 1.5}}\n", "n.yaml");
+  EXPECT_TRUE(run.fixed_step_given);
+  EXPECT_EQ(controller_for(run).steps.fixed_step_m, 1.5);
+  // The mean follows the Levy walk FL is compared with: a larger cap, a longer mean.
+  const double capped = controller_for(parse_run_config(
+      "strategy: fixed\ncontroller: {steps: {max_step_m: 5}}\n", "c.yaml")).steps.fixed_step_m;
+  EXPECT_LT(capped, fl.steps.fixed_step_m);
+  EXPECT_NE(error_of("controller: {steps: {fixed_step_m: average}}\n"), "");
+}
+
+TEST(Loader, PheromoneModelsAndTheOldSwitch) {
+  EXPECT_EQ(parse_run_config("", "e.yaml").controller.pheromone.model, agents::PheromoneModel::kDisperse);
+  EXPECT_EQ(parse_run_config("controller: {pheromone: {model: avoid}}\n", "a.yaml").controller.pheromone.model,
+            agents::PheromoneModel::kAvoid);
+  EXPECT_EQ(parse_run_config("controller: {pheromone: {enabled: false}}\n", "o.yaml").controller.pheromone.model,
+            agents::PheromoneModel::kOff);
+  EXPECT_NE(error_of("controller: {pheromone: {model: attract}}\n").find("controller.pheromone.model"),
+            std::string::npos);
+  // decay needs the signal's half-life.
+  const std::string decay = error_of("controller: {pheromone: {model: decay}}\n");
+  EXPECT_NE(decay.find("pheromone_half_life_s"), std::string::npos) << decay;
+  EXPECT_EQ(error_of("controller: {pheromone: {model: decay}}\n"
+                     "sensors: {targets: {pheromone_half_life_s: 60}}\n"),
+            "");
+  // k_rep = 0 is allowed (the field switched off), a negative one is not.
+  EXPECT_EQ(error_of("controller: {potential_field: {k_rep: 0}}\n"), "");
+  EXPECT_NE(error_of("controller: {potential_field: {k_rep: -1}}\n"), "");
+}
+
 TEST(Loader, ExplicitPlacements) {
   const RunConfig run = parse_run_config(R"(
 robots: 2

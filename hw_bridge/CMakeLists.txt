@@ -2,6 +2,7 @@
 # the real-time bridge loop. node/ binds it to the bus as levyswarm-bridge.
 add_library(levyswarm_hw_bridge STATIC
   src/aseba.cc
+  src/aseba_failsafe.cc
   src/bridge_loop.cc
   src/mavlink.cc
   src/mavlink_driver.cc

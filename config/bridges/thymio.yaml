@@ -1,10 +1,13 @@
-# levyswarm-bridge for a Thymio II over Aseba TCP (docs/real-robots.md). Pair it with the
-# scenario config/thymio.yaml for the agent: its sensors.ir.angles_deg follow prox_indices.
-description: Thymio II (asebaplayground or a real one behind asebaswitch / Thymio Suite)
+# levyswarm-bridge for a real Thymio II over Aseba TCP (docs/real-robots.md); for
+# asebaplayground's simulated ones use thymio-playground.yaml (its motion calibration differs).
+# Pair it with the scenario config/thymio.yaml for the agent: its sensors.ir.angles_deg follow
+# prox_indices. At connect the bridge loads its failsafe program on the robot (replacing any
+# program there) and drives the motors only through it.
+description: Thymio II (a real one behind asebaswitch / Thymio Suite)
 driver: thymio
 loop:
   rate_hz: 10                # sensor frames per second
-  command_timeout_s: 0.5     # motors stop when no command came for this long
+  command_timeout_s: 0.4     # motors stop when no command came for this long (a dead agent: < 0.5 s)
   world_timeout_s: 0.3       # ... or when the world's rt/clock, once heard, is silent this long
   max_linear_mps: 0.2        # the Thymio's top speed
   max_angular_radps: 4.0
@@ -21,6 +24,15 @@ thymio:
   calibration: [[1500, 0.12], [1896, 0.10], [2397, 0.08], [3008, 0.06], [3686, 0.04],
                 [4265, 0.02], [4450, 0.01]]
   ir_max_range_m: 0.13       # what "nothing seen" reads as
-  wheel_base_m: 0.0935
-  mps_per_unit: 0.0004       # 500 units = 20 cm/s (Thymio II datasheet)
+  # Motion calibration: motor.*.target units per m/s forward, and per rad/s of yaw (added to
+  # the right wheel, taken from the left). Thymio II datasheet: 500 units = 20 cm/s, wheel base
+  # 9.35 cm, so 2500 per m/s and 2500 * 0.0935 / 2 = 116.9 per rad/s; measure your robot (a
+  # straight run and a spin against a tape measure) and put its own values here.
+  units_per_mps: 2500
+  units_per_radps: 116.9
   max_target: 500
+  # The failsafe on the robot: its timer (every failsafe_tick_ms) zeroes the motors unless the
+  # bridge refreshed them within heartbeat_timeout_s (it does at every frame). A dead bridge,
+  # host or link stops the robot within heartbeat_timeout_s.
+  failsafe_tick_ms: 50
+  heartbeat_timeout_s: 0.3

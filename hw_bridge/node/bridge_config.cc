@@ -81,9 +81,16 @@ void read_thymio(Section s, hw_bridge::ThymioConfig& t) {
     }
   }
   s.read("ir_max_range_m", t.ir_max_range_m, positive());
-  s.read("wheel_base_m", t.wheel_base_m, positive());
-  s.read("mps_per_unit", t.mps_per_unit, positive());
+  s.read("units_per_mps", t.units_per_mps, positive());
+  s.read("units_per_radps", t.units_per_radps, positive());
   s.read("max_target", t.max_target, closed(1, 32767));
+  s.read("failsafe_tick_ms", t.failsafe_tick_ms,
+         closed(hw_bridge::aseba::kFailsafeMinTickMs, hw_bridge::aseba::kFailsafeMaxTickMs));
+  s.read("heartbeat_timeout_s", t.heartbeat_timeout_s, closed(0.02, 10));
+  // The failsafe must last at least two of its ticks, or it stops the robot between two writes.
+  if (t.heartbeat_timeout_s < 2.0 * t.failsafe_tick_ms / 1000.0)
+    s.fail("heartbeat_timeout_s", "must be at least two failsafe ticks (failsafe_tick_ms = " +
+                                      std::to_string(t.failsafe_tick_ms) + ")");
   s.finish();
 }
 
@@ -107,6 +114,13 @@ void read_mavlink(Section s, hw_bridge::MavlinkConfig& m) {
   s.read("full_forward_mps", m.full_forward_mps, positive());
   s.read("full_yaw_radps", m.full_yaw_radps, positive());
   s.read("full_vertical_mps", m.full_vertical_mps, positive());
+  v = m.target_component;
+  s.read("target_component", v, closed(0, 255));
+  m.target_component = static_cast<uint8_t>(v);
+  s.read("require_vehicle_failsafe", m.require_vehicle_failsafe);
+  s.read("param_timeout_s", m.param_timeout_s, closed(0.1, 30));
+  s.read("neutral_band_us", m.neutral_band_us, closed(0, 500));
+  s.read("stop_ack_timeout_s", m.stop_ack_timeout_s, closed(0.05, 10));
   s.finish();
 }
 
@@ -136,6 +150,10 @@ BridgeConfig load_bridge_config(const std::string& file) {
   loop.read("robot_timeout_s", c.robot_timeout_s, closed(0.01, 60));
   loop.finish();
   read_thymio(top.child("thymio"), c.thymio);
+  // The bridge refreshes the heartbeat once per frame: the robot must not stop between two.
+  if (c.driver == "thymio" && c.thymio.heartbeat_timeout_s <= c.loop.period_s())
+    top.child("thymio").fail("heartbeat_timeout_s", "must be longer than one frame (1 / loop.rate_hz = " +
+                                                        std::to_string(c.loop.period_s()) + " s)");
   read_mavlink(top.child("mavlink"), c.mavlink);
   top.finish();
   return c;

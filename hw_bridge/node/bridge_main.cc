@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 60.0));
   cli::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  bool allow_no_failsafe = false;
+  app.add_flag("--allow-no-vehicle-failsafe", allow_no_failsafe,
+               "mavlink: drive a vehicle even if none of its own failsafes would stop it when this "
+               "bridge, its host or the link dies (DANGEROUS; warned about at every connect)");
   CLI11_PARSE(app, argc, argv);
   const auto& stop = cli::install_stop_signals();
   const std::string who = "levyswarm-bridge[robot " + std::to_string(id) + "]";
@@ -49,6 +53,12 @@ int main(int argc, char** argv) {
       driver = std::make_unique<hw_bridge::ThymioDriver>(cfg.thymio);
     } else {
       if (!address.empty()) bridge_node::split_host_port(address, cfg.mavlink.listen_host, cfg.mavlink.listen_port);
+      if (allow_no_failsafe) {
+        cfg.mavlink.require_vehicle_failsafe = false;
+        // Loudly, even with -q: this is the one way the vehicle may keep moving on its own.
+        std::fprintf(stderr, "%s: WARNING: --allow-no-vehicle-failsafe: if this bridge, its host or the link "
+                             "dies, a vehicle without a failsafe of its own keeps its last command\n", who.c_str());
+      }
       driver = std::make_unique<hw_bridge::MavlinkDriver>(cfg.mavlink);
     }
     options.robot_id = id;

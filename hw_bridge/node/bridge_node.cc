@@ -4,6 +4,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -114,8 +116,8 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
       std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(cfg.robot_timeout_s));
 
   auto lose = [&](const std::string& why) {
-    log("lost " + driver.describe() + ": " + why + "; motors stopped, reconnecting");
-    driver.stop();
+    const bool confirmed = driver.stop();
+    log("lost " + driver.describe() + ": " + why + (confirmed ? "; motors stopped (confirmed)" : "; stop not confirmed: " + driver.last_error()) + ", reconnecting");
     driver.disconnect();
     connected = false;
     ++stats.robot_lost;
@@ -149,6 +151,8 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
         log("connected to " + driver.describe());
         last_good_read = Steady::now();
       }
+      else if (driver.refused())
+        throw std::runtime_error(driver.last_error());
       else if (stats.robot_lost == 0 && loop.counters().frames == 0)
         log("cannot reach the robot yet: " + driver.last_error());
     }
@@ -181,16 +185,35 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
     next_tick += period;
     const auto now = Steady::now();
     if (next_tick < now) next_tick = now;  // fell behind (slow robot link): do not burst
+    // ... and the moment the latest command times out, the motors stop (a deadline, not the tick).
     while (!stop && Steady::now() < next_tick) {
-      if (inbox.wait(std::min(next_tick, Steady::now() + std::chrono::milliseconds(50)), seen_commands)) apply();
+      auto wake = std::min(next_tick, Steady::now() + std::chrono::milliseconds(50));
+      std::optional<int64_t> deadline;
+      {
+        std::lock_guard lock(inbox.mutex());
+        deadline = loop.next_deadline_ns();
+      }
+      bool due = false;
+      if (deadline) {
+        const auto at = Steady::now() + std::chrono::nanoseconds(*deadline - wall_ns());
+        if (at <= wake) {
+          wake = at;
+          due = true;
+        }
+      }
+      if (inbox.wait(wake, seen_commands) || due) apply();
     }
   }
   cmd->set_listener(nullptr);
   clock->set_listener(nullptr);
   if (connected) {
-    driver.stop();
+    // The stop is confirmed by the robot (read back, or acknowledged) before the link closes,
+    // and the link closes without losing it (half-close, drain).
+    if (driver.stop())
+      log("stopped the motors of " + driver.describe() + " (confirmed by the robot)");
+    else
+      log("stop of " + driver.describe() + " NOT confirmed: " + driver.last_error());
     driver.disconnect();
-    log("stopped the motors of " + driver.describe());
   }
   std::lock_guard lock(inbox.mutex());
   stats.loop = loop.counters();

@@ -51,6 +51,21 @@ std::vector<uint8_t> set_variables(uint16_t node, uint16_t start, const std::vec
   return encode(kBridgeSource, kSetVariables, words);
 }
 
+std::vector<uint8_t> set_bytecode(uint16_t node, uint16_t start, const std::vector<uint16_t>& words) {
+  std::vector<uint16_t> payload{node, start};
+  payload.insert(payload.end(), words.begin(), words.end());
+  return encode(kBridgeSource, kSetBytecode, payload);
+}
+
+std::vector<uint8_t> reset(uint16_t node) { return encode(kBridgeSource, kReset, {node}); }
+std::vector<uint8_t> run(uint16_t node) { return encode(kBridgeSource, kRun, {node}); }
+
+std::optional<uint16_t> NodeDescription::local_event_id(const std::string& event) const {
+  for (std::size_t i = 0; i < local_events.size(); ++i)
+    if (local_events[i] == event) return static_cast<uint16_t>(0xFFFE - i);
+  return std::nullopt;
+}
+
 void Splitter::feed(const uint8_t* data, std::size_t n) { buffer_.insert(buffer_.end(), data, data + n); }
 
 std::optional<Message> Splitter::next() {
@@ -71,9 +86,14 @@ bool add_to_description(const Message& m, NodeDescription& d, uint16_t& next_off
     std::size_t at = 0;
     if (!get_string(p, at, d.name) || at + 14 > p.size()) return false;
     d.protocol_version = get16(p, at);
+    d.bytecode_size = get16(p, at + 2);
+    d.stack_size = get16(p, at + 4);
     d.variables_size = get16(p, at + 6);
     d.named_variable_count = get16(p, at + 8);
+    d.local_event_count = get16(p, at + 10);
     d.variables.clear();
+    d.local_events.clear();
+    d.free_variable_index = 0;
     next_offset = 0;
     return true;
   }
@@ -86,6 +106,14 @@ bool add_to_description(const Message& m, NodeDescription& d, uint16_t& next_off
     // Aseba lays the named variables out one after another, in the order it describes them.
     d.variables[name] = {next_offset, size};
     next_offset = static_cast<uint16_t>(next_offset + size);
+    d.free_variable_index = next_offset;
+    return true;
+  }
+  if (m.type == kLocalEventDescription) {
+    std::size_t at = 0;
+    std::string name;
+    if (!get_string(p, at, name)) return false;  // a description string follows; not needed
+    d.local_events.push_back(name);
     return true;
   }
   return false;

@@ -73,6 +73,14 @@ bool BridgeLoop::offer(const BodyCommand& c, int64_t answers_ns, int64_t now_ns)
   return true;
 }
 
+std::optional<int64_t> BridgeLoop::next_deadline_ns() const {
+  std::optional<int64_t> next;
+  auto earliest = [&](int64_t t) { next = next ? std::min(*next, t) : t; };
+  if (latest_) earliest(latest_->received_ns + timeout_ns_ + 1);
+  if (world_heard_ns_ && state_ != MotorState::kWorldLost) earliest(*world_heard_ns_ + world_timeout_ns_ + 1);
+  return next;
+}
+
 BodyCommand BridgeLoop::decide(int64_t now_ns, bool bus_alive) {
   MotorState next;
   // A dead world first: its agents may live on and command a swarm that no longer runs.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 namespace levyswarm::hw_bridge::mavlink {
 
@@ -19,6 +20,11 @@ class Writer {
     out.insert(out.end(), b, b + sizeof(T));
     return *this;
   }
+  // A char[16] field: the bytes, NUL-padded (no terminator when all 16 are used).
+  Writer& chars16(const std::string& v) {
+    for (std::size_t i = 0; i < 16; ++i) out.push_back(i < v.size() ? static_cast<uint8_t>(v[i]) : 0);
+    return *this;
+  }
   std::vector<uint8_t> out;
 };
 
@@ -30,6 +36,12 @@ class Reader {
     T v;
     std::memcpy(&v, p_.data() + at_, sizeof(T));
     at_ += sizeof(T);
+    return v;
+  }
+  std::string chars16() {
+    std::string v;
+    for (std::size_t i = 0; i < 16 && p_[at_ + i] != 0; ++i) v.push_back(static_cast<char>(p_[at_ + i]));
+    at_ += 16;
     return v;
   }
 
@@ -46,6 +58,9 @@ std::optional<uint8_t> crc_extra(uint32_t msgid) {
   switch (msgid) {
     case kHeartbeatId: return kHeartbeatCrcExtra;
     case kAttitudeId: return kAttitudeCrcExtra;
+    case kParamRequestReadId: return kParamRequestReadCrcExtra;
+    case kParamValueId: return kParamValueCrcExtra;
+    case kServoOutputRawId: return kServoOutputRawCrcExtra;
     case kManualControlId: return kManualControlCrcExtra;
     case kDistanceSensorId: return kDistanceSensorCrcExtra;
     default: return std::nullopt;
@@ -157,6 +172,51 @@ std::vector<uint8_t> payload(const Attitude& m) {
 std::vector<uint8_t> payload(const DistanceSensor& m) {
   return Writer{}.put(m.time_boot_ms).put(m.min_distance).put(m.max_distance).put(m.current_distance)
       .put(m.type).put(m.id).put(m.orientation).put(m.covariance).out;
+}
+
+std::vector<uint8_t> payload(const ParamRequestRead& m) {
+  return Writer{}.put(m.param_index).put(m.target_system).put(m.target_component).chars16(m.param_id).out;
+}
+
+std::vector<uint8_t> payload(const ParamValue& m) {
+  return Writer{}.put(m.param_value).put(m.param_count).put(m.param_index).chars16(m.param_id).put(m.param_type).out;
+}
+
+std::vector<uint8_t> payload(const ServoOutputRaw& m) {
+  Writer w;
+  w.put(m.time_usec);
+  for (uint16_t v : m.servo) w.put(v);
+  return w.put(m.port).out;
+}
+
+ParamRequestRead decode_param_request_read(const std::vector<uint8_t>& p) {
+  Reader r(p, 20);
+  ParamRequestRead m;
+  m.param_index = r.get<int16_t>();
+  m.target_system = r.get<uint8_t>();
+  m.target_component = r.get<uint8_t>();
+  m.param_id = r.chars16();
+  return m;
+}
+
+ParamValue decode_param_value(const std::vector<uint8_t>& p) {
+  Reader r(p, 25);
+  ParamValue m;
+  m.param_value = r.get<float>();
+  m.param_count = r.get<uint16_t>();
+  m.param_index = r.get<uint16_t>();
+  m.param_id = r.chars16();
+  m.param_type = r.get<uint8_t>();
+  return m;
+}
+
+ServoOutputRaw decode_servo_output_raw(const std::vector<uint8_t>& p) {
+  Reader r(p, 21);
+  ServoOutputRaw m;
+  m.time_usec = r.get<uint32_t>();
+  for (auto& v : m.servo) v = r.get<uint16_t>();
+  m.port = r.get<uint8_t>();
+  return m;
 }
 
 Heartbeat decode_heartbeat(const std::vector<uint8_t>& p) {

@@ -1,6 +1,7 @@
 #include "socket.h"
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 #include <arpa/inet.h>
@@ -120,6 +121,25 @@ int TcpClient::receive(std::vector<uint8_t>& out, double timeout_s, std::string&
 void TcpClient::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+}
+
+void TcpClient::close_gracefully(double drain_s) {
+  if (fd_ < 0) return;
+  ::shutdown(fd_, SHUT_WR);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(drain_s);
+  uint8_t buf[4096];
+  for (;;) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) break;
+    pollfd p{fd_, POLLIN, 0};
+    const int r = ::poll(&p, 1, to_ms(left));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+    if (n == 0) break;  // the peer closed too: nothing unread, no reset
+    if (n < 0 && errno != EAGAIN && errno != EINTR) break;
+  }
+  close();
 }
 
 bool UdpSocket::bind(const std::string& host, int port, std::string& error) {

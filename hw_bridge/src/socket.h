@@ -20,6 +20,10 @@ class TcpClient {
   /// Appends what arrives within timeout_s (at least one byte) to out; 0 on timeout, -1 on error.
   int receive(std::vector<uint8_t>& out, double timeout_s, std::string& error);
   void close();
+  /// Closes without losing what was sent: half-close (our FIN after the last bytes), then read
+  /// until the peer closes or drain_s passes, then close. Closing with unread bytes makes the
+  /// kernel reset the connection, and a peer that sees the reset may drop our last writes.
+  void close_gracefully(double drain_s);
   bool open() const { return fd_ >= 0; }
 
  private:

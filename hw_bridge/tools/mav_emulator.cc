@@ -1,7 +1,12 @@
 // levyswarm-mav-emulator: a MAVLink v2 vehicle (ArduSub-like) in a square tank, for tests and
-// demos. Streams HEARTBEAT (1 Hz), ATTITUDE and DISTANCE_SENSOR (10 Hz: forward, right, back,
-// left, down), obeys MANUAL_CONTROL, and holds still 1 s after the last one (like ArduSub's
-// pilot-input failsafe). Prints one JSON line of what it received when stopped.
+// demos. Streams HEARTBEAT (1 Hz), ATTITUDE, DISTANCE_SENSOR (10 Hz: forward, right, back, left,
+// down) and SERVO_OUTPUT_RAW (10 Hz: its thrusters, 1500 us neutral), obeys MANUAL_CONTROL, and
+// answers PARAM_REQUEST_READ for ArduSub's failsafe parameters, which it implements:
+// FS_PILOT_INPUT = 2 disarms FS_PILOT_TIMEOUT s after the last MANUAL_CONTROL; FS_GCS_ENABLE =
+// 2 disarms, 3 (depth hold) and 4 (surface) stop horizontal motion, FS_GCS_TIMEOUT s after the
+// last GCS heartbeat; 0 and 1 (warn only) keep the last command for ever, as a real vehicle
+// would. It arms at the first MANUAL_CONTROL (as if the pilot had armed it) and stays disarmed
+// after a failsafe. Prints one JSON line of what it received when stopped.
 
 #include <atomic>
 #include <chrono>
@@ -11,6 +16,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -60,6 +67,15 @@ int main(int argc, char** argv) {
   app.add_option("--full-yaw", full_yaw, "yaw rate at r = 1000, rad/s")->capture_default_str();
   app.add_option("--sysid", sysid, "this vehicle's system id")->check(CLI::Range(1, 255))->capture_default_str();
   app.add_option("--dump", dump, "write every datagram, received (rx) and sent (tx), as hex lines");
+  double fs_pilot_input = 2, fs_pilot_timeout = 1.0, fs_gcs_enable = 0, fs_gcs_timeout = 5.0;
+  bool no_params = false;
+  app.add_option("--fs-pilot-input", fs_pilot_input, "FS_PILOT_INPUT: 0 off, 1 warn only, 2 disarm")
+      ->check(CLI::Range(0, 2))->capture_default_str();
+  app.add_option("--fs-pilot-timeout", fs_pilot_timeout, "FS_PILOT_TIMEOUT, s")->check(CLI::Range(0.1, 10.0))->capture_default_str();
+  app.add_option("--fs-gcs-enable", fs_gcs_enable, "FS_GCS_ENABLE: 0 off, 1 warn, 2 disarm, 3 depth hold, 4 surface")
+      ->check(CLI::Range(0, 4))->capture_default_str();
+  app.add_option("--fs-gcs-timeout", fs_gcs_timeout, "FS_GCS_TIMEOUT, s")->check(CLI::Range(0.1, 60.0))->capture_default_str();
+  app.add_flag("--no-params", no_params, "answer no PARAM_REQUEST_READ (a vehicle whose failsafe cannot be read)");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -97,6 +113,15 @@ int main(int argc, char** argv) {
   // Steady-clock time (CLOCK_MONOTONIC, as Python's time.monotonic) of the last MANUAL_CONTROL
   // that moved the vehicle: a test compares it with when it killed something, in s.
   double last_moving_s = -1;
+  bool armed = false;
+  std::string failsafe = "none";  // which failsafe fired
+  double failsafe_s = -1;         // when (steady clock, s)
+  uint64_t param_requests = 0;
+  auto last_gcs_heartbeat = Clock::now();
+  bool gcs_heard = false;
+  auto steady_s = [](Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); };
+  const std::map<std::string, double> params{{"FS_PILOT_INPUT", fs_pilot_input}, {"FS_PILOT_TIMEOUT", fs_pilot_timeout},
+                                             {"FS_GCS_ENABLE", fs_gcs_enable}, {"FS_GCS_TIMEOUT", fs_gcs_timeout}};
   mavlink::ManualControl last{};
   mavlink::Parser parser;
   uint8_t seq = 0;
@@ -121,14 +146,27 @@ int main(int argc, char** argv) {
       mavlink::Heartbeat hb;
       hb.type = 12;      // MAV_TYPE_SUBMARINE
       hb.autopilot = 3;  // MAV_AUTOPILOT_ARDUPILOTMEGA
-      hb.base_mode = 128 | 1;  // armed, custom mode
+      hb.base_mode = static_cast<uint8_t>((armed ? 128 : 0) | 1);  // armed flag, custom mode
       send(mavlink::kHeartbeatId, mavlink::payload(hb));
       next_beat += std::chrono::seconds(1);
     }
     if (now >= next_fast) {
       const double dt = std::chrono::duration<double>(now - last_step).count();
       last_step = now;
-      if (now - last_manual > std::chrono::seconds(1)) v = w = 0;  // pilot-input failsafe
+      // The vehicle's own failsafes: silence of the pilot (MANUAL_CONTROL) or of the GCS (heartbeat).
+      auto fire = [&](const char* which, bool disarm) {
+        v = w = 0;
+        if (disarm) armed = false;
+        if (failsafe == "none") {
+          failsafe = which;
+          failsafe_s = steady_s(now);
+        }
+      };
+      if (armed && fs_pilot_input == 2 && now - last_manual > std::chrono::duration<double>(fs_pilot_timeout))
+        fire("pilot input", true);
+      if (armed && gcs_heard && fs_gcs_enable >= 2 &&
+          now - last_gcs_heartbeat > std::chrono::duration<double>(fs_gcs_timeout))
+        fire("gcs", fs_gcs_enable == 2);
       const double nx = std::clamp(x + v * std::cos(yaw) * dt, 0.2, side - 0.2);
       const double ny = std::clamp(y + v * std::sin(yaw) * dt, 0.2, side - 0.2);
       travelled += std::hypot(nx - x, ny - y);
@@ -161,6 +199,13 @@ int main(int argc, char** argv) {
       down.id = 25;
       down.orientation = 25;  // MAV_SENSOR_ROTATION_PITCH_270
       send(mavlink::kDistanceSensorId, mavlink::payload(down));
+      // Thrusters: 1 and 2 forward and yaw, 3 and 4 vertical, 5 and 6 lateral (unused here).
+      mavlink::ServoOutputRaw servo;
+      servo.time_usec = boot_ms * 1000u;
+      const double fx = full_forward > 0 ? v / full_forward : 0, fr = full_yaw > 0 ? -w / full_yaw : 0;
+      auto pwm = [](double u) { return static_cast<uint16_t>(std::lround(1500 + 400 * std::clamp(u, -1.0, 1.0))); };
+      servo.servo = {pwm(fx - fr), pwm(fx + fr), 1500, 1500, 1500, 1500, 0, 0};
+      send(mavlink::kServoOutputRawId, mavlink::payload(servo));
       next_fast += std::chrono::milliseconds(100);
     }
     sockaddr_in from{};
@@ -169,11 +214,30 @@ int main(int argc, char** argv) {
     if (out) out << "rx " << hex(dgram) << "\n";
     parser.feed_datagram(dgram.data(), dgram.size());
     while (auto f = parser.next()) {
-      if (f->msgid == mavlink::kHeartbeatId) ++heartbeats;
+      if (f->msgid == mavlink::kHeartbeatId) {
+        ++heartbeats;
+        last_gcs_heartbeat = Clock::now();
+        gcs_heard = true;
+      }
+      if (f->msgid == mavlink::kParamRequestReadId) {
+        const auto q = mavlink::decode_param_request_read(f->payload);
+        ++param_requests;
+        auto it = params.find(q.param_id);
+        if (no_params || q.target_system != sysid || it == params.end()) continue;
+        mavlink::ParamValue pv;
+        pv.param_id = it->first;
+        pv.param_value = static_cast<float>(it->second);
+        pv.param_count = static_cast<uint16_t>(params.size());
+        pv.param_index = static_cast<uint16_t>(std::distance(params.begin(), it));
+        send(mavlink::kParamValueId, mavlink::payload(pv));
+        continue;
+      }
       if (f->msgid != mavlink::kManualControlId) continue;
       last = mavlink::decode_manual_control(f->payload);
       if (last.target != sysid) continue;
       ++manuals;
+      if (failsafe == "none") armed = true;  // the pilot armed it; a failsafe's disarm stays
+      if (!armed) continue;
       if (last.x > 0) ++forward_manuals;
       last_manual = Clock::now();
       if (last.x != 0 || last.r != 0)
@@ -184,9 +248,11 @@ int main(int argc, char** argv) {
   }
   std::printf("{\"heartbeats\":%llu,\"manual_control\":%llu,\"forward_manual_control\":%llu,"
               "\"bad_crc\":%llu,\"travelled_m\":%.3f,\"last_x\":%d,\"last_r\":%d,\"last_z\":%d,"
-              "\"last_moving_s\":%.6f}\n",
+              "\"last_moving_s\":%.6f,\"armed\":%s,\"failsafe\":\"%s\",\"failsafe_s\":%.6f,"
+              "\"param_requests\":%llu}\n",
               static_cast<unsigned long long>(heartbeats), static_cast<unsigned long long>(manuals),
               static_cast<unsigned long long>(forward_manuals), static_cast<unsigned long long>(parser.bad_crc()),
-              travelled, last.x, last.r, last.z, last_moving_s);
+              travelled, last.x, last.r, last.z, last_moving_s, armed ? "true" : "false", failsafe.c_str(),
+              failsafe_s, static_cast<unsigned long long>(param_requests));
   return EXIT_SUCCESS;
 }

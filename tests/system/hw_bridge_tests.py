@@ -28,11 +28,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 HERE = os.path.dirname(os.path.abspath(__file__))
 ARENA = os.path.join(HERE, "data", "thymio_arena.playground")
 THYMIO_SCENARIO = os.path.join(ROOT, "config", "thymio.yaml")
-THYMIO_BRIDGE = os.path.join(ROOT, "config", "bridges", "thymio.yaml")
+THYMIO_BRIDGE = os.path.join(ROOT, "config", "bridges", "thymio-playground.yaml")
 ROV_SCENARIO = os.path.join(ROOT, "config", "bluerov2.yaml")
 ROV_BRIDGE = os.path.join(ROOT, "config", "bridges", "bluerov2.yaml")
 NPM_DIR = os.path.join(HERE, "mavlink")
-TIMEOUT_S = 0.5  # the bridge's default command timeout
+TIMEOUT_S = 0.4  # the bridge's default command timeout
 
 
 def free_port(kind=socket.SOCK_STREAM):
@@ -463,20 +463,21 @@ def test_mavlink_emulator(r):
         d = json.loads(p.stdout)
         print("node-mavlink:", json.dumps({k: {kk: v for kk, v in d[k].items() if kk != "last"}
                                            for k in ("rx", "tx")}))
-        check(d["magic"] == {"0": 50, "30": 39, "69": 243, "132": 85},
+        check(d["magic"] == {"0": 50, "20": 214, "22": 220, "30": 39, "36": 222, "69": 243, "132": 85},
               f"node-mavlink's CRC_EXTRA table differs from ours: {d['magic']}")
         rx, tx = d["rx"], d["tx"]
         # Every datagram the bridge sent is one valid v2 frame by node-mavlink's checks.
         check(rx["datagrams"] > 50 and rx["valid"] == rx["datagrams"] and rx["invalid"] == 0,
               f"bridge frames: {rx['valid']} valid, {rx['invalid']} invalid of {rx['datagrams']}")
         check(rx["v2"] == rx["valid"], "the bridge sent frames that are not MAVLink v2")
-        check(set(rx["by_name"]) == {"HEARTBEAT", "MANUAL_CONTROL"}, f"bridge sent {rx['by_name']}")
+        check(set(rx["by_name"]) == {"HEARTBEAT", "MANUAL_CONTROL", "PARAM_REQUEST_READ"}, f"bridge sent {rx['by_name']}")
         hb, mc = rx["last"]["HEARTBEAT"], rx["last"]["MANUAL_CONTROL"]
         check(hb["type"] == 6 and hb["mavlinkVersion"] == 3 and hb["sysid"] == 255,
               f"heartbeat decoded as {hb}")
         check(mc["target"] == 1 and mc["x"] == 0 and mc["z"] == 500, f"last MANUAL_CONTROL decoded as {mc}")
         check(tx["valid"] == tx["datagrams"] and tx["invalid"] == 0, f"emulator frames: {tx}")
-        check({"HEARTBEAT", "ATTITUDE", "DISTANCE_SENSOR"} <= set(tx["by_name"]), f"emulator sent {tx['by_name']}")
+        check({"HEARTBEAT", "ATTITUDE", "DISTANCE_SENSOR", "PARAM_VALUE", "SERVO_OUTPUT_RAW"} <= set(tx["by_name"]),
+              f"emulator sent {tx['by_name']}")
         m = re.search(r"(\d+) frames, (\d+) commands", berr)
         check(m is not None and int(m.group(1)) > 80 and int(m.group(2)) > 50,
               f"the bridge decoded too little of the vehicle's stream: {berr[-800:]}")

@@ -38,7 +38,7 @@ async function main() {
   const rx = lines.filter((l) => l.startsWith("rx ")).map((l) => l.slice(3));
   const tx = lines.filter((l) => l.startsWith("tx ")).map((l) => l.slice(3));
   const magic = {};
-  for (const id of [0, 30, 69, 132]) magic[id] = MSG_ID_MAGIC_NUMBER[id];
+  for (const id of [0, 20, 22, 30, 36, 69, 132]) magic[id] = MSG_ID_MAGIC_NUMBER[id];
   console.log(JSON.stringify({ rx: await decode(rx), tx: await decode(tx), magic }));
 }
 

@@ -52,7 +52,7 @@ TEST(Aseba, SplitterReassemblesMessagesAcrossFeeds) {
 
 TEST(Aseba, OffsetsComeFromTheDescriptionInOrder) {
   Message d{3, kDescription, string_field("thymio-II")};
-  for (int w : {5, 1534, 32, 586, 3, 17, 52}) {
+  for (int w : {5, 1534, 32, 586, 3, 2, 52}) {
     d.payload.push_back(static_cast<uint8_t>(w & 0xFF));
     d.payload.push_back(static_cast<uint8_t>(w >> 8));
   }
@@ -66,7 +66,18 @@ TEST(Aseba, OffsetsComeFromTheDescriptionInOrder) {
   ASSERT_TRUE(add_to_description(named_variable(7, "prox.horizontal"), dut, next));
   EXPECT_FALSE(dut.complete());
   ASSERT_TRUE(add_to_description(named_variable(1, "motor.left.target"), dut, next));
+  EXPECT_FALSE(dut.complete());  // the local events are still to come
+  EXPECT_EQ(dut.free_variable_index, 10);
+  for (const char* e : {"timer1", "timer0"}) {
+    Message m{3, kLocalEventDescription, string_field(e)};
+    auto doc = string_field("a timer");
+    m.payload.insert(m.payload.end(), doc.begin(), doc.end());
+    ASSERT_TRUE(add_to_description(m, dut, next));
+  }
   EXPECT_TRUE(dut.complete());
+  EXPECT_EQ(dut.local_event_id("timer0"), 0xFFFE - 1);  // ASEBA_EVENT_LOCAL_EVENTS_START - index
+  EXPECT_FALSE(dut.local_event_id("motor"));
+  EXPECT_EQ(dut.bytecode_size, 1534);
   EXPECT_EQ(dut.variables.at("prox.horizontal"), (std::pair<uint16_t, uint16_t>{2, 7}));
   EXPECT_EQ(dut.variables.at("motor.left.target"), (std::pair<uint16_t, uint16_t>{9, 1}));
 }

@@ -122,5 +122,26 @@ TEST(BridgeLoop, ValidatesItsParameters) {
   EXPECT_THROW(validate(p), std::invalid_argument);
 }
 
+TEST(BridgeLoop, TheNextDeadlineIsWhenTheLatestCommandTimesOut) {
+  BridgeParams p;
+  p.command_timeout_s = 0.4;
+  BridgeLoop loop(p);
+  EXPECT_FALSE(loop.next_deadline_ns());  // nothing to time out
+  const int64_t s = 1'000'000'000;
+  const auto f = loop.next_frame(10 * s);
+  ASSERT_TRUE(loop.offer(BodyCommand{0.1, 0, 0}, f.stamp_ns, 10 * s + s / 10));
+  ASSERT_TRUE(loop.next_deadline_ns());
+  const int64_t at = *loop.next_deadline_ns();
+  EXPECT_EQ(at, 10 * s + s / 10 + 4 * s / 10 + 1);
+  // Just before, the motors follow; at the deadline they stop (the bridge wakes then).
+  EXPECT_EQ(loop.decide(at - 2, true).linear_mps, 0.1);
+  EXPECT_EQ(loop.decide(at, true).linear_mps, 0.0);
+  EXPECT_EQ(loop.state(), MotorState::kCommandTimeout);
+  EXPECT_FALSE(loop.next_deadline_ns());
+  // The world's clock, once heard, has its own deadline.
+  loop.world_heard(20 * s);
+  EXPECT_EQ(*loop.next_deadline_ns(), 20 * s + 3 * s / 10 + 1);
+}
+
 }  // namespace
 }  // namespace levyswarm::hw_bridge

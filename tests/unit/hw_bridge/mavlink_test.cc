@@ -25,13 +25,18 @@ uint8_t derive_crc_extra(const std::string& name, std::vector<std::pair<std::str
   auto size_of = [](const std::string& t) {
     if (t == "uint64_t" || t == "int64_t" || t == "double") return 8;
     if (t == "uint32_t" || t == "int32_t" || t == "float") return 4;
-    if (t == "uint16_t" || t == "int16_t") return 2;
+    if (t.rfind("uint16_t", 0) == 0 || t.rfind("int16_t", 0) == 0) return 2;
     return 1;
   };
   std::stable_sort(fields.begin(), fields.end(),
                    [&](const auto& a, const auto& b) { return size_of(a.first) > size_of(b.first); });
   std::string text = name + " ";
-  for (const auto& [type, field] : fields) text += type + " " + field + " ";
+  for (const auto& [type, field] : fields) {
+    // An array ("char[16]") adds its element type, then the name, then its length as one byte.
+    const auto bracket = type.find('[');
+    text += type.substr(0, bracket) + " " + field + " ";
+    if (bracket != std::string::npos) text.push_back(static_cast<char>(std::stoi(type.substr(bracket + 1))));
+  }
   const uint16_t crc = crc_accumulate(reinterpret_cast<const uint8_t*>(text.data()), text.size());
   return static_cast<uint8_t>((crc & 0xFF) ^ (crc >> 8));
 }
@@ -55,6 +60,42 @@ TEST(Mavlink, CrcExtraMatchesTheMessageDefinitions) {
                               {"uint8_t", "type"}, {"uint8_t", "id"}, {"uint8_t", "orientation"},
                               {"uint8_t", "covariance"}}),
             kDistanceSensorCrcExtra);
+  EXPECT_EQ(derive_crc_extra("PARAM_REQUEST_READ", {{"uint8_t", "target_system"}, {"uint8_t", "target_component"},
+                                                    {"char[16]", "param_id"}, {"int16_t", "param_index"}}),
+            kParamRequestReadCrcExtra);
+  EXPECT_EQ(derive_crc_extra("PARAM_VALUE", {{"char[16]", "param_id"}, {"float", "param_value"},
+                                             {"uint8_t", "param_type"}, {"uint16_t", "param_count"},
+                                             {"uint16_t", "param_index"}}),
+            kParamValueCrcExtra);
+  EXPECT_EQ(derive_crc_extra("SERVO_OUTPUT_RAW",
+                             {{"uint32_t", "time_usec"}, {"uint8_t", "port"}, {"uint16_t", "servo1_raw"},
+                              {"uint16_t", "servo2_raw"}, {"uint16_t", "servo3_raw"}, {"uint16_t", "servo4_raw"},
+                              {"uint16_t", "servo5_raw"}, {"uint16_t", "servo6_raw"}, {"uint16_t", "servo7_raw"},
+                              {"uint16_t", "servo8_raw"}}),
+            kServoOutputRawCrcExtra);
+}
+
+TEST(Mavlink, ParametersAndServoOutputsRoundTrip) {
+  ParamRequestRead q;
+  q.target_system = 3;
+  q.param_id = "FS_PILOT_TIMEOUT";  // all 16 characters: no terminator
+  const auto q2 = decode_param_request_read(payload(q));
+  EXPECT_EQ(q2.param_id, "FS_PILOT_TIMEOUT");
+  EXPECT_EQ(q2.param_index, -1);
+  EXPECT_EQ(q2.target_system, 3);
+  ParamValue v;
+  v.param_id = "FS_GCS_ENABLE";
+  v.param_value = 2.5f;
+  v.param_index = 7;
+  const auto v2 = decode_param_value(payload(v));
+  EXPECT_EQ(v2.param_id, "FS_GCS_ENABLE");
+  EXPECT_FLOAT_EQ(v2.param_value, 2.5f);
+  EXPECT_EQ(v2.param_index, 7);
+  ServoOutputRaw s;
+  s.servo = {1500, 1520, 0, 1480, 0, 0, 0, 0};
+  const auto s2 = decode_servo_output_raw(payload(s));
+  EXPECT_EQ(s2.servo, s.servo);
+  EXPECT_EQ(payload(s).size(), 21u);
 }
 
 TEST(Mavlink, FramesRoundTripWithTruncatedPayloads) {
@@ -162,6 +203,34 @@ TEST(MavlinkDriver, ManualControlFollowsTheCommandInMavlinkConventions) {
   k.linear_mps = 9;
   EXPECT_EQ(manual_control_for(c, k).x, 1000);
   EXPECT_EQ(manual_control_for(c, BodyCommand{}).z, 500);
+}
+
+TEST(MavlinkDriver, OnlyAFailsafeThatActsCountsAsOne) {
+  VehicleFailsafe f;
+  EXPECT_EQ(failsafe_on_silence(f), "");  // nothing read: nothing known to stop it
+  f.pilot_input = 1;                      // warn only
+  f.pilot_timeout = 1.0;
+  f.gcs_enable = 1;
+  EXPECT_EQ(failsafe_on_silence(f), "");
+  EXPECT_EQ(describe_failsafe_params(f),
+            "FS_PILOT_INPUT = 1, FS_PILOT_TIMEOUT = 1, FS_GCS_ENABLE = 1, FS_GCS_TIMEOUT not read");
+  f.pilot_input = 2;
+  EXPECT_EQ(failsafe_on_silence(f), "FS_PILOT_INPUT = 2: disarms after FS_PILOT_TIMEOUT = 1 s without MANUAL_CONTROL");
+  f.pilot_input = 0;
+  f.gcs_enable = 4;
+  f.gcs_timeout = 2.5;
+  EXPECT_EQ(failsafe_on_silence(f), "FS_GCS_ENABLE = 4: surfaces after FS_GCS_TIMEOUT = 2.5 s without a GCS heartbeat");
+  f.gcs_enable = 5;  // not an ArduSub action
+  EXPECT_EQ(failsafe_on_silence(f), "");
+}
+
+TEST(MavlinkDriver, ThrustersAreNeutralWhenEveryUsedOutputIsNear1500) {
+  ServoOutputRaw s;
+  s.servo = {1500, 1510, 1490, 1500, 0, 0, 0, 0};  // 0: output not used
+  EXPECT_TRUE(thrusters_neutral(s, 25));
+  s.servo[2] = 1400;
+  EXPECT_FALSE(thrusters_neutral(s, 25));
+  EXPECT_TRUE(thrusters_neutral(s, 100));
 }
 
 }  // namespace

@@ -12,7 +12,9 @@ namespace levyswarm::hw_bridge {
 
 struct BridgeParams {
   double rate_hz = 10.0;            ///< sensor frames per second
-  double command_timeout_s = 0.5;   ///< motors stop when the latest command is older, in s
+  /// Motors stop when the latest command is older, in s. The agent answers every frame (10 Hz),
+  /// so 0.4 s is four lost answers, and a killed agent's robot stops within 0.5 s of the kill.
+  double command_timeout_s = 0.4;
   /// Once the world's rt/clock has been heard, the motors stop when it is silent this long, in s
   /// (a killed or stalled world; the agents may still be commanding).
   double world_timeout_s = 0.3;
@@ -59,6 +61,11 @@ class BridgeLoop {
   /// What the motors get now. bus_alive: someone publishes this robot's commands.
   BodyCommand decide(int64_t now_ns, bool bus_alive);
   MotorState state() const { return state_; }
+
+  /// When decide() would next change its mind on its own: the latest command's timeout or the
+  /// world's, whichever comes first (nullopt: nothing pending). The bridge wakes then, not at its
+  /// next tick, so that a dead agent stops the motors on time.
+  std::optional<int64_t> next_deadline_ns() const;
 
   /// Forgets the latest command (the robot was lost and found again).
   void reset_command() { latest_.reset(); }

@@ -37,10 +37,14 @@ class Driver {
   virtual bool read(BodyReading& out, double timeout_s) = 0;
   /// Sends one motion command; false if the link is gone.
   virtual bool write(const BodyCommand& command) = 0;
-  /// Stops the motors (best effort: also called when the link is believed lost).
-  virtual void stop() = 0;
-  /// Drops the link; connect() may be called again.
+  /// Stops the motors and waits, within about a second, until the robot confirms it (read-back
+  /// or acknowledgement); true if it did. Best effort: also called when the link is believed lost.
+  virtual bool stop() = 0;
+  /// Drops the link without losing what was sent (half-close, drain); connect() may be called again.
   virtual void disconnect() = 0;
+  /// After a failed connect(): true when retrying cannot help and the robot must not be driven
+  /// (e.g. a vehicle with no failsafe of its own); last_error() says why, in one line.
+  virtual bool refused() const { return false; }
   /// Called once per bridge tick, before read(), with a monotonic clock in seconds
   /// (for protocols with periodic duties, e.g. MAVLink's 1 Hz heartbeat).
   virtual void tick(double now_s) { (void)now_s; }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace levyswarm::hw_bridge::mavlink {
@@ -15,7 +16,13 @@ inline constexpr uint8_t kStxV2 = 0xFD;
 // Message ids and CRC_EXTRA seeds (the checksum of each message's definition).
 inline constexpr uint32_t kHeartbeatId = 0;
 inline constexpr uint8_t kHeartbeatCrcExtra = 50;
+inline constexpr uint32_t kParamRequestReadId = 20;
+inline constexpr uint8_t kParamRequestReadCrcExtra = 214;
+inline constexpr uint32_t kParamValueId = 22;
+inline constexpr uint8_t kParamValueCrcExtra = 220;
 inline constexpr uint32_t kAttitudeId = 30;
+inline constexpr uint32_t kServoOutputRawId = 36;
+inline constexpr uint8_t kServoOutputRawCrcExtra = 222;
 inline constexpr uint8_t kAttitudeCrcExtra = 39;
 inline constexpr uint32_t kManualControlId = 69;
 inline constexpr uint8_t kManualControlCrcExtra = 243;
@@ -92,7 +99,34 @@ struct DistanceSensor {
   uint8_t covariance = 0;
 };
 
+/// A parameter read by name (param_index -1) or by index.
+struct ParamRequestRead {
+  int16_t param_index = -1;
+  uint8_t target_system = 1;
+  uint8_t target_component = 1;  ///< MAV_COMP_ID_AUTOPILOT1
+  std::string param_id;          ///< up to 16 characters, not NUL-terminated at 16
+};
+
+struct ParamValue {
+  float param_value = 0;
+  uint16_t param_count = 0;
+  uint16_t param_index = 0;
+  std::string param_id;
+  uint8_t param_type = 9;  ///< MAV_PARAM_TYPE_REAL32
+};
+
+/// The vehicle's actuator outputs (PWM in microseconds; 0 unused): its thrusters at neutral
+/// (1500 on ArduSub) are the vehicle's own word that it stopped.
+struct ServoOutputRaw {
+  uint32_t time_usec = 0;
+  std::array<uint16_t, 8> servo{};  ///< servo1_raw..servo8_raw, us
+  uint8_t port = 0;
+};
+
 std::vector<uint8_t> payload(const Heartbeat& m);
+std::vector<uint8_t> payload(const ParamRequestRead& m);
+std::vector<uint8_t> payload(const ParamValue& m);
+std::vector<uint8_t> payload(const ServoOutputRaw& m);
 std::vector<uint8_t> payload(const ManualControl& m);
 std::vector<uint8_t> payload(const Attitude& m);
 std::vector<uint8_t> payload(const DistanceSensor& m);
@@ -102,5 +136,8 @@ Heartbeat decode_heartbeat(const std::vector<uint8_t>& p);
 ManualControl decode_manual_control(const std::vector<uint8_t>& p);
 Attitude decode_attitude(const std::vector<uint8_t>& p);
 DistanceSensor decode_distance_sensor(const std::vector<uint8_t>& p);
+ParamRequestRead decode_param_request_read(const std::vector<uint8_t>& p);
+ParamValue decode_param_value(const std::vector<uint8_t>& p);
+ServoOutputRaw decode_servo_output_raw(const std::vector<uint8_t>& p);
 
 }  // namespace levyswarm::hw_bridge::mavlink

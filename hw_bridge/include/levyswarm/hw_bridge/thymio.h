@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "levyswarm/hw_bridge/aseba.h"
+#include "levyswarm/hw_bridge/aseba_failsafe.h"
 #include "levyswarm/hw_bridge/driver.h"
 
 namespace levyswarm::hw_bridge {
@@ -25,15 +26,24 @@ struct ThymioConfig {
   std::vector<std::pair<double, double>> calibration{
       {1500, 0.12}, {1896, 0.10}, {2397, 0.08}, {3008, 0.06}, {3686, 0.04}, {4265, 0.02}, {4450, 0.01}};
   double ir_max_range_m = 0.13;    ///< range reported when nothing is seen, in metres
-  double wheel_base_m = 0.0935;    ///< distance between the wheels' contact points, in metres
-  double mps_per_unit = 0.0004;    ///< wheel speed of one motor.*.target unit, in m/s
+  /// Calibration of the motion: motor.*.target units per m/s of forward speed (both wheels),
+  /// and per rad/s of yaw rate (added to the right wheel, taken from the left). The real
+  /// Thymio II's from its datasheet (500 units = 20 cm/s, wheel base 9.35 cm); the playground's
+  /// differ (config/bridges/thymio-playground.yaml).
+  double units_per_mps = 2500.0;
+  double units_per_radps = 116.9;
   int max_target = 500;            ///< |motor.*.target| limit, in Thymio units
+  /// The failsafe program's timer tick, in ms, and the heartbeat timeout: the motors are zeroed
+  /// by the robot itself when the bridge has not refreshed them for this long, in s.
+  int failsafe_tick_ms = 50;
+  double heartbeat_timeout_s = 0.3;
 };
 
 /// Range in metres for one raw prox.horizontal value (pure; exposed for tests).
 double prox_to_range(const ThymioConfig& c, double raw);
-/// Wheel targets (left, right) in Thymio units for (v, omega); both scaled down together when
-/// one would pass max_target, so that the turn radius is kept (pure; exposed for tests).
+/// Wheel targets (left, right) in Thymio units for (v, omega): v * units_per_mps -+ omega *
+/// units_per_radps; both scaled down together when one would pass max_target, so that the turn
+/// radius is kept (pure; exposed for tests).
 std::pair<int, int> wheel_targets(const ThymioConfig& c, double linear_mps, double angular_radps);
 
 class ThymioDriver : public Driver {
@@ -43,13 +53,15 @@ class ThymioDriver : public Driver {
   bool connect(double timeout_s) override;
   bool read(BodyReading& out, double timeout_s) override;
   bool write(const BodyCommand& command) override;
-  void stop() override;
+  bool stop() override;
   void disconnect() override;
   std::string last_error() const override { return error_; }
   std::string describe() const override;
 
   /// The node's description as learnt in connect() (for tests and logs).
   const aseba::NodeDescription& description() const { return description_; }
+  /// Where the failsafe program lives on the node (valid once connected).
+  const aseba::FailsafeLayout& failsafe() const { return failsafe_; }
 
  private:
   struct Link;
@@ -57,6 +69,13 @@ class ThymioDriver : public Driver {
   // Waits for a message from the node accepted by want(), until timeout_s.
   template <class F>
   bool wait_for(F want, double timeout_s);
+  // Drops what is queued (answers to other clients of a switch, late ones).
+  bool drop_queued();
+  // Reads count words at start; false if no answer within timeout_s.
+  bool get(uint16_t start, uint16_t count, std::vector<int16_t>& values, double timeout_s);
+  // Loads the failsafe program and waits until its timer ticks.
+  bool load_failsafe(double timeout_s);
+  bool write_targets(int left, int right, int ttl);
 
   ThymioConfig config_;
   std::unique_ptr<Link> link_;
@@ -64,6 +83,12 @@ class ThymioDriver : public Driver {
   uint16_t node_ = 0;
   uint16_t prox_offset_ = 0, prox_size_ = 0;
   uint16_t left_target_ = 0, right_target_ = 0;
+  aseba::FailsafeLayout failsafe_;
+  int ttl_ticks_ = 1;
+  bool loaded_ = false;
+  // The failsafe's tick count as last read, and when it last changed (steady clock, s).
+  int16_t last_ticks_ = 0;
+  double ticks_changed_s_ = 0;
   std::string error_;
 };
 

@@ -32,3 +32,8 @@ add_executable(levyswarm-mav-emulator tools/mav_emulator.cc)
 target_include_directories(levyswarm-mav-emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm-mav-emulator PRIVATE levyswarm::hw_bridge CLI11::CLI11)
 levyswarm_warnings(levyswarm-mav-emulator)
+
+# One Thymio driven with a constant command through the driver (calibration, tests).
+add_executable(levyswarm-thymio-drive tools/thymio_drive.cc)
+target_link_libraries(levyswarm-thymio-drive PRIVATE levyswarm::bridge_node CLI11::CLI11)
+levyswarm_warnings(levyswarm-thymio-drive)

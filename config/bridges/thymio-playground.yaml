@@ -26,8 +26,8 @@ thymio:
   ir_max_range_m: 0.13       # what "nothing seen" reads as
   # Motion calibration measured in asebaplayground 1.6.99 from its true poses (D-Bus,
   # tests/system/hw_bridge_tests.py thymio_calibration): slower than the real robot's datasheet.
-  units_per_mps: 3012
-  units_per_radps: 142
+  units_per_mps: 3070
+  units_per_radps: 143
   max_target: 500
   # The failsafe on the robot: its timer (every failsafe_tick_ms) zeroes the motors unless the
   # bridge refreshed them within heartbeat_timeout_s (it does at every frame). A dead bridge,

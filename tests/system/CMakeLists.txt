@@ -39,6 +39,18 @@ foreach(t thymio_playground mavlink_emulator mixed_swarm killed_world_stops_brid
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
   set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 300)
 endforeach()
+# What stops a real robot (issue 16): the playground's calibration by its true poses, agent and
+# bridge deaths and SIGTERMs behind a shared asebaswitch, and the vehicle's own failsafes. They
+# reuse the domains above (base+20, +22, +24), which the dds lock keeps apart.
+set(domain_offset 20)
+foreach(t thymio_calibration thymio_stops mavlink_failsafe)
+  math(EXPR domain "${LEVYSWARM_TEST_DOMAIN_BASE} + ${domain_offset}")
+  math(EXPR domain_offset "${domain_offset} + 2")
+  add_test(NAME system.${t}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hw_bridge_tests.py ${t}
+                   --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
+  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
+endforeach()
 # The agent and the beacon started against peers that never stop sending, in one process
 # (domain base + 28).
 math(EXPR node_start_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 28")

@@ -9,6 +9,7 @@ levyswarm-mav-emulator, and node-mavlink (npm) decodes every datagram both ways.
 Every process started here is stopped by pid; the checks for leftovers are system_tests.py's.
 """
 import json
+import math
 import os
 import re
 import shutil
@@ -618,11 +619,341 @@ def test_killed_world_stops_bridges(r):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+
+def start_session_bus(tmp, helpers):
+    """A private D-Bus session bus (dbus-daemon) for asebaplayground's interface to its world;
+    returns its address. The daemon is stopped by pid with the other helpers."""
+    exe = shutil.which("dbus-daemon")
+    check(exe is not None, "dbus-daemon not installed (Debian package dbus)")
+    d = subprocess.Popen([exe, "--session", "--nofork", "--nopidfile", "--print-address=1"],
+                         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, cwd=tmp)
+    helpers.append(d)
+    address = d.stdout.readline().strip()
+    check(address.startswith("unix:"), f"dbus-daemon printed no address: {address!r}")
+    return address
+
+
+class TruePoses:
+    """The playground's own poses of its Thymios, over its D-Bus interface
+    (ch.epfl.mobots.EnkiWorld / EnkiPhysicalObject: x, y in cm, angle in rad; read-write)."""
+    SERVICE, WORLD, OBJECT = "ch.epfl.mobots.AsebaPlayground", "ch.epfl.mobots.EnkiWorld", "ch.epfl.mobots.EnkiPhysicalObject"
+    PROPS = "org.freedesktop.DBus.Properties"
+
+    def __init__(self, address, timeout=20.0):
+        import dbus  # python3-dbus, Debian's; only this test needs it
+        self.dbus = dbus
+        self.bus = dbus.bus.BusConnection(address)
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                world = self.bus.get_object(self.SERVICE, "/world")
+                ids = world.PhysicalObjectsByType("Thymio2", dbus_interface=self.WORLD)
+                if ids:
+                    break
+            except dbus.exceptions.DBusException:
+                pass
+            check(time.monotonic() < deadline, "asebaplayground never offered its D-Bus interface")
+            time.sleep(0.3)
+        self.robots = [self.bus.get_object(self.SERVICE, world.PhysicalObject(i, dbus_interface=self.WORLD))
+                       for i in ids]
+
+    def pose(self, robot):
+        p = robot.GetAll(self.OBJECT, dbus_interface=self.PROPS)
+        return float(p["x"]), float(p["y"]), float(p["angle"])
+
+    def place(self, robot, x, y, angle):
+        for k, v in (("x", x), ("y", y), ("angle", angle)):
+            robot.Set(self.OBJECT, k, self.dbus.Double(v), dbus_interface=self.PROPS)
+
+    def nearest(self, x, y):
+        return min(self.robots, key=lambda o: math.hypot(self.pose(o)[0] - x, self.pose(o)[1] - y))
+
+
+def test_thymio_calibration(r):
+    """The playground's calibration (config/bridges/thymio-playground.yaml) drives its Thymio at
+    the commanded speed and yaw rate within 5%, by the playground's own true poses (D-Bus)."""
+    exe = shutil.which("asebaplayground")
+    check(exe is not None, "asebaplayground not installed (Debian package aseba)")
+    tmp = tempfile.mkdtemp(prefix="levyswarm_calib_")
+    helpers = []
+    try:
+        address = start_session_bus(tmp, helpers)
+        os.environ["DBUS_SESSION_BUS_ADDRESS"] = address  # start_playground passes os.environ on
+        playground, ports, _ = start_playground(exe, tmp)
+        helpers.append(playground)
+        AsebaObserver(ports[2]).close()  # served: up
+        poses = TruePoses(address)
+        robot = poses.nearest(62, 16)  # the arena's third Thymio, on ports[2]
+        results = []
+
+        def drive(v, w, seconds):
+            p = subprocess.Popen([r.exe("levyswarm-thymio-drive"), THYMIO_BRIDGE, "--address",
+                                  f"127.0.0.1:{ports[2]}", "--linear", str(v), "--angular", str(w),
+                                  "--seconds", str(seconds)], stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)
+            r.started.append(p)
+            first = p.stdout.readline()
+            if not first.startswith("{"):  # (a message built only then: communicate() waits for the end)
+                raise Failure(f"levyswarm-thymio-drive did not start: {p.communicate()[1][-800:]}")
+            samples = []
+            while p.poll() is None:
+                t = time.monotonic()
+                samples.append((t, poses.pose(robot)))
+                time.sleep(0.05)
+            out, err = p.communicate()
+            check(p.returncode == 0, f"levyswarm-thymio-drive exit {p.returncode}: {err[-800:]}")
+            check('"confirmed":true' in out, f"the stop was not read back: {out}")
+            check(len(samples) > 10, f"only {len(samples)} poses while driving: {first} {out} {err[-500:]}")
+            # Steady state: from 1 s in to 0.5 s before the end (the wheels accelerate first).
+            t0 = samples[0][0]
+            return [(t - t0, p) for t, p in samples if 1.0 <= t - t0 <= seconds - 0.5]
+
+        # Straight, along the top wall where nothing is in the way.
+        for v in (0.04, 0.08, 0.12):
+            poses.place(robot, 12.0, 72.0, 0.0)
+            s = drive(v, 0.0, 4.0)
+            (ta, a), (tb, b) = s[0], s[-1]
+            got = math.hypot(b[0] - a[0], b[1] - a[1]) / 100.0 / (tb - ta)
+            results.append(("straight", v, got))
+        # Spins on the spot, both ways.
+        for w in (1.0, -2.0):
+            poses.place(robot, 40.0, 72.0, 0.0)
+            s = drive(0.0, w, 4.0)
+            turned = 0.0
+            for (_, a), (_, b) in zip(s, s[1:]):
+                turned += math.remainder(b[2] - a[2], 2 * math.pi)
+            results.append(("spin", w, turned / (s[-1][0] - s[0][0])))
+        for kind, want, got in results:
+            unit = "m/s" if kind == "straight" else "rad/s"
+            print(f"{kind}: commanded {want:+.3f} {unit}, true {got:+.4f} {unit} ({got / want:.1%})")
+        for kind, want, got in results:
+            check(abs(got / want - 1) <= 0.05, f"{kind} at {want}: the playground did {got:.4f}, off by "
+                                               f"{got / want - 1:+.1%} (more than 5%)")
+        return 1
+    finally:
+        os.environ.pop("DBUS_SESSION_BUS_ADDRESS", None)
+        stop_helpers(helpers)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def stop_helpers(helpers):
+    for h in reversed(helpers):
+        if h.poll() is None:
+            h.terminate()
+            try:
+                h.wait(10)
+            except subprocess.TimeoutExpired:
+                h.kill()
+                h.wait()
+
+
+def start_switch(env, tmp, robot_port, helpers):
+    """An asebaswitch in front of one playground robot, and an observer through it; retried once
+    (a switch sometimes never reaches its robot)."""
+    for attempt in range(2):
+        port = free_port()
+        sw = subprocess.Popen([shutil.which("asebaswitch"), "-p", str(port), f"tcp:host=127.0.0.1;port={robot_port}"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=tmp)
+        helpers.append(sw)
+        try:
+            return port, AsebaObserver(port, attempts=8)
+        except Failure:
+            sw.terminate()
+            sw.wait(10)
+            if attempt == 1:
+                raise
+
+
+def targets(o):
+    m = o.get_block("motor.left.target", "motor.right.target")
+    return m[0], m[-1]
+
+
+def wait_moving(o, timeout, what):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if targets(o) != (0, 0):
+            return
+        time.sleep(0.02)
+    raise Failure(f"the robot never moved {what}")
+
+
+def time_to_stop(o, t0, limit=3.0):
+    """Polls the targets as fast as the switch answers; the time from t0 to the first (0, 0)."""
+    while time.monotonic() - t0 < limit:
+        if targets(o) == (0, 0):
+            return time.monotonic() - t0
+    raise Failure(f"the motors still turned {limit} s after t0")
+
+
+def test_thymio_stops(r):
+    """What stops a playground Thymio behind an asebaswitch with other clients on it: 10 kills of
+    its agent (the bridge's deadline, < 0.5 s each), 20 SIGTERMs of its bridge (a stop read back
+    before the link closes: the motors are still when the bridge has exited, every time), and 5
+    kills of the bridge (the failsafe program on the robot, within its heartbeat timeout)."""
+    exe = shutil.which("asebaplayground")
+    check(exe is not None and shutil.which("asebaswitch") is not None,
+          "asebaplayground/asebaswitch not installed (Debian package aseba; deploy/scripts/setup.sh)")
+    tmp = tempfile.mkdtemp(prefix="levyswarm_stops_")
+    helpers, observers = [], []
+    try:
+        playground, ports, env = start_playground(exe, tmp)
+        helpers.append(playground)
+        AsebaObserver(ports[2]).close()  # served: up
+        switch, eyes = start_switch(env, tmp, ports[0], helpers)
+        observers.append(eyes)
+        # A second client on the same switch, busy as Aseba Studio is: its answers reach the
+        # bridge's socket too, unread.
+        other = AsebaObserver(switch)
+        observers.append(other)
+        rec = Recorder(other)
+        rec.start()
+
+        def bridge():
+            return r.start([r.exe("levyswarm-bridge"), THYMIO_BRIDGE, "--id", "0", "--address",
+                            f"127.0.0.1:{switch}", "--domain", str(r.domain)])
+
+        def agent():
+            return r.start([r.exe("levyswarm-agent"), THYMIO_SCENARIO, "--id", "0", "--domain", str(r.domain), "-q"])
+
+        b = bridge()
+        agent_latencies = []
+        for i in range(10):
+            a = agent()
+            wait_moving(eyes, 20, f"after agent start {i}")
+            time.sleep(0.5)
+            KILLED_SEGMENTS.update(shm_mapped_by(a.pid))
+            t = time.monotonic()
+            a.kill()
+            agent_latencies.append(time_to_stop(eyes, t))
+            a.wait()
+        print("agent killed, motors stopped after (s):", " ".join(f"{x:.3f}" for x in agent_latencies))
+
+        a = agent()
+        sigterm_moving = []
+        for i in range(20):
+            if b is None:
+                b = bridge()
+            wait_moving(eyes, 20, f"before SIGTERM {i}")
+            b.send_signal(signal.SIGTERM)
+            rc, _, err = finish(b, signal.SIGTERM)
+            # At once: the failsafe would stop it within its heartbeat timeout anyway.
+            after = targets(eyes)
+            sigterm_moving.append(after != (0, 0))
+            check(rc == 0, f"bridge exit {rc}: {err[-800:]}")
+            check("(confirmed by the robot)" in err, f"SIGTERM {i}: the stop was not confirmed: {err[-800:]}")
+            b = None
+        print(f"SIGTERM: motors still when the bridge had exited in {sigterm_moving.count(False)} of 20")
+
+        bridge_latencies = []
+        for i in range(5):
+            b = bridge()
+            wait_moving(eyes, 20, f"before kill -9 of bridge {i}")
+            time.sleep(0.3)
+            KILLED_SEGMENTS.update(shm_mapped_by(b.pid))
+            t = time.monotonic()
+            b.kill()
+            bridge_latencies.append(time_to_stop(eyes, t))
+            b.wait()
+        print("bridge killed, the robot's failsafe stopped it after (s):",
+              " ".join(f"{x:.3f}" for x in bridge_latencies))
+        rec.stop.set()
+        rec.join(5)
+        check(rec.error is None, f"the second client failed: {rec.error}")
+        finish(a)
+        check(max(agent_latencies) < 0.5, f"an agent kill took {max(agent_latencies):.3f} s to stop the motors")
+        check(not any(sigterm_moving), f"the motors kept turning after {sigterm_moving.count(True)} of 20 SIGTERMs")
+        check(max(bridge_latencies) <= 0.3 + 0.1,
+              f"a bridge kill took {max(bridge_latencies):.3f} s to stop the motors (heartbeat 0.3 s)")
+        return 1
+    finally:
+        for o in observers:
+            o.close()
+        stop_helpers(helpers)
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def test_mavlink_failsafe(r):
+    """The bridge refuses a vehicle with no failsafe of its own (one line), drives it only when
+    told to, loudly; a vehicle whose FS_PILOT_INPUT disarms stops itself when the bridge is
+    killed; SIGTERM's stop is acknowledged by the vehicle's thrusters at neutral."""
+    def emulator(*flags):
+        gcs, vehicle = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
+        emu = r.start([r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
+                       "--gcs", f"127.0.0.1:{gcs}", "--tank", "6", *flags])
+        return emu, gcs
+
+    def bridge(gcs, *flags):
+        return r.start([r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address", f"127.0.0.1:{gcs}",
+                        "--domain", str(r.domain), *flags])
+
+    # 1. No failsafe on the vehicle: refused, in one line, and never driven.
+    for flags in (["--fs-pilot-input", "1", "--fs-gcs-enable", "1"], ["--no-params"]):
+        emu, gcs = emulator(*flags)
+        b = bridge(gcs)
+        try:
+            _, err = b.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            raise Failure(f"the bridge drove a vehicle without a failsafe ({flags})")
+        refusals = [l for l in err.splitlines() if "refusing to drive" in l]
+        print(f"{' '.join(flags)}: exit {b.returncode}: {refusals[0] if refusals else err[-300:]}")
+        check(b.returncode != 0 and len(refusals) == 1, f"no one-line refusal: {err[-800:]}")
+        _, out, _ = finish(emu)
+        got = json.loads(out.strip().splitlines()[-1])
+        check(got["manual_control"] == 0 and got["param_requests"] >= 2, f"emulator: {got}")
+
+    # 2. The same vehicle driven on purpose: a warning at start and in the connect line.
+    emu, gcs = emulator("--fs-pilot-input", "0")
+    b = bridge(gcs, "--allow-no-vehicle-failsafe")
+    time.sleep(4)
+    rc, _, err = finish(b)
+    check(rc == 0 and err.count("WARNING") >= 2, f"no loud warning: {err[-800:]}")
+    finish(emu)
+
+    # 3. FS_PILOT_INPUT = 2 with a 0.5 s timeout: kill -9 of the bridge while driven; the vehicle
+    #    disarms on its own.
+    emu, gcs = emulator("--fs-pilot-input", "2", "--fs-pilot-timeout", "0.5")
+    b = bridge(gcs)
+    a = r.start([r.exe("levyswarm-agent"), ROV_SCENARIO, "--id", "0", "--domain", str(r.domain), "-q"])
+    time.sleep(8)
+    if b.poll() is not None:
+        raise Failure(f"the bridge exited: {b.communicate()[1][-800:]}")
+    KILLED_SEGMENTS.update(shm_mapped_by(b.pid))
+    t_kill = time.monotonic()
+    b.kill()
+    b.wait()
+    time.sleep(2)
+    finish(a)
+    _, out, _ = finish(emu)
+    got = json.loads(out.strip().splitlines()[-1])
+    print("emulator after kill -9 of the bridge:", got)
+    check(got["forward_manual_control"] > 10, "the vehicle was never driven")
+    check(got["failsafe"] == "pilot input" and not got["armed"], f"the vehicle's failsafe did not fire: {got}")
+    stopped = got["failsafe_s"] - t_kill
+    print(f"the vehicle's own failsafe stopped it {stopped:.3f} s after the bridge was killed (FS_PILOT_TIMEOUT 0.5 s)")
+    check(0 < stopped <= 0.5 + 0.2, f"stopped {stopped:.3f} s after the kill")
+
+    # 4. SIGTERM: the stop is acknowledged (SERVO_OUTPUT_RAW at neutral) before the bridge exits.
+    emu, gcs = emulator()
+    b = bridge(gcs)
+    a = r.start([r.exe("levyswarm-agent"), ROV_SCENARIO, "--id", "0", "--domain", str(r.domain), "-q"])
+    time.sleep(6)
+    rc, _, err = finish(b, signal.SIGTERM)
+    check(rc == 0 and "(confirmed by the robot)" in err, f"SIGTERM's stop not acknowledged: {err[-800:]}")
+    finish(a)
+    _, out, _ = finish(emu)
+    got = json.loads(out.strip().splitlines()[-1])
+    check(got["last_x"] == 0 and got["last_r"] == 0 and got["failsafe"] == "none", f"emulator: {got}")
+    return 1
+
 TESTS = {
     "killed_world_stops_bridges": test_killed_world_stops_bridges,
     "mixed_swarm": test_mixed_swarm,
     "thymio_playground": test_thymio_playground,
     "mavlink_emulator": test_mavlink_emulator,
+    "thymio_calibration": test_thymio_calibration,
+    "thymio_stops": test_thymio_stops,
+    "mavlink_failsafe": test_mavlink_failsafe,
 }
 
 

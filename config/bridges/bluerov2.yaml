@@ -5,7 +5,7 @@ description: ArduSub vehicle with four horizontal and one downward distance sens
 driver: mavlink
 loop:
   rate_hz: 10
-  command_timeout_s: 0.5
+  command_timeout_s: 0.35    # a dead agent stops the vehicle within 0.5 s of the kill
   world_timeout_s: 0.3
   max_linear_mps: 0.5
   max_angular_radps: 0.8

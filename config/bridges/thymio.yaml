@@ -7,7 +7,7 @@ description: Thymio II (a real one behind asebaswitch / Thymio Suite)
 driver: thymio
 loop:
   rate_hz: 10                # sensor frames per second
-  command_timeout_s: 0.4     # motors stop when no command came for this long (a dead agent: < 0.5 s)
+  command_timeout_s: 0.35    # motors stop when no command came for this long (a dead agent: < 0.5 s)
   world_timeout_s: 0.3       # ... or when the world's rt/clock, once heard, is silent this long
   max_linear_mps: 0.2        # the Thymio's top speed
   max_angular_radps: 4.0

@@ -19,6 +19,8 @@ packages=(
   libasio-dev libwebsocketpp-dev  # the live view's web server (deploy/view/)
   nodejs chromium  # the recording and browser tests (tests/js, tests/system/observe.cmake)
   aseba  # hw_bridge tests: asebaplayground's Thymios; node-mavlink (tests/system/mavlink) uses nodejs
+  locales  # localedef's en_US source: Debian's Aseba compiler needs that locale (aseba_failsafe_test)
+  dbus-daemon python3-dbus  # the playground's true poses over its D-Bus interface (thymio_calibration)
 )
 # A Debian nodejs comes without npm; other builds of nodejs ship it.
 command -v npm >/dev/null 2>&1 || packages+=(npm)

@@ -203,11 +203,26 @@ bool ThymioDriver::read(BodyReading& out, double timeout_s) {
   // answers to other clients' requests, would otherwise be taken for this one and lag more
   // with every frame.
   if (!drop_queued()) return false;
-  const auto start = Clock::now();
+  // Both requests at once (one round trip: a robot behind a switch answers at its own pace).
   std::vector<int16_t> values, fs;
-  if (!get(prox_offset_, prox_size_, values, timeout_s)) return false;
-  const double left = std::max(0.0, timeout_s - std::chrono::duration<double>(Clock::now() - start).count());
-  if (!get(failsafe_.fs_ticks(), 1, fs, left)) return false;
+  if (!send(aseba::get_variables(node_, prox_offset_, prox_size_)) ||
+      !send(aseba::get_variables(node_, failsafe_.fs_ticks(), 1)))
+    return false;
+  bool have_prox = false, have_fs = false;
+  if (!wait_for([&](const aseba::Message& m) {
+        uint16_t at = 0;
+        std::vector<int16_t> v;
+        if (m.source != node_ || !aseba::parse_variables(m, at, v)) return false;
+        if (at == prox_offset_ && v.size() == prox_size_) {
+          values = v;
+          have_prox = true;
+        } else if (at == failsafe_.fs_ticks() && v.size() == 1) {
+          fs = v;
+          have_fs = true;
+        }
+        return have_prox && have_fs;
+      }, timeout_s))
+    return false;
   // The failsafe must keep ticking: if it stopped, someone loaded another program (or the robot
   // was reset), and our writes would land in that program's variables.
   const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
@@ -238,8 +253,12 @@ bool ThymioDriver::write(const BodyCommand& c) {
     error_ = "the failsafe program is not running: the bridge does not drive this robot";
     return false;
   }
-  // Only through the failsafe: the command with a fresh heartbeat (ttl in timer ticks).
-  return write_targets(left, right, ttl_ticks_);
+  // Only through the failsafe: the command with a fresh heartbeat (ttl in timer ticks). A stop
+  // also goes to the targets at once, not at the program's next tick (zero is always safe).
+  if (!write_targets(left, right, ttl_ticks_)) return false;
+  if (left == 0 && right == 0)
+    return send(aseba::set_variables(node_, left_target_, {0})) && send(aseba::set_variables(node_, right_target_, {0}));
+  return true;
 }
 
 bool ThymioDriver::stop() {

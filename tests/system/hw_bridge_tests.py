@@ -33,7 +33,7 @@ THYMIO_BRIDGE = os.path.join(ROOT, "config", "bridges", "thymio-playground.yaml"
 ROV_SCENARIO = os.path.join(ROOT, "config", "bluerov2.yaml")
 ROV_BRIDGE = os.path.join(ROOT, "config", "bridges", "bluerov2.yaml")
 NPM_DIR = os.path.join(HERE, "mavlink")
-TIMEOUT_S = 0.4  # the bridge's default command timeout
+TIMEOUT_S = 0.35  # the bridge's default command timeout
 
 
 def free_port(kind=socket.SOCK_STREAM):
@@ -127,7 +127,9 @@ class AsebaObserver:
         self.drain()
         off, size = self.vars[name]
         self._send(0xA00B, [self.node, off, size])
-        _, _, p = self._wait(lambda src, t, p: t == 0x9005 and struct.unpack("<H", p[:2])[0] == off)
+        # Behind a switch other clients' answers come too: same start and length only.
+        _, _, p = self._wait(lambda src, t, p: t == 0x9005 and struct.unpack("<H", p[:2])[0] == off
+                             and len(p) == 2 + 2 * size)
         return list(struct.unpack(f"<{size}h", p[2:2 + 2 * size]))
 
     def get_block(self, first, last):
@@ -136,7 +138,8 @@ class AsebaObserver:
         off, size = self.vars[first]
         end = self.vars[last][0] + self.vars[last][1]
         self._send(0xA00B, [self.node, off, end - off])
-        _, _, p = self._wait(lambda src, t, p: t == 0x9005 and struct.unpack("<H", p[:2])[0] == off)
+        _, _, p = self._wait(lambda src, t, p: t == 0x9005 and struct.unpack("<H", p[:2])[0] == off
+                             and len(p) == 2 + 2 * (end - off))
         return list(struct.unpack(f"<{end - off}h", p[2:2 + 2 * (end - off)]))
 
     def set(self, name, values):

@@ -25,7 +25,7 @@ TEST(BridgeConfig, TheShippedFilesLoad) {
   const auto t = load_bridge_config(LEVYSWARM_SOURCE_DIR "/config/bridges/thymio.yaml");
   EXPECT_EQ(t.driver, "thymio");
   EXPECT_EQ(t.thymio.prox_indices.size(), 7u);
-  EXPECT_DOUBLE_EQ(t.loop.command_timeout_s, 0.4);
+  EXPECT_DOUBLE_EQ(t.loop.command_timeout_s, 0.35);
   EXPECT_DOUBLE_EQ(t.thymio.units_per_mps, 2500);  // the real Thymio II's
   const auto p = load_bridge_config(LEVYSWARM_SOURCE_DIR "/config/bridges/thymio-playground.yaml");
   EXPECT_GT(p.thymio.units_per_mps, t.thymio.units_per_mps);  // the playground's is slower

@@ -212,13 +212,15 @@ class FakeNode {
   std::thread thread_;
 };
 
-// The node ticks on its own, as a robot's timer does, every 10 ms.
+// The node ticks on its own, as a robot's timer does: every timer.period[0] ms once the program
+// set it (10 ms before).
 class Ticker {
  public:
   explicit Ticker(FakeNode& node) : thread_([this, &node] {
     while (!stop_) {
       node.tick();
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const int period = node.memory(FakeNode::kTimerPeriod);
+      std::this_thread::sleep_for(std::chrono::milliseconds(period > 0 ? period : 10));
     }
   }) {}
   ~Ticker() { stop(); }
@@ -257,7 +259,7 @@ TEST(ThymioDriver, FindsItsVariablesInTheNodeDescription) {
   // Through the failsafe: its variables hold the command and a heartbeat of ttl ticks.
   EXPECT_EQ(node.memory(dut.failsafe().fs_left()), 100);
   EXPECT_EQ(node.memory(dut.failsafe().fs_right()), 100);
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2 * c.failsafe_tick_ms));
   EXPECT_EQ(node.memory(FakeNode::kLeft), 100);  // ... and the program put it on the motors
   EXPECT_EQ(node.memory(FakeNode::kRight), 100);
   EXPECT_TRUE(dut.stop());  // read back as zero

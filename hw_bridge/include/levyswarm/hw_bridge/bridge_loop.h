@@ -13,8 +13,9 @@ namespace levyswarm::hw_bridge {
 struct BridgeParams {
   double rate_hz = 10.0;            ///< sensor frames per second
   /// Motors stop when the latest command is older, in s. The agent answers every frame (10 Hz),
-  /// so 0.4 s is four lost answers, and a killed agent's robot stops within 0.5 s of the kill.
-  double command_timeout_s = 0.4;
+  /// so 0.35 s is three lost answers, and a killed agent's robot stops within 0.5 s of the kill
+  /// (the robot's own latency included: 0.47 s measured in the playground with 0.4 s).
+  double command_timeout_s = 0.35;
   /// Once the world's rt/clock has been heard, the motors stop when it is silent this long, in s
   /// (a killed or stalled world; the agents may still be commanding).
   double world_timeout_s = 0.3;

@@ -158,7 +158,15 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
     }
     if (connected) {
       driver.tick(steady_s());
-      if (driver.read(reading, 0.8 * cfg.loop.period_s())) {
+      // A read waits for the robot, but never past the command's deadline: a dead agent's robot
+      // is stopped on time, not after the answer.
+      double read_timeout = 0.8 * cfg.loop.period_s();
+      {
+        std::lock_guard lock(inbox.mutex());
+        if (const auto d = loop.next_deadline_ns())
+          read_timeout = std::clamp(static_cast<double>(*d - wall_ns()) * 1e-9, 0.0, read_timeout);
+      }
+      if (driver.read(reading, read_timeout)) {
         const auto id = loop.next_frame(wall_ns());
         // Exact nanoseconds: the command echoes the stamp of the frame it answers.
         msg.header().stamp().sec(static_cast<int32_t>(id.stamp_ns / 1000000000));

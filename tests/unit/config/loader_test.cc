@@ -284,7 +284,7 @@ TEST(Loader, ParsesKeySettings) {
 
 TEST(Loader, ABadSettingIsOneLineNamingIt) {
   EXPECT_EQ(set_error_of("{}", {{"controller.potential_field.k_rep", "-1"}}),
-            "--set controller.potential_field.k_rep: expected a number > 0, got -1");
+            "--set controller.potential_field.k_rep: expected a number >= 0, got -1");
   const std::pair<KeySetting, const char*> cases[] = {
       {{"controller.potential_field.k_rpe", "1"}, "--set controller.potential_field.k_rpe: unknown key (allowed here: k_rep"},
       {{"controller.nowhere.k_rep", "1"}, "--set controller.nowhere.k_rep: controller.nowhere: unknown key"},

@@ -66,7 +66,7 @@ TEST(ProcessFlags, SetFlagsRoundTripInOrderAndDecideTheHash) {
     resolve_run_config(file, bad);
     ADD_FAILURE() << "accepted";
   } catch (const config::ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "--set controller.potential_field.k_rep: expected a number > 0, got -1");
+    EXPECT_EQ(std::string(e.what()), "--set controller.potential_field.k_rep: expected a number >= 0, got -1");
   }
 }
 

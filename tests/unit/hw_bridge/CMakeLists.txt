@@ -18,6 +18,8 @@ if(ASEBA_INCLUDE_DIR AND ASEBA_COMPILER_LIB AND ASEBA_COMMON_LIB AND LOCALEDEF)
   target_include_directories(aseba_failsafe_test SYSTEM PRIVATE ${ASEBA_INCLUDE_DIR})
   target_link_libraries(aseba_failsafe_test PRIVATE ${ASEBA_COMPILER_LIB} ${ASEBA_COMMON_LIB})
   target_compile_definitions(aseba_failsafe_test PRIVATE LEVYSWARM_HAVE_ASEBA_COMPILER)
+  # localedef writes into an existing folder only (a fresh build tree has none).
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/locale)
   execute_process(COMMAND ${LOCALEDEF} -i en_US -f UTF-8 ${CMAKE_CURRENT_BINARY_DIR}/locale/en_US.UTF-8
                   RESULT_VARIABLE localedef_rc OUTPUT_QUIET ERROR_QUIET)
   if(NOT localedef_rc EQUAL 0 AND NOT EXISTS ${CMAKE_CURRENT_BINARY_DIR}/locale/en_US.UTF-8)

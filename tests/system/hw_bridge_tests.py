@@ -789,11 +789,42 @@ def time_to_stop(o, t0, limit=3.0):
     raise Failure(f"the motors still turned {limit} s after t0")
 
 
+def bridge_port(pid, switch_port, timeout=10):
+    """The local TCP port of process pid's connection to 127.0.0.1:switch_port."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        out = subprocess.run(["ss", "-tnpH", "state", "established"], capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            f = line.split()
+            if len(f) >= 4 and f"pid={pid}," in line and f[3].endswith(f":{switch_port}"):
+                return int(f[2].rsplit(":", 1)[1])
+        time.sleep(0.1)
+    raise Failure(f"process {pid} has no connection to port {switch_port}")
+
+
+class LinkDrop:
+    """Drops every packet to or from one local TCP port (nftables, an own table) while open."""
+
+    def __init__(self, port):
+        self.table = f"levyswarm_linkdrop_{os.getpid()}"
+        self.port = port
+
+    def __enter__(self):
+        rules = (f"table inet {self.table} {{\n chain out {{\n  type filter hook output priority 0;\n"
+                 f"  tcp sport {self.port} drop\n  tcp dport {self.port} drop\n }}\n}}\n")
+        subprocess.run(["nft", "-f", "-"], input=rules, text=True, check=True)
+        return self
+
+    def __exit__(self, *exc):
+        subprocess.run(["nft", "delete", "table", "inet", self.table], check=False)
+
+
 def test_thymio_stops(r):
     """What stops a playground Thymio behind an asebaswitch with other clients on it: 10 kills of
     its agent (the bridge's deadline, < 0.5 s each), 20 SIGTERMs of its bridge (a stop read back
     before the link closes: the motors are still when the bridge has exited, every time), and 5
-    kills of the bridge (the failsafe program on the robot, within its heartbeat timeout)."""
+    kills of the bridge (the failsafe program on the robot, within its heartbeat timeout), and 3
+    drops of the link (nftables; the same failsafe, then the bridge reconnects)."""
     exe = shutil.which("asebaplayground")
     check(exe is not None and shutil.which("asebaswitch") is not None,
           "asebaplayground/asebaswitch not installed (Debian package aseba; deploy/scripts/setup.sh)")
@@ -860,6 +891,23 @@ def test_thymio_stops(r):
             b.wait()
         print("bridge killed, the robot's failsafe stopped it after (s):",
               " ".join(f"{x:.3f}" for x in bridge_latencies))
+
+        # The link drops (a cable, a radio): every packet of the bridge's connection is dropped
+        # by nftables. The robot's failsafe stops it; once the link is back, the bridge drives it
+        # again (its reconnect path).
+        link_latencies = []
+        b = bridge()
+        for i in range(3):
+            wait_moving(eyes, 30, f"before link drop {i}")
+            time.sleep(0.3)
+            port = bridge_port(b.pid, switch)
+            with LinkDrop(port):
+                t = time.monotonic()
+                link_latencies.append(time_to_stop(eyes, t))
+                time.sleep(1.5)  # longer than the bridge's robot_timeout_s: it gives the link up
+        wait_moving(eyes, 30, "after the link came back")
+        print("link dropped, the robot's failsafe stopped it after (s):",
+              " ".join(f"{x:.3f}" for x in link_latencies))
         rec.stop.set()
         rec.join(5)
         check(rec.error is None, f"the second client failed: {rec.error}")
@@ -868,6 +916,8 @@ def test_thymio_stops(r):
         check(not any(sigterm_moving), f"the motors kept turning after {sigterm_moving.count(True)} of 20 SIGTERMs")
         check(max(bridge_latencies) <= 0.3 + 0.1,
               f"a bridge kill took {max(bridge_latencies):.3f} s to stop the motors (heartbeat 0.3 s)")
+        check(max(link_latencies) <= 0.3 + 0.1,
+              f"a dropped link took {max(link_latencies):.3f} s to stop the motors (heartbeat 0.3 s)")
         return 1
     finally:
         for o in observers:

@@ -229,7 +229,9 @@ TEST(Controller, DisperseEndsTheStepOnEnteringThenIgnoresTheSignalUntilLeft) {
   int turning = 1;
   while (dut.s.mode == Mode::kTurning && turning < 500) {
     c = dut.tick(f);
-    if (dut.s.mode == Mode::kTurning) EXPECT_EQ(c.angular_radps, omega);
+    if (dut.s.mode == Mode::kTurning) {
+      EXPECT_EQ(c.angular_radps, omega);
+    }
     ++turning;
   }
   EXPECT_NEAR(turning * kDt, p.turn.turn_duration_s, 2 * kDt);

@@ -21,6 +21,7 @@ packages=(
   aseba  # hw_bridge tests: asebaplayground's Thymios; node-mavlink (tests/system/mavlink) uses nodejs
   locales  # localedef's en_US source: Debian's Aseba compiler needs that locale (aseba_failsafe_test)
   dbus-daemon python3-dbus  # the playground's true poses over its D-Bus interface (thymio_calibration)
+  cyclonedds-dev cyclonedds-tools  # tests only: a second DDS vendor on the bus, idlc in -tools (tests/system/cyclone)
 )
 # A Debian nodejs comes without npm; other builds of nodejs ship it.
 command -v npm >/dev/null 2>&1 || packages+=(npm)

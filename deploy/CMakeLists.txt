@@ -1,33 +1,16 @@
-# A trial's pieces shared by the embedded run and the world process: scenario and controller
-# from a run config, the result and its JSON line, atomic files.
-add_library(levyswarm_trial STATIC
-  src/atomic_file.cc
-  src/embedded_run.cc
-  src/recording.cc
-)
-add_library(levyswarm::trial ALIAS levyswarm_trial)
-target_include_directories(levyswarm_trial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(levyswarm_trial
-  PUBLIC levyswarm::agents levyswarm::world levyswarm::config
-  PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(levyswarm_trial PRIVATE
-  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
-levyswarm_warnings(levyswarm_trial)
-
 # Subcommands are small libraries so that tests can call them without spawning a process.
 add_library(levyswarm_cli STATIC
   src/discovery_command.cc
   src/keys_command.cc
   src/launcher.cc
   src/observe_command.cc
-  src/process_flags.cc
   src/run_command.cc
   src/sample_steps.cc
 )
 add_library(levyswarm::cli ALIAS levyswarm_cli)
 target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_cli
-  PUBLIC levyswarm::trial levyswarm::bus CLI11::CLI11
+  PUBLIC levyswarm::sim levyswarm::process levyswarm::bus CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json levyswarm::view)
 target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 levyswarm_warnings(levyswarm_cli)
@@ -56,7 +39,7 @@ add_library(levyswarm_experiment STATIC
 )
 add_library(levyswarm::experiment ALIAS levyswarm_experiment)
 target_include_directories(levyswarm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# yaml-cpp for the scenario loader's checked reader (config/src/yaml_section.h), reused so that
+# yaml-cpp for the scenario loader's checked reader (levyswarm/config/yaml_section.h), reused so that
 # experiment files fail with the same one-line messages as scenario files.
 target_link_libraries(levyswarm_experiment
   PUBLIC levyswarm::cli levyswarm::stats

@@ -15,16 +15,14 @@ levyswarm_warnings(levyswarm_hw_bridge)
 
 add_library(levyswarm_bridge_node STATIC node/bridge_config.cc node/bridge_node.cc)
 add_library(levyswarm::bridge_node ALIAS levyswarm_bridge_node)
-target_include_directories(levyswarm_bridge_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node
-  # The scenario loader's checked YAML sections (symbols from levyswarm::config).
-  PRIVATE ${PROJECT_SOURCE_DIR}/config/src)
-# config: its ConfigError is what load_bridge_config throws.
+target_include_directories(levyswarm_bridge_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+# config: its ConfigError is what load_bridge_config throws, its checked YAML sections read the file.
 target_link_libraries(levyswarm_bridge_node PUBLIC levyswarm::hw_bridge levyswarm::bus levyswarm::config
                                             PRIVATE yaml-cpp)
 levyswarm_warnings(levyswarm_bridge_node)
 
 add_executable(levyswarm-bridge node/bridge_main.cc)
-target_link_libraries(levyswarm-bridge PRIVATE levyswarm::bridge_node levyswarm::cli)
+target_link_libraries(levyswarm-bridge PRIVATE levyswarm::bridge_node levyswarm::process)
 levyswarm_warnings(levyswarm-bridge)
 
 # A MAVLink vehicle in a box-shaped tank, for tests and demos without a vehicle.

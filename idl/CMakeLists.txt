@@ -23,7 +23,7 @@ set(LEVYSWARM_IDL
   levyswarm_msgs/msg/Obstacle
   levyswarm_msgs/msg/Arena
 )
-# deploy/record/ embeds the same IDL texts as the schemas of its recordings.
+# record/ embeds the same IDL texts as the schemas of its recordings.
 set(LEVYSWARM_IDL ${LEVYSWARM_IDL} PARENT_SCOPE)
 
 set(gen_root ${CMAKE_CURRENT_BINARY_DIR}/gen)

@@ -25,9 +25,15 @@ levyswarm_warnings(levyswarm_test_support)
 add_subdirectory(unit/agents)
 add_subdirectory(unit/config)
 add_subdirectory(unit/world)
+add_subdirectory(unit/sim)
 add_subdirectory(unit/deploy)
 add_subdirectory(unit/experiment)
 add_subdirectory(unit/record)
 add_subdirectory(unit/view)
 add_subdirectory(unit/hw_bridge)
 add_subdirectory(system)
+
+# Dependencies point down only, and no folder reaches into another's src/ (DESIGN.md).
+add_test(NAME layering_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering_check PROPERTIES LABELS unit)

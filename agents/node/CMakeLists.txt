@@ -6,5 +6,5 @@ target_link_libraries(levyswarm_agent_node PUBLIC levyswarm::agents levyswarm::b
 levyswarm_warnings(levyswarm_agent_node)
 
 add_executable(levyswarm-agent agent_main.cc)
-target_link_libraries(levyswarm-agent PRIVATE levyswarm::agent_node levyswarm::cli)
+target_link_libraries(levyswarm-agent PRIVATE levyswarm::agent_node levyswarm::sim levyswarm::process)
 levyswarm_warnings(levyswarm-agent)

@@ -10,16 +10,16 @@
 #include <nlohmann/json.hpp>
 
 #include "agent_node.h"
-#include "atomic_file.h"
-#include "embedded_run.h"
-#include "process_flags.h"
+#include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/trial.h"
+#include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-agent: a robot's controller; subscribes its sensors, publishes its "
                "commands and claims; cannot tell a simulated body from a real one"};
   std::string scenario;
-  cli::RunOverrides overrides;
+  sim::RunOverrides overrides;
   agent_node::AgentNodeOptions options;
   int id = -1;
   std::string ids;
@@ -31,20 +31,20 @@ int main(int argc, char** argv) {
                      ->check(CLI::NonNegativeNumber);
   app.add_option("--ids", ids, "several robots in this one process, e.g. 0-49 or 0-4,7")
       ->excludes(id_opt);
-  cli::add_override_flags(app, overrides);
-  cli::add_bus_flags(app, options.bus);
+  sim::add_override_flags(app, overrides);
+  sim::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
   std::string counters_file;
   app.add_option("--counters", counters_file,
                  "at the end, write each hosted robot's controller counters and time in each "
                  "mode to this JSON file (atomically; levyswarm run merges them into its result)");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
   try {
     if (id < 0 && ids.empty()) throw std::invalid_argument("give --id I or --ids LIST");
-    options.robot_ids = id >= 0 ? std::vector<int32_t>{id} : cli::parse_id_list(ids);
-    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
+    options.robot_ids = id >= 0 ? std::vector<int32_t>{id} : sim::parse_id_list(ids);
+    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
     for (int32_t r : options.robot_ids)
       if (r >= run.scenario.robot_count)
         throw std::invalid_argument("robot " + std::to_string(r) + " does not exist: the run has " +
@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
     if (!counters_file.empty()) {
       nlohmann::ordered_json robots = nlohmann::ordered_json::array();
       for (const auto& [robot, counters] : stats.controller)
-        robots.push_back({{"id", robot}, {"counters", cli::counters_json(counters)}});
-      cli::write_file_atomically(counters_file, nlohmann::ordered_json{{"robots", robots}}.dump() + "\n");
+        robots.push_back({{"id", robot}, {"counters", sim::counters_json(counters)}});
+      sim::write_file_atomically(counters_file, nlohmann::ordered_json{{"robots", robots}}.dump() + "\n");
     }
     if (stats.rejected_frames)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed sensor frames refused\n", who.c_str(),

@@ -9,7 +9,7 @@
 
 #include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/agents/rng.h"
-#include "yaml_section.h"
+#include "levyswarm/config/yaml_section.h"
 
 namespace levyswarm::config {
 

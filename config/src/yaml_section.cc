@@ -1,4 +1,4 @@
-#include "yaml_section.h"
+#include "levyswarm/config/yaml_section.h"
 
 #include <charconv>
 #include <map>

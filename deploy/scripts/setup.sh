@@ -16,7 +16,7 @@ packages=(
   python3-matplotlib python3-numpy python3-scipy
   python3-statsmodels  # the survival statistics check (tests/unit/experiment/survival_statsmodels_test.py)
   iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
-  libasio-dev libwebsocketpp-dev  # the live view's web server (deploy/view/)
+  libasio-dev libwebsocketpp-dev  # the live view's web server (view/)
   nodejs chromium  # the recording and browser tests (tests/js, tests/system/observe.cmake)
   aseba  # hw_bridge tests: asebaplayground's Thymios; node-mavlink (tests/system/mavlink) uses nodejs
   locales  # localedef's en_US source: Debian's Aseba compiler needs that locale (aseba_failsafe_test)

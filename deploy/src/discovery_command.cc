@@ -10,7 +10,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include "levyswarm/bus/topics.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 namespace levyswarm::cli {
 
@@ -46,7 +46,7 @@ CLI::App* add_discovery_server(CLI::App& app, DiscoveryServerOptions& o) {
   sub->add_option("--listen", o.listen,
                   "IP:PORT to listen on (UDP); 0.0.0.0 listens on every interface")
       ->capture_default_str();
-  add_bus_flags(*sub, o.bus);
+  sim::add_bus_flags(*sub, o.bus);
   sub->remove_option(sub->get_option("--discovery-server"));
   sub->add_flag("-v,--verbose", o.verbose, "log every participant that joins or leaves");
   return sub;

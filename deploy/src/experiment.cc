@@ -18,8 +18,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "atomic_file.h"
-#include "embedded_run.h"
+#include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/embedded_run.h"
 #include "launcher.h"
 #include "levyswarm/bus/topics.h"
 
@@ -191,16 +191,16 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
                                ", this file " + m["hash"].get<std::string>() +
                                "): use another --out, or move that folder away");
   } else {
-    cli::write_file_atomically(manifest_file, m.dump(2) + "\n");
+    sim::write_file_atomically(manifest_file, m.dump(2) + "\n");
   }
   // Every parameter, recorded beside the results: the experiment file and its scenario.
-  cli::write_file_atomically(out / "experiment.yaml", spec.text);
+  sim::write_file_atomically(out / "experiment.yaml", spec.text);
   if (spec.kind == Kind::kSwarm) {
-    cli::write_file_atomically(out / "scenario.yaml", spec.scenario_text);
+    sim::write_file_atomically(out / "scenario.yaml", spec.scenario_text);
     for (const auto& c : spec.conditions) {
       if (!has_derived_scenario(c)) continue;
       fs::create_directories(out / "scenarios");
-      cli::write_file_atomically(scenario_for(spec, c, out), condition_scenario_text(spec, c));
+      sim::write_file_atomically(scenario_for(spec, c, out), condition_scenario_text(spec, c));
     }
   }
   // A kill between write and rename leaves "<file>.tmp.<pid>"; it was never a result.
@@ -392,15 +392,15 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
           fs::remove(err_file);
         } else {
           const config::RunConfig run =
-              cli::resolve_run_config(scenario_for(spec, c, out).string(), trial_overrides(spec, t));
-          cli::EmbeddedRunOptions eo;
+              sim::resolve_run_config(scenario_for(spec, c, out).string(), trial_overrides(spec, t));
+          sim::EmbeddedRunOptions eo;
           eo.stop_requested = &stop;
-          const cli::RunResult r = cli::run_embedded(cli::make_trial(run), eo);
+          const sim::RunResult r = sim::run_embedded(sim::make_trial(run), eo);
           if (stop) return;  // an interrupted trial is not a result
-          run_json = cli::to_json_line(r);
+          run_json = sim::to_json_line(r);
         }
         const std::string record = trial_record(spec, t, run_json);
-        cli::write_file_atomically(trials_dir(out) / (t.key + ".json"), record);
+        sim::write_file_atomically(trials_dir(out) / (t.key + ".json"), record);
         progress.finished(Json::parse(record).value("censored", false), false);
       } catch (const std::exception& e) {
         ++failed;

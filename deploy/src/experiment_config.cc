@@ -16,7 +16,7 @@
 #include "levyswarm/agents/rng.h"
 #include "levyswarm/config/loader.h"
 // The scenario loader's checked YAML reader, so that both kinds of file fail alike.
-#include "../../config/src/yaml_section.h"
+#include "levyswarm/config/yaml_section.h"
 
 namespace levyswarm::experiment {
 
@@ -527,9 +527,9 @@ std::string condition_scenario_text(const ExperimentSpec& spec, const Condition&
          spec.name + ")\n" + out.c_str() + "\n";
 }
 
-cli::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {
+sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {
   const Condition& c = spec.conditions[t.condition];
-  cli::RunOverrides o;
+  sim::RunOverrides o;
   o.seed = t.seed;
   o.robots = c.robots;
   o.targets = c.targets;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "experiment_theory.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 namespace levyswarm::experiment {
 
@@ -95,7 +95,7 @@ bool has_derived_scenario(const Condition& c);
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c);
 
 /// The command-line overrides of a swarm trial (seed, robots, targets, strategy, max time).
-cli::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t);
+sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t);
 
 /// The theory params of a condition.
 TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c);

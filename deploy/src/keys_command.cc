@@ -13,9 +13,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/bus/topics.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 extern char** environ;
 
@@ -31,7 +31,7 @@ std::vector<int32_t> robots_of(const std::string& name, const std::string& ids) 
     if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-'))
       throw std::invalid_argument("bad name '" + name + "'");
   try {
-    auto v = parse_id_list(ids);
+    auto v = sim::parse_id_list(ids);
     if (v.empty() || v.size() > 10000) throw std::invalid_argument("");
     return v;
   } catch (const std::invalid_argument&) {
@@ -209,7 +209,7 @@ void keys_init(const std::string& dir) {
   copy_over(cert, root / "public" / "identity_ca.cert.pem");
   copy_over(cert, root / "public" / "permissions_ca.cert.pem");
   const fs::path gov = root / "enclaves" / "governance.xml";
-  write_file_atomically(gov, governance_xml());
+  sim::write_file_atomically(gov, governance_xml());
   openssl({"smime", "-sign", "-text", "-in", gov.string(), "-out",
            (root / "enclaves" / "governance.p7s").string(), "-signer", cert.string(), "-inkey",
            key.string()});
@@ -241,7 +241,7 @@ void keys_add(const std::string& dir, const std::string& name) {
   copy_over(ca_cert, e / "identity_ca.cert.pem");
   copy_over(ca_cert, e / "permissions_ca.cert.pem");
   copy_over(gov, e / "governance.p7s");
-  write_file_atomically(e / "permissions.xml", permissions_xml(name, grants));
+  sim::write_file_atomically(e / "permissions.xml", permissions_xml(name, grants));
   openssl({"smime", "-sign", "-text", "-in", (e / "permissions.xml").string(), "-out",
            (e / "permissions.p7s").string(), "-signer", ca_cert.string(), "-inkey",
            ca_key.string()});

@@ -27,7 +27,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
-#include "embedded_run.h"
+#include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/topics.h"
 
 extern char** environ;
@@ -244,7 +244,7 @@ std::string with_swarm_counters(const std::string& json_line, const std::vector<
       const auto j = nlohmann::ordered_json::parse(in);
       for (const auto& r : j.at("robots")) {
         const int id = r.at("id").get<int>();
-        if (id >= 0 && id < robots) by_robot[static_cast<size_t>(id)] = counters_from_json(r.at("counters"));
+        if (id >= 0 && id < robots) by_robot[static_cast<size_t>(id)] = sim::counters_from_json(r.at("counters"));
       }
     }
   } catch (const std::exception& e) {
@@ -261,13 +261,13 @@ std::string with_swarm_counters(const std::string& json_line, const std::vector<
     }
     agents::accumulate(total, *by_robot[static_cast<size_t>(id)]);
   }
-  return with_controller(json_line, total);
+  return sim::with_controller(json_line, total);
 }
 
 }  // namespace
 
 int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& json_line) {
-  const config::RunConfig run = resolve_run_config(o.scenario_file, o.overrides);
+  const config::RunConfig run = sim::resolve_run_config(o.scenario_file, o.overrides);
   const int robots = run.scenario.robot_count;
   bus::BusOptions bo = o.bus;
   const int group = std::max(1, o.robots_per_agent_process);
@@ -302,7 +302,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const std::string dir = bin_dir();
   std::vector<std::string> common = {o.scenario_file};
   for (const auto& a : o.overrides.as_args()) common.push_back(a);
-  for (const auto& a : bus_args(bo)) common.push_back(a);
+  for (const auto& a : sim::bus_args(bo)) common.push_back(a);
   auto with = [&](std::vector<std::string> head, std::vector<std::string> tail) {
     head.insert(head.end(), common.begin(), common.end());
     head.insert(head.end(), tail.begin(), tail.end());

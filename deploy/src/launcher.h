@@ -7,13 +7,13 @@
 #include <string>
 
 #include "levyswarm/bus/participant.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 namespace levyswarm::cli {
 
 struct LaunchOptions {
   std::string scenario_file;
-  RunOverrides overrides;
+  sim::RunOverrides overrides;
   bus::BusOptions bus;             ///< domain < 0: choose a free one on this host
   int robots_per_agent_process = 1;  ///< 1 = one process per robot (the default)
   double discovery_timeout_s = 60.0;

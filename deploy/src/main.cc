@@ -14,7 +14,7 @@
 #include "experiment.h"
 #include "observe_command.h"
 #include "keys_command.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 #include "report.h"
 #include "reproduce_command.h"
 #include "run_command.h"
@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const auto& stop = levyswarm::cli::install_stop_signals();
+  const auto& stop = levyswarm::sim::install_stop_signals();
   try {
     if (*sample_steps_cmd) levyswarm::cli::run_sample_steps(sample_steps, std::cout);
     if (*run_cmd) return levyswarm::cli::run_command(run, stop);

@@ -13,8 +13,8 @@
 #include "bus_tap.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/record/mcap_reader.h"
-#include "process_flags.h"
-#include "view_service.h"
+#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/view/view_service.h"
 
 namespace levyswarm::cli {
 
@@ -30,7 +30,7 @@ CLI::App* add_view(CLI::App& app, ViewOptions& o) {
       "view",
       "Serve a live view of a running swarm (or of a recording, --open) on a web page on "
       "localhost: arena, obstacles, targets, robots with heading, controller state and trails.");
-  add_bus_flags(*sub, o.bus);
+  sim::add_bus_flags(*sub, o.bus);
   sub->add_option("--open", o.recording, "play this MCAP recording instead of joining the bus")
       ->check(CLI::ExistingFile);
   sub->add_option("--host", o.host, "address to serve on")->capture_default_str();
@@ -100,7 +100,7 @@ CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "replay", "Republish an MCAP recording on the bus, topic by topic, paced by its simulated time.");
   sub->add_option("file", o.file, "the recording (.mcap)")->required()->check(CLI::ExistingFile);
-  add_bus_flags(*sub, o.bus);
+  sim::add_bus_flags(*sub, o.bus);
   sub->add_option("--rate", o.rate, "simulated seconds per wall second (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

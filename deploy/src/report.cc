@@ -15,9 +15,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 #include "experiment_theory.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 #include "stats.h"
 
 #ifndef LEVYSWARM_SCRIPTS_DIR
@@ -251,10 +251,10 @@ std::optional<config::RunConfig> condition_config(const fs::path& dir, const std
   fs::path scenario = dir / "scenarios" / (condition_id + ".yaml");
   if (!fs::exists(scenario)) scenario = manifest.value("scenario_file", "");
   if (!fs::exists(scenario)) return std::nullopt;
-  cli::RunOverrides o;
+  sim::RunOverrides o;
   o.robots = factors.value("robots", 1);
   o.targets = factors.value("targets", 1);
-  return cli::resolve_run_config(scenario.string(), o);
+  return sim::resolve_run_config(scenario.string(), o);
 }
 
 // The alpha a condition's scenario resolves to (auto: eqs. 3-5 for its targets and arena).
@@ -751,9 +751,9 @@ CLI::App* add_report(CLI::App& app, ReportOptions& o) {
 int run_report_command(const ReportOptions& o) {
   const fs::path dir = o.dir;
   const std::string summary = summarize_dir(dir);
-  cli::write_file_atomically(dir / "summary.json", summary);
+  sim::write_file_atomically(dir / "summary.json", summary);
   const std::string md = markdown_report(summary);
-  cli::write_file_atomically(dir / "report.md", md);
+  sim::write_file_atomically(dir / "report.md", md);
   if (!o.quiet) std::printf("%s", md.c_str());
   if (!o.figures) return 0;
   const std::string script = std::string(LEVYSWARM_SCRIPTS_DIR) + "/plot_experiment.py";

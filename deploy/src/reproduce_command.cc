@@ -14,7 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 #include "experiment.h"
 #include "report.h"
 
@@ -272,7 +272,7 @@ std::size_t count_trials(const fs::path& dir) {
 }
 
 void copy_atomically(const fs::path& from, const fs::path& to) {
-  cli::write_file_atomically(to, read_text(from));
+  sim::write_file_atomically(to, read_text(from));
 }
 
 }  // namespace
@@ -396,7 +396,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
       if (!d.extra.empty()) body += "\n" + d.extra;
       text = replace_block(text, d.name, body);
     }
-    cli::write_file_atomically(doc, text);
+    sim::write_file_atomically(doc, text);
   }
   if (!options.quiet) {
     std::fprintf(stderr, "reproduce: %zu experiments in %.0f s (commit %s):", done.size(), total_s,

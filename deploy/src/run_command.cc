@@ -12,10 +12,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "embedded_run.h"
+#include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/security.h"
 #include "levyswarm/bus/run_status.h"
-#include "recording.h"
+#include "levyswarm/sim/recording.h"
 
 namespace levyswarm::cli {
 
@@ -30,14 +30,14 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_flag("--embedded", o.embedded, "world, beacons and every controller in this process");
-  add_override_flags(*sub, l.overrides);
+  sim::add_override_flags(*sub, l.overrides);
   sub->add_option("--trajectory", o.trajectory_file,
                   "write every body's pose per step to this CSV file");
   sub->add_option("--picture", o.picture_file,
                   "draw the arena, obstacles, targets and paths to this .png or .svg file");
   sub->add_flag("-q,--quiet", l.quiet, "no progress on stderr");
   l.bus.domain = -1;
-  add_bus_flags(*sub, l.bus);
+  sim::add_bus_flags(*sub, l.bus);
   sub->get_option("--domain")->description(
       "DDS domain id (0-232); default: a free one on this host");
   sub->add_flag("--multicast", o.multicast,
@@ -76,7 +76,7 @@ namespace {
 class ProgressLine {
  public:
   explicit ProgressLine(bool enabled) : enabled_(enabled), tty_(::isatty(2) != 0) {}
-  void update(const Progress& p) {
+  void update(const sim::Progress& p) {
     if (!enabled_) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_ < std::chrono::milliseconds(tty_ ? 250 : 5000)) return;
@@ -101,30 +101,30 @@ class ProgressLine {
 };
 
 int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
-  const config::RunConfig run = resolve_run_config(o.launch.scenario_file, o.launch.overrides);
-  const Trial trial = make_trial(run);
-  RunRecorder recorder(o.trajectory_file, o.picture_file, world::init_state(trial.scenario));
+  const config::RunConfig run = sim::resolve_run_config(o.launch.scenario_file, o.launch.overrides);
+  const sim::Trial trial = sim::make_trial(run);
+  sim::RunRecorder recorder(o.trajectory_file, o.picture_file, world::init_state(trial.scenario));
 
   ProgressLine progress(!o.launch.quiet);
-  EmbeddedRunOptions opts;
+  sim::EmbeddedRunOptions opts;
   opts.stop_requested = &stop;
   opts.progress_every = 250;
-  opts.on_progress = [&](const Progress& p) { progress.update(p); };
+  opts.on_progress = [&](const sim::Progress& p) { progress.update(p); };
   if (recorder.wanted())
     opts.on_step = [&](const world::WorldState& s, const std::vector<agents::Mode>& modes) {
       recorder.add(s, modes);
     };
-  const RunResult result = run_embedded(trial, opts);
+  const sim::RunResult result = sim::run_embedded(trial, opts);
   progress.done();
   recorder.finish(trial, result);
-  std::cout << to_json_line(result) << std::endl;
+  std::cout << sim::to_json_line(result) << std::endl;
   return stop ? 130 : EXIT_SUCCESS;
 }
 
 }  // namespace
 
 int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
-  if (!o.picture_file.empty()) check_picture_name(o.picture_file);
+  if (!o.picture_file.empty()) sim::check_picture_name(o.picture_file);
   const bool observe = !o.observe.record_file.empty() || o.observe.view;
   if (!o.observe.record_file.empty()) check_recording_name(o.observe.record_file);
   if (o.embedded && (observe || o.launch.pace > 0))

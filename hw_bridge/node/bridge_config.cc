@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "yaml_section.h"
+#include "levyswarm/config/yaml_section.h"
 
 namespace levyswarm::bridge_node {
 

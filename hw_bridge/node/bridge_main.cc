@@ -12,7 +12,7 @@
 #include "bridge_node.h"
 #include "levyswarm/hw_bridge/mavlink_driver.h"
 #include "levyswarm/hw_bridge/thymio.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
@@ -33,14 +33,14 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "sensor frames per second (overrides loop.rate_hz)")->check(CLI::Range(0.5, 1000.0));
   app.add_option("--command-timeout", timeout, "seconds without a command before the motors stop")
       ->check(CLI::Range(0.01, 60.0));
-  cli::add_bus_flags(app, options.bus);
+  sim::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
   bool allow_no_failsafe = false;
   app.add_flag("--allow-no-vehicle-failsafe", allow_no_failsafe,
                "mavlink: drive a vehicle even if none of its own failsafes would stop it when this "
                "bridge, its host or the link dies (DANGEROUS; warned about at every connect)");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   const std::string who = "levyswarm-bridge[robot " + std::to_string(id) + "]";
   try {
     bridge_node::BridgeConfig cfg = bridge_node::load_bridge_config(file);

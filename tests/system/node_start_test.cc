@@ -18,7 +18,7 @@
 
 #include "agent_node.h"
 #include "beacon_node.h"
-#include "embedded_run.h"
+#include "levyswarm/sim/trial.h"
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
@@ -148,7 +148,7 @@ TEST(AgentNode, StartsAnswersAndStopsWhileFramesPourIn) {
 
 TEST(BeaconNode, StartsAndStopsWhileTheClockPoursIn) {
   const config::RunConfig run = config::parse_run_config("robots: 2\ntargets: 2\n", "two.yaml");
-  const cli::Trial trial = cli::make_trial(run);
+  const sim::Trial trial = sim::make_trial(run);
   bus::Participant world(bus_options("world", bus::kWorldParticipantId));
   auto* clock = world.writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
   auto* states = world.reader<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
@@ -216,7 +216,7 @@ TEST(AgentNode, RefusesAnotherConfigurationAndEndsWithTheRun) {
 
 TEST(BeaconNode, RefusesAnotherConfigurationAndEndsWithTheRun) {
   const config::RunConfig run = config::parse_run_config("robots: 2\ntargets: 2\n", "two.yaml");
-  const cli::Trial trial = cli::make_trial(run);
+  const sim::Trial trial = sim::make_trial(run);
   const uint64_t hash = config::run_hash(run);
   bus::Participant world(bus_options("world", bus::kWorldParticipantId));
   auto* status = world.writer<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");

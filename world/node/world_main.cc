@@ -9,22 +9,22 @@
 
 #include <CLI/CLI.hpp>
 
-#include "embedded_run.h"
+#include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/run_status.h"
-#include "process_flags.h"
-#include "recording.h"
+#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/sim/recording.h"
 #include "world_node.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-world: the Bullet world of a distributed swarm search (lockstep on DDS)"};
   std::string scenario;
-  cli::RunOverrides overrides;
+  sim::RunOverrides overrides;
   world_node::WorldNodeOptions options;
   bool quiet = false;
   app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
-  cli::add_override_flags(app, overrides);
-  cli::add_bus_flags(app, options.bus);
+  sim::add_override_flags(app, overrides);
+  sim::add_bus_flags(app, options.bus);
   std::optional<double> discovery_timeout, step_deadline;
   app.add_option("--discovery-timeout", discovery_timeout,
                  "seconds the discovery barrier waits without any robot or the beacon newly matched (default: lockstep in the file)")
@@ -48,11 +48,11 @@ int main(int argc, char** argv) {
                  "others are real robots on levyswarm-bridge");
   app.add_flag("-q,--quiet", quiet, "no progress on stderr");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   try {
-    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
-    const cli::Trial trial = cli::make_trial(run);
-    if (!simulate.empty()) options.simulated_ids = cli::parse_id_list(simulate);
+    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
+    const sim::Trial trial = sim::make_trial(run);
+    if (!simulate.empty()) options.simulated_ids = sim::parse_id_list(simulate);
     options.discovery_timeout_s = discovery_timeout.value_or(run.lockstep.discovery_timeout_s);
     options.step_deadline_s = step_deadline.value_or(run.lockstep.step_deadline_s);
     options.beacon_timeout_s = run.lockstep.beacon_timeout_s;
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     if (!quiet) {
       std::fprintf(stderr, "levyswarm-world: %d robots, %d targets, domain %d; waiting for discovery\n",
                    run.scenario.robot_count, run.scenario.target_count, options.bus.domain);
-      options.on_progress = [](const cli::Progress& p) {
+      options.on_progress = [](const sim::Progress& p) {
         static int last_found = -1;
         static double last_report = -1e9;
         if (p.found == last_found && p.sim_time_s - last_report < 60.0) return;
@@ -91,12 +91,12 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(c.out_of_range),
                    static_cast<unsigned long long>(c.stale));
     };
-    cli::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));
+    sim::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));
     if (recorder.wanted())
       options.on_step = [&recorder](const world::WorldState& s) { recorder.add(s, {}); };
-    const cli::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
+    const sim::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
     recorder.finish(trial, r);
-    std::cout << cli::to_json_line(r) << std::endl;
+    std::cout << sim::to_json_line(r) << std::endl;
     return stop ? 130 : EXIT_SUCCESS;
   } catch (const world_node::DiscoveryFailed& e) {
     std::fprintf(stderr, "levyswarm-world: %s\n", e.what());

@@ -401,7 +401,7 @@ levyswarm_msgs::msg::Arena arena_msg(const world::Scenario& sc) {
 
 }  // namespace
 
-cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
+sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
                          const std::atomic<bool>& stop) {
   const auto node_start = Clock::now();
   const world::Scenario& sc = trial.scenario;
@@ -538,7 +538,7 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   const auto max_steps = static_cast<uint64_t>(std::ceil(cfg.max_time_s / cfg.dt_s - 1e-9));
   const double control_dt_s = cfg.dt_s * period;
   uint64_t held = 0;
-  std::map<int, cli::HeldRobot> held_by_robot;
+  std::map<int, sim::HeldRobot> held_by_robot;
   uint64_t last_control = 0;
   bool any_control = false;
 
@@ -560,7 +560,7 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
     }
     if (beacons.all_found() || k >= max_steps) break;
 
-    if (cli::is_control_step(k, period)) {
+    if (sim::is_control_step(k, period)) {
       const auto now = Clock::now();
       if (k > 0) cycle_ms.push_back(std::chrono::duration<double, std::milli>(now - cycle_start).count() / period);
       cycle_start = now;
@@ -635,7 +635,7 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
     o.on_timing(timing);
   }
 
-  cli::RunResult r;
+  sim::RunResult r;
   r.seed = sc.seed;
   r.robots = n;
   r.targets = static_cast<int>(beacons.targets().size());
@@ -644,7 +644,7 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
   r.steps = state.step;
   r.sim_time_s = state.time_s;
   r.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
-  cli::fill_outcome(beacons, r);
+  sim::fill_outcome(beacons, r);
   r.claims_accepted = claims_accepted;
   r.claims_rejected = claims_rejected;
   r.held_commands = held;
@@ -659,7 +659,7 @@ cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const World
                    by[static_cast<std::size_t>(bus::CommandVerdict::kNonFinite)],
                    by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox.stale()});
   }
-  r.state_hash = cli::final_hash(state, beacons);
+  r.state_hash = sim::final_hash(state, beacons);
   return r;
 }
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "embedded_run.h"
+#include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/participant.h"
 
 namespace levyswarm::world_node {
@@ -61,16 +61,16 @@ struct WorldNodeOptions {
   /// levyswarm-bridge processes). Empty: all. An unsimulated robot's body stands still at its
   /// start pose, is not waited for, and gets no sensor frames from the world.
   std::vector<int32_t> simulated_ids;
-  std::function<void(const cli::Progress&)> on_progress;
+  std::function<void(const sim::Progress&)> on_progress;
   std::function<void(const world::WorldState&)> on_step;  ///< after every physics step, if set
   std::function<void(const StepTiming&)> on_timing;       ///< once at the end, if set
   std::function<void(const CommandCounts&)> on_commands;  ///< once at the end, if set
 };
 
-/// Runs one trial as the world process. Returns the same result as cli::run_embedded for the
+/// Runs one trial as the world process. Returns the same result as sim::run_embedded for the
 /// same trial when every robot answers in time. Throws DiscoveryFailed with one line when a
 /// robot or the beacon never appears, naming them; bus::BusError or std::runtime_error else.
-cli::RunResult run_world(const cli::Trial& trial, uint64_t run_hash, const WorldNodeOptions& options,
+sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& options,
                          const std::atomic<bool>& stop_requested);
 
 }  // namespace levyswarm::world_node

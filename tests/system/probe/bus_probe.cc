@@ -23,7 +23,7 @@
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 namespace levyswarm {
 namespace {
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   double seconds = 10;
   bo.name = "intruder";
   Probe probe;
-  cli::add_bus_flags(app, bo);
+  sim::add_bus_flags(app, bo);
   app.add_option("--enclave", bo.name, "participant name (the enclave used with --security)");
   app.add_option("--robot", robot, "the robot to read and command")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "how long to try, wall-clock")->check(CLI::PositiveNumber);
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
                "send only bad commands (NaN, Inf, huge, bad stamp, stale) and claims for an "
                "unknown robot");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   std::string participant = "created", writer = "created", reader = "created";
   std::unique_ptr<bus::Participant> p;
   try {

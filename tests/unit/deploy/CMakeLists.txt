@@ -1,5 +1,2 @@
-levyswarm_add_test(NAME embedded_run_test SOURCES embedded_run_test.cc LIBS levyswarm::trial)
-levyswarm_add_test(NAME process_flags_test SOURCES process_flags_test.cc LIBS levyswarm::cli)
-target_compile_definitions(process_flags_test PRIVATE LEVYSWARM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 levyswarm_add_test(NAME keys_command_test SOURCES keys_command_test.cc LIBS levyswarm::cli)
 levyswarm_add_test(NAME sample_check_test SOURCES sample_check_test.cc LIBS levyswarm::bus)

@@ -7,7 +7,7 @@
 #include "levyswarm_msgs/msg/Arena.h"
 #include "levyswarm_msgs/msg/GroundTruth.h"
 #include "levyswarm_msgs/msg/RobotState.h"
-#include "view_model.h"
+#include "levyswarm/view/view_model.h"
 
 namespace levyswarm::view {
 namespace {

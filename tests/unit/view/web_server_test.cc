@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "web_server.h"
+#include "levyswarm/view/web_server.h"
 
 namespace levyswarm::view {
 namespace {

@@ -7,28 +7,28 @@
 #include <CLI/CLI.hpp>
 
 #include "beacon_node.h"
-#include "embedded_run.h"
-#include "process_flags.h"
+#include "levyswarm/sim/trial.h"
+#include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-beacon: the targets of a swarm search as beacons on DDS"};
   std::string scenario;
-  cli::RunOverrides overrides;
+  sim::RunOverrides overrides;
   beacon_node::BeaconNodeOptions options;
   bool quiet = false;
   app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
-  cli::add_override_flags(app, overrides);
-  cli::add_bus_flags(app, options.bus);
+  sim::add_override_flags(app, overrides);
+  sim::add_bus_flags(app, options.bus);
   app.add_option("--state", options.state_file,
                  "persist judged claims to this file; a beacon restarted with it mid-run "
                  "restores every target (removed when the run ends)");
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   try {
-    const config::RunConfig run = cli::resolve_run_config(scenario, overrides);
-    const cli::Trial trial = cli::make_trial(run);
+    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
+    const sim::Trial trial = sim::make_trial(run);
     options.control_period_steps = run.control_period_steps;
     const auto stats = beacon_node::run_beacon(trial.scenario, config::run_hash(run), options, stop);
     if (stats.restored)

@@ -14,8 +14,8 @@
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "atomic_file.h"
-#include "embedded_run.h"
+#include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/topics.h"
@@ -285,7 +285,7 @@ class Service {
     out.precision(17);
     for (const auto& t : beacons_.targets())
       if (t.found) out << t.id << ' ' << t.found_by << ' ' << t.found_at_s << ' ' << t.found_at_step << '\n';
-    cli::write_file_atomically(state_file_, out.str());
+    sim::write_file_atomically(state_file_, out.str());
   }
 
   const world::Scenario& sc_;

@@ -1,4 +1,4 @@
-#include "view_model.h"
+#include "levyswarm/view/view_model.h"
 
 #include <cmath>
 

@@ -10,7 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bus_tap.h"
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
@@ -22,13 +22,13 @@ int main(int argc, char** argv) {
   bool until_finished = false, quiet = false;
   app.add_option("file", file, "the recording, e.g. run.mcap (written as FILE.part, renamed when done)")
       ->required();
-  cli::add_bus_flags(app, bo);
+  sim::add_bus_flags(app, bo);
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--until-finished", until_finished, "stop when the world says the run finished or failed");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = cli::install_stop_signals();
+  const auto& stop = sim::install_stop_signals();
   try {
     if (!file.ends_with(".mcap")) throw std::runtime_error("recording '" + file + "': expected a .mcap file");
     record::McapSink sink(file);

@@ -1,4 +1,4 @@
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 #include <csignal>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -139,4 +139,4 @@ std::vector<int32_t> parse_id_list(const std::string& text) {
   return {ids.begin(), ids.end()};
 }
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

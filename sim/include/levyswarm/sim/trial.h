@@ -1,10 +1,8 @@
 #pragma once
-// One trial with world, beacons and every controller in one process (the embedded mode). The
-// distributed mode runs the same libraries in separate processes and must give the same result.
+// A trial (a scenario from a seed, and the controller every robot runs) and what it gives (the
+// result and its JSON line). Shared by the embedded run and every process of a distributed run.
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,7 +16,7 @@
 #include "levyswarm/world/sensors.h"
 #include "levyswarm/world/world.h"
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 /// A target's outcome in the result.
 struct TargetOutcome {
@@ -70,16 +68,6 @@ struct Progress {
   int targets = 0;
 };
 
-/// Per-step observer: the world state after a step and every robot's controller mode.
-using StepObserver = std::function<void(const world::WorldState&, const std::vector<agents::Mode>&)>;
-
-struct EmbeddedRunOptions {
-  StepObserver on_step;                          ///< called after every step, if set
-  std::function<void(const Progress&)> on_progress;  ///< called about every progress_every steps
-  uint64_t progress_every = 1000;
-  const std::atomic<bool>* stop_requested = nullptr;  ///< set asynchronously (SIGINT) to stop
-};
-
 /// Everything a trial is built from.
 struct Trial {
   world::Scenario scenario;
@@ -106,9 +94,6 @@ uint64_t final_hash(const world::WorldState& state, const world::BeaconSet& beac
 /// The outcome of every target and the summary fields of a finished trial.
 void fill_outcome(const world::BeaconSet& beacons, RunResult& result);
 
-/// Runs one trial until every target is found or max_time_s passes.
-RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options = {});
-
 /// The result as one line of JSON.
 std::string to_json_line(const RunResult& r);
 
@@ -123,4 +108,4 @@ agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j);
 /// as it was, bit for bit.
 std::string with_controller(const std::string& json_line, const agents::ControllerCounters& c);
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

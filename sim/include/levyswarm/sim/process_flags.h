@@ -13,7 +13,7 @@
 #include "levyswarm/bus/participant.h"
 #include "levyswarm/config/loader.h"
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 /// Command-line overrides of a scenario file.
 struct RunOverrides {
@@ -46,4 +46,4 @@ const std::atomic<bool>& install_stop_signals();
 /// Parses "3", "0-49" or "0-4,7,9" into ids; throws std::invalid_argument with the text.
 std::vector<int32_t> parse_id_list(const std::string& text);
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

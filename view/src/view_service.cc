@@ -1,4 +1,4 @@
-#include "view_service.h"
+#include "levyswarm/view/view_service.h"
 
 #include <algorithm>
 #include <chrono>

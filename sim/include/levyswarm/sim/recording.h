@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.h"
-#include "embedded_run.h"
+#include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/trial.h"
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 class RunRecorder {
  public:
@@ -38,4 +38,4 @@ class RunRecorder {
 /// Checks a --picture file name; throws std::runtime_error if it is neither .png nor .svg.
 void check_picture_name(const std::string& file);
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

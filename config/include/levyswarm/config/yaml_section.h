@@ -1,6 +1,7 @@
 #pragma once
 // A checked view of one YAML mapping: every read names its key, type and range; finish()
-// rejects any key that nothing read. Private to the config target.
+// rejects any key that nothing read. The scenario loader and every other loader of a YAML file
+// (experiments, the bridge) read through it, so that they all fail with the same one-line messages.
 
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "embedded_run.h"
+#include "levyswarm/sim/embedded_run.h"
 
 #include <filesystem>
 #include <fstream>
@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 namespace {
 
 config::RunConfig small_run(uint64_t seed) {
@@ -159,4 +159,4 @@ TEST(EmbeddedRun, CountersRoundTripAndLandBeforeTheWallTime) {
 }
 
 }  // namespace
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

@@ -1,4 +1,4 @@
-#include "recording.h"
+#include "levyswarm/sim/recording.h"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 #define LEVYSWARM_SCRIPTS_DIR "deploy/scripts"
 #endif
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 namespace {
 
@@ -129,4 +129,4 @@ void RunRecorder::finish(const Trial& trial, const RunResult& result) {
   if (rc != 0) throw std::runtime_error("drawing " + picture_file_ + " failed (" + script + ")");
 }
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "bus_tap.h"
-#include "view_model.h"
-#include "web_server.h"
+#include "levyswarm/view/view_model.h"
+#include "levyswarm/view/web_server.h"
 
 namespace levyswarm::view {
 

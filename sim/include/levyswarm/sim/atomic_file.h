@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 class AtomicFile {
  public:
@@ -33,4 +33,4 @@ class AtomicFile {
 /// Writes the whole text atomically.
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

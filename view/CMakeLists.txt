@@ -2,7 +2,7 @@
 # service that joins them to a bus tap or a recording. The page is embedded at build time.
 add_library(levyswarm_view_model STATIC src/view_model.cc)
 add_library(levyswarm::view_model ALIAS levyswarm_view_model)
-target_include_directories(levyswarm_view_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(levyswarm_view_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(levyswarm_view_model PUBLIC levyswarm::msgs PRIVATE nlohmann_json::nlohmann_json)
 levyswarm_warnings(levyswarm_view_model)
 
@@ -11,7 +11,7 @@ levyswarm_warnings(levyswarm_view_model)
 add_library(levyswarm_web_server STATIC src/web_server.cc)
 add_library(levyswarm::web_server ALIAS levyswarm_web_server)
 set_target_properties(levyswarm_web_server PROPERTIES CXX_STANDARD 17)
-target_include_directories(levyswarm_web_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(levyswarm_web_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(levyswarm_web_server PRIVATE Threads::Threads)
 levyswarm_warnings(levyswarm_web_server)
 

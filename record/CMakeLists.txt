@@ -1,5 +1,5 @@
 # Recordings (issue 10). levyswarm::mcap is pure (MCAP writer, reader, the ros2idl schemas of
-# idl/); deploy/record/node/ binds it to the bus: a raw-payload recorder and the replay.
+# idl/); record/node/ binds it to the bus: a raw-payload recorder and the replay.
 set(idl_texts ${CMAKE_CURRENT_BINARY_DIR}/idl_texts.cc)
 set(idl_files)
 foreach(idl ${LEVYSWARM_IDL})
@@ -37,5 +37,5 @@ target_link_libraries(levyswarm_record_node PUBLIC levyswarm::mcap levyswarm::bu
 levyswarm_warnings(levyswarm_record_node)
 
 add_executable(levyswarm-recorder node/recorder_main.cc)
-target_link_libraries(levyswarm-recorder PRIVATE levyswarm::record_node levyswarm::cli)
+target_link_libraries(levyswarm-recorder PRIVATE levyswarm::record_node levyswarm::process)
 levyswarm_warnings(levyswarm-recorder)

@@ -1,10 +1,10 @@
-#include "process_flags.h"
+#include "levyswarm/sim/process_flags.h"
 
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 namespace {
 
 TEST(ProcessFlags, ParsesIdLists) {
@@ -66,7 +66,7 @@ TEST(ProcessFlags, SetFlagsRoundTripInOrderAndDecideTheHash) {
     resolve_run_config(file, bad);
     ADD_FAILURE() << "accepted";
   } catch (const config::ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), "--set controller.potential_field.k_rep: expected a number > 0, got -1");
+    EXPECT_EQ(std::string(e.what()), "--set controller.potential_field.k_rep: expected a number >= 0, got -1");
   }
 }
 
@@ -108,4 +108,4 @@ TEST(ProcessFlags, BusArgumentsRoundTrip) {
 }
 
 }  // namespace
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

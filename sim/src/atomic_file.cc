@@ -1,4 +1,4 @@
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 
 #include <cerrno>
 #include <cstring>
@@ -7,7 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace levyswarm::cli {
+namespace levyswarm::sim {
 
 namespace {
 std::runtime_error io_error(const std::filesystem::path& p, const char* what) {
@@ -57,4 +57,4 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view t
   f.commit();
 }
 
-}  // namespace levyswarm::cli
+}  // namespace levyswarm::sim

@@ -1,6 +1,6 @@
 // Compiled as C++17: websocketpp 0.8.2 (Debian 12) does not compile as C++20.
 #define ASIO_STANDALONE
-#include "web_server.h"
+#include "levyswarm/view/web_server.h"
 
 #include <mutex>
 #include <set>

@@ -22,6 +22,8 @@
 #include "levyswarm/bus/sample_check.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
+#include "levyswarm/sim/lockstep.h"
+#include "lockstep_inbox.h"
 #include "levyswarm_msgs/msg/ArenaPubSubTypes.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
 #include "levyswarm_msgs/msg/GroundTruthPubSubTypes.h"
@@ -72,255 +74,64 @@ class SeenParticipants : public dds::DomainParticipantListener {
   std::map<std::string, int> seen_;
 };
 
-// Everything the bus's threads hand to the step loop, under one mutex.
-class Inbox : public dds::DataReaderListener, public dds::DataWriterListener {
+// Hands what the bus's threads receive to the lockstep inbox: a robot's endpoints by pointer.
+class InboxListener : public dds::DataReaderListener, public dds::DataWriterListener {
  public:
-  Inbox(const std::vector<bool>& simulated, int64_t dt_ns)
-      : dt_ns_(dt_ns),
-        simulated_(simulated),
-        cmd_matched_(simulated.size(), 0),
-        sensors_matched_(simulated.size(), 0),
-        have_(simulated.size(), false),
-        commands_(simulated.size()) {}
+  InboxListener(LockstepInbox& inbox, int64_t dt_ns) : inbox_(inbox), dt_ns_(dt_ns) {}
 
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
   void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
 
   void on_subscription_matched(dds::DataReader* r,
                                const dds::SubscriptionMatchedStatus& s) override {
-    std::lock_guard lock(mutex_);
     if (auto it = reader_robot_.find(r); it != reader_robot_.end())
-      cmd_matched_[it->second] = s.current_count;
-    cv_.notify_all();  // also wakes a step waiting for a robot that just left
+      inbox_.set_cmd_matched(it->second, s.current_count);
   }
   void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
-    std::lock_guard lock(mutex_);
     if (auto it = writer_robot_.find(w); it != writer_robot_.end())
-      sensors_matched_[it->second] = s.current_count;
-    cv_.notify_all();
+      inbox_.set_sensors_matched(it->second, s.current_count);
   }
 
   void on_data_available(dds::DataReader* r) override {
     auto it = reader_robot_.find(r);
     if (it == reader_robot_.end()) return;
-    const int robot = it->second;
     geometry_msgs::msg::TwistStamped msg;
     dds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       uint64_t k = 0;
       const bus::CommandVerdict verdict = bus::check_command(msg, dt_ns_, k);
-      std::lock_guard lock(mutex_);
-      // A bad command never reaches the physics; the robot is held for the step instead.
-      if (verdict != bus::CommandVerdict::kAccepted) {
-        ++rejected_by_[static_cast<std::size_t>(verdict)];
-        // A bad answer to the open step is still its answer: held, and not waited for.
-        if (verdict != bus::CommandVerdict::kBadStamp && waiting_ && k == waiting_step_ &&
-            !have_[robot]) {
-          commands_[robot] = world::BodyCommand{};
-          commands_[robot].held = true;
-          have_[robot] = true;
-          if (--outstanding_ == 0) cv_.notify_all();
-        }
-        continue;
-      }
-      // A command answers exactly one step, once.
-      if (k != waiting_step_ || !waiting_ || have_[robot]) {
-        ++stale_;
-        continue;
-      }
-      const auto& t = msg.twist();
+      const auto& tw = msg.twist();
       world::BodyCommand c;
-      c.linear_mps = t.linear().x();
-      c.angular_radps = t.angular().z();
-      c.vertical_mps = t.linear().z();
-      commands_[robot] = c;
-      have_[robot] = true;
-      // Wake the step loop once per step, not once per command: with 100 robots that is 99
-      // context switches fewer on a machine whose cores are busy with the agents.
-      if (--outstanding_ == 0) cv_.notify_all();
+      c.linear_mps = tw.linear().x();
+      c.angular_radps = tw.angular().z();
+      c.vertical_mps = tw.linear().z();
+      inbox_.offer(it->second, verdict, k, c);
     }
   }
 
   void take_beacons(dds::DataReader* r) {
     levyswarm_msgs::msg::BeaconStates msg;
     dds::SampleInfo info;
-    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      std::lock_guard lock(mutex_);
-      beacons_ = msg;
-      have_beacons_ = true;
-      cv_.notify_all();
-    }
+    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) inbox_.offer_beacons(msg);
   }
 
   // Takes the robot's current match counts from its endpoints (matches made before the
   // listener was set were never called back).
   void sync_matches(dds::DataWriter* sensors, dds::DataReader* cmd, int robot) {
-    std::lock_guard lock(mutex_);
     dds::PublicationMatchedStatus p;
     dds::SubscriptionMatchedStatus s;
     sensors->get_publication_matched_status(p);
     cmd->get_subscription_matched_status(s);
-    sensors_matched_[static_cast<std::size_t>(robot)] = p.current_count;
-    cmd_matched_[static_cast<std::size_t>(robot)] = s.current_count;
-    cv_.notify_all();
-  }
-
-  // Which of a robot's two topics are matched: bit 0 its commands, bit 1 its sensors.
-  int matched_topics(int robot) {
-    std::lock_guard lock(mutex_);
-    const auto i = static_cast<std::size_t>(robot);
-    return (cmd_matched_[i] > 0 ? 1 : 0) | (sensors_matched_[i] > 0 ? 2 : 0);
-  }
-
-  // Robots whose cmd reader or sensors writer is not matched yet (empty: all present).
-  std::vector<int> missing_robots() {
-    std::lock_guard lock(mutex_);
-    return missing_nts();
-  }
-
-  // Waits until every simulated robot's two topics and the beacon are matched; gives up after
-  // patience without any of them newly matched. Patience runs from the last progress, not from
-  // the start: 200 agent processes start in waves for half a minute on a 2-core host, longer
-  // under load (one run here had its last two waves unstarted when a fixed 60 s ran out).
-  bool wait_discovery(Clock::duration patience, const std::atomic<bool>& stop) {
-    std::unique_lock lock(mutex_);
-    int progress = -1;
-    auto deadline = Clock::now() + patience;
-    for (;;) {
-      // Fewer missing is progress; the beacon counts as one (1: everyone is here).
-      const int present = (have_beacons_ ? 1 : 0) - static_cast<int>(missing_nts().size());
-      if (present == 1) return true;
-      if (present > progress) {
-        progress = present;
-        deadline = Clock::now() + patience;
-      }
-      if (stop || Clock::now() >= deadline) return false;
-      cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
-    }
-  }
-
-  // missing_robots with mutex_ held.
-  std::vector<int> missing_nts() const {
-    std::vector<int> missing;
-    for (std::size_t i = 0; i < cmd_matched_.size(); ++i)
-      if (simulated_[i] && (cmd_matched_[i] <= 0 || sensors_matched_[i] <= 0))
-        missing.push_back(static_cast<int>(i));
-    return missing;
-  }
-
-  bool has_beacons() {
-    std::lock_guard lock(mutex_);
-    return have_beacons_;
-  }
-
-  // Opens step k for commands.
-  void expect(uint64_t k) {
-    std::lock_guard lock(mutex_);
-    waiting_step_ = k;
-    waiting_ = true;
-    std::fill(have_.begin(), have_.end(), false);
-    outstanding_ = static_cast<std::size_t>(std::count(simulated_.begin(), simulated_.end(), true));
-  }
-
-  // Waits for every command of the open step, until deadline; fills out (held where missing).
-  // Sensors and commands travel best effort: every resend_after (doubling up to 1 s) the robots
-  // still silent are handed to resend, outside the lock, to get their sensors again.
-  uint64_t collect(Clock::time_point deadline, std::chrono::nanoseconds resend_after,
-                   const std::function<void(const std::vector<int>&)>& resend,
-                   std::vector<world::BodyCommand>& out, const std::atomic<bool>& stop) {
-    std::unique_lock lock(mutex_);
-    // A robot whose command writer is gone (crashed, stopped) is not waited for.
-    auto complete = [this] {
-      for (std::size_t i = 0; i < have_.size(); ++i)
-        if (!have_[i] && cmd_matched_[i] > 0) return false;
-      return true;
-    };
-    auto next_resend = Clock::now() + resend_after;
-    std::vector<int> silent;
-    while (!complete() && !stop) {
-      const auto now = Clock::now();
-      if (now >= deadline) break;
-      if (now >= next_resend) {
-        silent.clear();
-        for (std::size_t i = 0; i < have_.size(); ++i)
-          if (!have_[i] && cmd_matched_[i] > 0) silent.push_back(static_cast<int>(i));
-        resends_ += silent.size();
-        lock.unlock();
-        resend(silent);
-        lock.lock();
-        resend_after = std::min<std::chrono::nanoseconds>(2 * resend_after, std::chrono::seconds(1));
-        next_resend = Clock::now() + resend_after;
-        continue;
-      }
-      cv_.wait_until(lock, std::min(deadline, next_resend));
-    }
-    waiting_ = false;
-    uint64_t held = 0;
-    for (std::size_t i = 0; i < have_.size(); ++i) {
-      if (have_[i]) {
-        out[i] = commands_[i];
-      } else {
-        out[i] = world::BodyCommand{};
-        out[i].held = true;
-      }
-      // A real robot's stand-in (not simulated here) is still by design, not held.
-      if (!simulated_[i]) out[i].held = false;
-      if (out[i].held) ++held;
-    }
-    return held;
-  }
-
-  // Waits until the beacon has judged every claim of step k; returns its state.
-  bool wait_closed(uint64_t k, Clock::time_point deadline, levyswarm_msgs::msg::BeaconStates& out,
-                   const std::atomic<bool>& stop) {
-    std::unique_lock lock(mutex_);
-    while (!(have_beacons_ && beacons_.closed() && beacons_.closed_step() >= k)) {
-      if (stop || Clock::now() >= deadline) return false;
-      cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)));
-    }
-    out = beacons_;
-    return true;
-  }
-
-  uint64_t stale() {
-    std::lock_guard lock(mutex_);
-    return stale_;
-  }
-  uint64_t rejected() {
-    std::lock_guard lock(mutex_);
-    return rejected_by_[1] + rejected_by_[2] + rejected_by_[3];
-  }
-  // Rejected commands by CommandVerdict (index 0 unused).
-  std::array<uint64_t, 4> rejected_by() {
-    std::lock_guard lock(mutex_);
-    return rejected_by_;
-  }
-  uint64_t resends() {
-    std::lock_guard lock(mutex_);
-    return resends_;
+    inbox_.set_matches(robot, p.current_count, s.current_count);
   }
 
  private:
+  LockstepInbox& inbox_;
   const int64_t dt_ns_;
-  const std::vector<bool> simulated_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
-  std::vector<int> cmd_matched_;
-  std::vector<int> sensors_matched_;
-  std::vector<bool> have_;
-  std::size_t outstanding_ = 0;  // commands of the open step not yet here
-  std::vector<world::BodyCommand> commands_;
-  uint64_t waiting_step_ = 0;
-  bool waiting_ = false;
-  uint64_t stale_ = 0;
-  uint64_t resends_ = 0;  // sensor frames sent again to robots that had not answered
-  std::array<uint64_t, 4> rejected_by_{};
-  levyswarm_msgs::msg::BeaconStates beacons_;
-  bool have_beacons_ = false;
 };
 
 void fill_sensors(const world::SensorReadings& r, uint64_t k, double dt_s, double control_dt_s,
@@ -424,7 +235,8 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
                                std::to_string(n) + " robots");
     simulated[static_cast<std::size_t>(id)] = true;
   }
-  Inbox inbox(simulated, dt_ns);
+  LockstepInbox inbox(simulated);
+  InboxListener listener(inbox, dt_ns);
   SeenParticipants seen;  // outlives the participant, whose threads call it
   bo.discovery_listener = &seen;
   bus::Participant participant(bo);
@@ -439,20 +251,20 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
     // in three runs was then "missing" for good when the agents started with the world).
     sensors[i] = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i),
                                                                            "lockstep");
-    inbox.index_writer(sensors[i], i);
+    listener.index_writer(sensors[i], i);
     commands[i] = participant.reader<geometry_msgs::msg::TwistStampedPubSubType>(
         bus::cmd_motion_topic(i), "lockstep");
-    inbox.index_reader(commands[i], i);
+    listener.index_reader(commands[i], i);
   }
   for (int i = 0; i < n; ++i) {
     if (!simulated[static_cast<std::size_t>(i)]) continue;
-    sensors[i]->set_listener(&inbox);
-    commands[i]->set_listener(&inbox);
-    inbox.sync_matches(sensors[i], commands[i], i);  // what matched before the listener
+    sensors[i]->set_listener(&listener);
+    commands[i]->set_listener(&listener);
+    listener.sync_matches(sensors[i], commands[i], i);  // what matched before the listener
   }
   // Heard from the reader's first moment: the beacon's first state may be waiting for it.
   participant.subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
-      bus::kBeaconsTopic, "state", [&inbox](dds::DataReader* r) { inbox.take_beacons(r); });
+      bus::kBeaconsTopic, "state", [&listener](dds::DataReader* r) { listener.take_beacons(r); });
   dds::DataWriter* clock = participant.writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
   dds::DataWriter* truth = participant.writer<levyswarm_msgs::msg::GroundTruthPubSubType>(
       bus::kGroundTruthTopic, "events");
@@ -524,28 +336,69 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
   std::vector<double> cycle_ms;  // wall time of each control cycle, per physics step
   Clock::time_point cycle_start;
 
-  world::WorldState state = world::init_state(sc);
-  world::BeaconSet beacons = world::make_beacons(sc);
+  sim::Lockstep core(trial);
   uint64_t claims_accepted = 0, claims_rejected = 0;
-  std::vector<world::SensorReadings> readings;
-  std::vector<world::BodyCommand> body_commands(n);
   // One message per robot, kept for the step: a silent robot gets the very same frame again.
   // Their sequences keep their capacity from step to step.
   std::vector<levyswarm_msgs::msg::Sensors> sensors_msgs(n);
   levyswarm_msgs::msg::GroundTruth truth_msg;
   levyswarm_msgs::msg::BeaconStates beacon_msg;
   rosgraph_msgs::msg::Clock clock_msg;
-  const auto max_steps = static_cast<uint64_t>(std::ceil(cfg.max_time_s / cfg.dt_s - 1e-9));
-  const double control_dt_s = cfg.dt_s * period;
+  const double control_dt_s = core.control_dt_s();
   uint64_t held = 0;
   std::map<int, sim::HeldRobot> held_by_robot;
   uint64_t last_control = 0;
   bool any_control = false;
 
+  // The brains answer on the bus: every simulated robot's frame out, its command back (or held
+  // at the deadline); claims go to the beacon service, whose verdict arrives before the next step.
+  const auto resend = [&](const std::vector<int>& silent) {
+    for (int i : silent) sensors[i]->write(&sensors_msgs[i]);
+  };
+  const sim::Lockstep::Decide ask = [&](const std::vector<world::SensorReadings>& readings,
+                                        std::vector<world::BodyCommand>& body_commands) {
+    const world::WorldState& state = core.state();
+    const uint64_t k = state.step;
+    const auto now = Clock::now();
+    if (k > 0) cycle_ms.push_back(std::chrono::duration<double, std::milli>(now - cycle_start).count() / period);
+    cycle_start = now;
+    inbox.expect(k);
+    truth_msg.step(k);
+    truth_msg.time(state.time_s);
+    truth_msg.header().stamp(bus::step_stamp(k, cfg.dt_s));
+    truth_msg.bodies().resize(n);
+    for (int i = 0; i < n; ++i) {
+      auto& b = truth_msg.bodies()[i];
+      b.id(i);
+      b.x(state.bodies[i].x_m);
+      b.y(state.bodies[i].y_m);
+      b.z(state.bodies[i].z_m);
+      b.yaw(state.bodies[i].yaw_rad);
+    }
+    truth->write(&truth_msg);
+    for (int i = 0; i < n; ++i) {
+      if (!simulated[static_cast<std::size_t>(i)]) continue;
+      fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, frame_ids[i],
+                   sensors_msgs[i]);
+      sensors[i]->write(&sensors_msgs[i]);
+    }
+    held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), seconds(o.resend_after_s),
+                          resend, body_commands, stop);
+    for (int i = 0; i < n; ++i) {
+      if (!body_commands[i].held) continue;
+      auto [it, first] = held_by_robot.try_emplace(i);
+      if (first) it->second.first_held_s = state.time_s;
+      it->second.held_steps += static_cast<uint64_t>(period);
+      it->second.last_held_s = state.time_s;
+    }
+    last_control = k;
+    any_control = true;
+  };
+
   const auto wall_start = Clock::now();
   for (;;) {
     if (stop) break;
-    const uint64_t k = state.step;
+    const uint64_t k = core.state().step;
     // The claims of the last control step are judged before anything else depends on them.
     if (any_control && k == last_control + 1) {
       if (!inbox.wait_closed(last_control, Clock::now() + seconds(o.beacon_timeout_s), beacon_msg,
@@ -556,51 +409,11 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
                                  std::to_string(last_control) + " within " +
                                  std::to_string(o.beacon_timeout_s) + " s");
       }
-      beacons = beacons_from(sc, beacon_msg, claims_accepted, claims_rejected);
+      core.set_beacons(beacons_from(sc, beacon_msg, claims_accepted, claims_rejected));
     }
-    if (beacons.all_found() || k >= max_steps) break;
-
-    if (sim::is_control_step(k, period)) {
-      const auto now = Clock::now();
-      if (k > 0) cycle_ms.push_back(std::chrono::duration<double, std::milli>(now - cycle_start).count() / period);
-      cycle_start = now;
-      world::sense_all(sc, state, beacons, readings);
-      inbox.expect(k);
-      truth_msg.step(k);
-      truth_msg.time(state.time_s);
-      truth_msg.header().stamp(bus::step_stamp(k, cfg.dt_s));
-      truth_msg.bodies().resize(n);
-      for (int i = 0; i < n; ++i) {
-        auto& b = truth_msg.bodies()[i];
-        b.id(i);
-        b.x(state.bodies[i].x_m);
-        b.y(state.bodies[i].y_m);
-        b.z(state.bodies[i].z_m);
-        b.yaw(state.bodies[i].yaw_rad);
-      }
-      truth->write(&truth_msg);
-      for (int i = 0; i < n; ++i) {
-        if (!simulated[static_cast<std::size_t>(i)]) continue;
-        fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, frame_ids[i],
-                     sensors_msgs[i]);
-        sensors[i]->write(&sensors_msgs[i]);
-      }
-      auto resend = [&](const std::vector<int>& silent) {
-        for (int i : silent) sensors[i]->write(&sensors_msgs[i]);
-      };
-      held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), seconds(o.resend_after_s),
-                            resend, body_commands, stop);
-      for (int i = 0; i < n; ++i) {
-        if (!body_commands[i].held) continue;
-        auto [it, first] = held_by_robot.try_emplace(i);
-        if (first) it->second.first_held_s = state.time_s;
-        it->second.held_steps += static_cast<uint64_t>(period);
-        it->second.last_held_s = state.time_s;
-      }
-      last_control = k;
-      any_control = true;
-    }
-    world::step(sc, state, body_commands);
+    if (core.finished()) break;
+    core.step(ask);
+    const world::WorldState& state = core.state();
     if (o.pace > 0) {
       const auto due = wall_start + seconds(state.time_s / o.pace);
       while (!stop && Clock::now() < due)
@@ -614,17 +427,15 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
     clock_msg.clock(bus::step_stamp(state.step, cfg.dt_s));
     clock->write(&clock_msg);
     if (o.on_step) o.on_step(state);
-    if (o.on_progress && state.step % 250 == 0)
-      o.on_progress({state.step, state.time_s, cfg.max_time_s, beacons.found_count(),
-                     static_cast<int>(beacons.targets().size())});
+    if (o.on_progress && state.step % 250 == 0) o.on_progress(core.progress());
   }
   const auto wall_end = Clock::now();
-  publish_status(bus::RunPhase::kFinished, state.step);
+  publish_status(bus::RunPhase::kFinished, core.state().step);
   // Every brain and the beacon stop on this sample; on a lossy link it may need a resend, which
   // only a live writer makes, so the world waits (bounded) for them to acknowledge it.
   status->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   if (o.on_timing) {
-    timing.steps = state.step;
+    timing.steps = core.state().step;
     timing.resends = inbox.resends();
     timing.loop_s = std::chrono::duration<double>(wall_end - wall_start).count();
     if (!cycle_ms.empty()) {
@@ -635,16 +446,8 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
     o.on_timing(timing);
   }
 
-  sim::RunResult r;
-  r.seed = sc.seed;
-  r.robots = n;
-  r.targets = static_cast<int>(beacons.targets().size());
-  r.strategy = trial.strategy;
-  r.mode = "distributed";
-  r.steps = state.step;
-  r.sim_time_s = state.time_s;
-  r.wall_time_s = std::chrono::duration<double>(wall_end - wall_start).count();
-  sim::fill_outcome(beacons, r);
+  sim::RunResult r =
+      core.result("distributed", std::chrono::duration<double>(wall_end - wall_start).count());
   r.claims_accepted = claims_accepted;
   r.claims_rejected = claims_rejected;
   r.held_commands = held;
@@ -659,7 +462,6 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
                    by[static_cast<std::size_t>(bus::CommandVerdict::kNonFinite)],
                    by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox.stale()});
   }
-  r.state_hash = sim::final_hash(state, beacons);
   return r;
 }
 

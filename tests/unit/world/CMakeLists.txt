@@ -10,3 +10,5 @@ levyswarm_add_test(NAME world_underwater_world_test SOURCES underwater_world_tes
 levyswarm_add_test(NAME world_line_of_sight_test SOURCES line_of_sight_test.cc LIBS levyswarm::world levyswarm::beacon)
 # Brute force over internal geometry (world/src), as the geometry test.
 target_include_directories(world_line_of_sight_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../world/src)
+# The world process's lockstep inbox: deadlines, resends, held robots (no DDS in the loop).
+levyswarm_add_test(NAME world_lockstep_inbox_test SOURCES lockstep_inbox_test.cc LIBS levyswarm::world_node)

@@ -1,0 +1,56 @@
+#include "levyswarm/sim/lockstep.h"
+
+#include <cmath>
+#include <utility>
+
+namespace levyswarm::sim {
+
+Lockstep::Lockstep(const Trial& trial)
+    : trial_(trial),
+      beacons_(world::make_beacons(trial.scenario)),
+      state_(world::init_state(trial.scenario)),
+      max_steps_(static_cast<uint64_t>(
+          std::ceil(trial.scenario.config.max_time_s / trial.scenario.config.dt_s - 1e-9))),
+      commands_(trial.scenario.robot_starts.size()) {}
+
+void Lockstep::step(const Decide& decide) {
+  const world::Scenario& sc = trial_.scenario;
+  if (at_control_step()) {
+    world::sense_all(sc, state_, beacons_, readings_);
+    decide(readings_, commands_);
+  }
+  world::step(sc, state_, commands_);
+}
+
+void Lockstep::claim(int robot, int32_t target_id) {
+  const auto& cfg = trial_.scenario.config;
+  const auto& body = state_.bodies[static_cast<std::size_t>(robot)];
+  if (cfg.underwater.enabled)
+    beacons_.claim_3d(robot, target_id, body.x_m, body.y_m, body.z_m, state_.step, state_.time_s,
+                      cfg.targets.sensing_range_m);
+  else
+    beacons_.claim(robot, target_id, body.x_m, body.y_m, state_.step, state_.time_s,
+                   cfg.targets.sensing_range_m);
+}
+
+Progress Lockstep::progress() const {
+  return {state_.step, state_.time_s, trial_.scenario.config.max_time_s, beacons_.found_count(),
+          static_cast<int>(beacons_.targets().size())};
+}
+
+RunResult Lockstep::result(std::string mode, double wall_time_s) const {
+  RunResult r;
+  r.seed = trial_.scenario.seed;
+  r.robots = robots();
+  r.targets = static_cast<int>(beacons_.targets().size());
+  r.strategy = trial_.strategy;
+  r.mode = std::move(mode);
+  r.steps = state_.step;
+  r.sim_time_s = state_.time_s;
+  r.wall_time_s = wall_time_s;
+  fill_outcome(beacons_, r);
+  r.state_hash = final_hash(state_, beacons_);
+  return r;
+}
+
+}  // namespace levyswarm::sim

@@ -1,0 +1,111 @@
+#include "levyswarm/sim/lockstep.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "levyswarm/agents/rng.h"
+#include "levyswarm/sim/embedded_run.h"
+
+namespace levyswarm::sim {
+namespace {
+
+Trial small_trial(int period) {
+  config::RunConfig run = config::parse_run_config(
+      "robots: 3\ntargets: 2\nmax_time_s: 2\nobstacles: {count: 4}\n", "small.yaml");
+  run.seed = 5;
+  run.control_period_steps = period;
+  return make_trial(run);
+}
+
+TEST(Lockstep, DecideIsAskedAtControlStepsOnlyWithTheStateOfThatStep) {
+  const Trial trial = small_trial(3);
+  Lockstep dut(trial);
+  std::vector<uint64_t> asked;
+  const Lockstep::Decide decide = [&](const std::vector<world::SensorReadings>& readings,
+                                      std::vector<world::BodyCommand>& commands) {
+    asked.push_back(dut.state().step);
+    EXPECT_EQ(readings.size(), 3u);
+    EXPECT_EQ(commands.size(), 3u);
+    for (const auto& r : readings) EXPECT_EQ(r.step, dut.state().step);
+  };
+  for (int i = 0; i < 7; ++i) dut.step(decide);
+  EXPECT_EQ(dut.state().step, 7u);
+  EXPECT_EQ(asked, (std::vector<uint64_t>{0, 3, 6}));
+}
+
+TEST(Lockstep, CommandsHoldBetweenControlSteps) {
+  const Trial trial = small_trial(4);
+  Lockstep moving(trial), still(trial);
+  const Lockstep::Decide go = [](const std::vector<world::SensorReadings>&,
+                                 std::vector<world::BodyCommand>& commands) {
+    for (auto& c : commands) c.linear_mps = 0.2;
+  };
+  const Lockstep::Decide stop = [](const std::vector<world::SensorReadings>&,
+                                   std::vector<world::BodyCommand>&) {};
+  for (int i = 0; i < 4; ++i) {
+    moving.step(go);
+    still.step(stop);
+  }
+  EXPECT_NE(world::state_hash(moving.state()), world::state_hash(still.state()));
+  const auto& a = moving.state().bodies[0];
+  const auto& b = world::init_state(trial.scenario).bodies[0];
+  EXPECT_GT(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 0.2 * 3 * trial.scenario.config.dt_s)
+      << "the command of step 0 moved the body on steps 1-3 as well";
+}
+
+TEST(Lockstep, ClaimsAreJudgedAgainstTheGroundTruthOfTheirStep) {
+  const Trial trial = small_trial(1);
+  Lockstep dut(trial);
+  // A robot far from every target claims one: rejected, counted, not found.
+  dut.step([&](const std::vector<world::SensorReadings>&, std::vector<world::BodyCommand>&) {
+    dut.claim(0, 0);
+  });
+  EXPECT_FALSE(dut.beacons().targets()[0].found);
+  const RunResult r = dut.result("embedded", 0.0);
+  EXPECT_EQ(r.claims_rejected, 1u);
+  EXPECT_EQ(r.steps, 1u);
+}
+
+TEST(Lockstep, TheTimeLimitFinishesTheRun) {
+  const Trial trial = small_trial(1);
+  Lockstep dut(trial);
+  const Lockstep::Decide none = [](const std::vector<world::SensorReadings>&,
+                                   std::vector<world::BodyCommand>&) {};
+  uint64_t steps = 0;
+  while (!dut.finished()) {
+    dut.step(none);
+    ++steps;
+  }
+  EXPECT_NEAR(dut.state().time_s, 2.0, trial.scenario.config.dt_s);
+  EXPECT_EQ(dut.result("embedded", 0.0).steps, steps);
+  EXPECT_FALSE(dut.result("embedded", 0.0).all_found);
+}
+
+TEST(Lockstep, TheEmbeddedRunIsThisCoreDrivenByTheControllers) {
+  const Trial trial = small_trial(2);
+  const RunResult embedded = run_embedded(trial);
+  // The same step, driven here by hand with the same brains, gives the same hash.
+  Lockstep dut(trial);
+  const int n = dut.robots();
+  std::vector<agents::ControllerState> brains(n);
+  std::vector<Rng> rngs;
+  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  while (!dut.finished())
+    dut.step([&](const std::vector<world::SensorReadings>& readings,
+                 std::vector<world::BodyCommand>& commands) {
+      for (int i = 0; i < n; ++i) {
+        const auto cmd = agents::step(trial.controller, brains[i],
+                                      to_frame(readings[i], trial.scenario.config.ir.max_range_m),
+                                      dut.control_dt_s(), rngs[i]);
+        commands[i] = to_body_command(cmd);
+        if (cmd.claim_target) dut.claim(i, *cmd.claim_target);
+      }
+    });
+  EXPECT_EQ(dut.result("embedded", 0.0).state_hash, embedded.state_hash);
+  EXPECT_EQ(dut.result("embedded", 0.0).steps, embedded.steps);
+}
+
+}  // namespace
+}  // namespace levyswarm::sim

@@ -1,0 +1,218 @@
+#include "lockstep_inbox.h"
+
+#include <atomic>
+#include <chrono>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace levyswarm::world_node {
+namespace {
+
+using Clock = LockstepInbox::Clock;
+using std::chrono::milliseconds;
+using Verdict = bus::CommandVerdict;
+
+world::BodyCommand forward(double v) {
+  world::BodyCommand c;
+  c.linear_mps = v;
+  return c;
+}
+
+// Two simulated robots, both with their topics matched.
+void match_both(LockstepInbox& dut) {
+  dut.set_matches(0, 1, 1);
+  dut.set_matches(1, 1, 1);
+}
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+const auto kNoResend = [](const std::vector<int>&) {};
+
+TEST(LockstepInbox, ResendIntervalDoublesUpToOneSecond) {
+  std::vector<long> ms;
+  std::chrono::nanoseconds d = milliseconds(50);
+  for (int i = 0; i < 7; ++i) {
+    d = next_resend_interval(d);
+    ms.push_back(static_cast<long>(std::chrono::duration_cast<milliseconds>(d).count()));
+  }
+  EXPECT_EQ(ms, (std::vector<long>{100, 200, 400, 800, 1000, 1000, 1000}));
+}
+
+TEST(LockstepInbox, EveryAnswerInEndsTheWaitAtOnce) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(3);
+  dut.offer(0, Verdict::kAccepted, 3, forward(0.1));
+  dut.offer(1, Verdict::kAccepted, 3, forward(0.2));
+  std::vector<world::BodyCommand> out(2);
+  const auto start = Clock::now();
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
+  EXPECT_LT(seconds_since(start), 1.0);
+  EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.1);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.2);
+  EXPECT_FALSE(out[0].held || out[1].held);
+}
+
+TEST(LockstepInbox, ASilentRobotIsHeldAtTheDeadline) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(0);
+  dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
+  std::vector<world::BodyCommand> out(2, forward(9.0));
+  const auto start = Clock::now();
+  EXPECT_EQ(dut.collect(Clock::now() + milliseconds(100), milliseconds(5000), kNoResend, out, stop), 1u);
+  const double waited = seconds_since(start);
+  EXPECT_GE(waited, 0.1);
+  EXPECT_LT(waited, 3.0);
+  EXPECT_FALSE(out[0].held);
+  EXPECT_TRUE(out[1].held);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.0);  // a held robot stands still
+}
+
+TEST(LockstepInbox, SilentRobotsAreResentToOnTheDoublingSchedule) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(7);
+  dut.offer(0, Verdict::kAccepted, 7, forward(0.3));
+  std::vector<Clock::time_point> calls;
+  const auto start = Clock::now();
+  std::vector<world::BodyCommand> out(2);
+  // Resends at >= 20, +40, +80, +160 ms (300 ms in all); a fifth would come after 620 ms.
+  dut.collect(start + milliseconds(350), milliseconds(20),
+              [&](const std::vector<int>& silent) {
+                EXPECT_EQ(silent, std::vector<int>{1});
+                calls.push_back(Clock::now());
+              },
+              out, stop);
+  ASSERT_GE(calls.size(), 1u);
+  EXPECT_LE(calls.size(), 4u);
+  EXPECT_GE(calls[0] - start, milliseconds(20));
+  for (std::size_t j = 1; j < calls.size(); ++j)
+    EXPECT_GE(calls[j] - calls[j - 1], milliseconds(20 << j)) << "resend " << j;
+  EXPECT_EQ(dut.resends(), calls.size());
+}
+
+TEST(LockstepInbox, AnAnswerToAResentFrameEndsTheWait) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(2);
+  dut.offer(0, Verdict::kAccepted, 2, forward(0.3));
+  int resends = 0;
+  std::vector<world::BodyCommand> out(2);
+  const auto start = Clock::now();
+  const uint64_t held = dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(10),
+                                    [&](const std::vector<int>&) {
+                                      ++resends;
+                                      dut.offer(1, Verdict::kAccepted, 2, forward(0.4));
+                                    },
+                                    out, stop);
+  EXPECT_EQ(held, 0u);
+  EXPECT_EQ(resends, 1);
+  EXPECT_LT(seconds_since(start), 5.0);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.4);
+}
+
+TEST(LockstepInbox, ARobotWhoseCommandWriterIsGoneIsHeldWithoutWaiting) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.set_cmd_matched(1, 0);
+  dut.expect(0);
+  dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
+  std::vector<world::BodyCommand> out(2);
+  const auto start = Clock::now();
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 1u);
+  EXPECT_LT(seconds_since(start), 5.0);
+  EXPECT_TRUE(out[1].held);
+  EXPECT_EQ(dut.missing_robots(), std::vector<int>{1});
+  EXPECT_EQ(dut.matched_topics(1), 2);  // its sensors reader is still there
+}
+
+TEST(LockstepInbox, ARejectedAnswerToTheOpenStepHoldsTheRobotAndIsCounted) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(4);
+  dut.offer(0, Verdict::kAccepted, 4, forward(0.3));
+  dut.offer(1, Verdict::kNonFinite, 4, forward(0.5));
+  std::vector<world::BodyCommand> out(2);
+  const auto start = Clock::now();
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 1u);
+  EXPECT_LT(seconds_since(start), 5.0);
+  EXPECT_TRUE(out[1].held);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.0);
+  EXPECT_EQ(dut.rejected(), 1u);
+  EXPECT_EQ(dut.rejected_by()[static_cast<std::size_t>(Verdict::kNonFinite)], 1u);
+}
+
+TEST(LockstepInbox, CommandsForAnotherStepAndDuplicatesAreStale) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(5);
+  dut.offer(0, Verdict::kAccepted, 4, forward(0.1));  // late, for the last step
+  dut.offer(0, Verdict::kAccepted, 5, forward(0.2));
+  dut.offer(0, Verdict::kAccepted, 5, forward(0.7));  // a second answer
+  dut.offer(1, Verdict::kAccepted, 5, forward(0.3));
+  std::vector<world::BodyCommand> out(2);
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
+  EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.2);
+  EXPECT_EQ(dut.stale(), 2u);
+  // After collect the step is closed: a command for it is stale too.
+  dut.offer(1, Verdict::kAccepted, 5, forward(0.3));
+  EXPECT_EQ(dut.stale(), 3u);
+}
+
+TEST(LockstepInbox, ARealRobotsStandInIsNeitherWaitedForNorHeld) {
+  LockstepInbox dut({true, false});
+  dut.set_matches(0, 1, 1);
+  std::atomic<bool> stop{false};
+  EXPECT_TRUE(dut.missing_robots().empty());
+  dut.expect(0);
+  dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
+  std::vector<world::BodyCommand> out(2);
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
+  EXPECT_FALSE(out[1].held);
+}
+
+TEST(LockstepInbox, TheBeaconsVerdictIsWaitedForUntilItsDeadline) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  levyswarm_msgs::msg::BeaconStates got;
+  auto start = Clock::now();
+  EXPECT_FALSE(dut.wait_closed(3, Clock::now() + milliseconds(50), got, stop));
+  EXPECT_GE(seconds_since(start), 0.05);
+  levyswarm_msgs::msg::BeaconStates m;
+  m.closed(true);
+  m.closed_step(3);
+  m.claims_accepted(2);
+  dut.offer_beacons(m);
+  EXPECT_TRUE(dut.has_beacons());
+  EXPECT_TRUE(dut.wait_closed(3, Clock::now() + milliseconds(50), got, stop));
+  EXPECT_EQ(got.claims_accepted(), 2u);
+  start = Clock::now();
+  EXPECT_FALSE(dut.wait_closed(4, Clock::now() + milliseconds(50), got, stop));
+  EXPECT_GE(seconds_since(start), 0.05);
+}
+
+TEST(LockstepInbox, DiscoveryEndsWhenEveryRobotAndTheBeaconAreHere) {
+  LockstepInbox dut({true, true});
+  std::atomic<bool> stop{false};
+  dut.set_matches(0, 1, 1);
+  EXPECT_FALSE(dut.wait_discovery(milliseconds(50), stop));
+  dut.set_matches(1, 1, 1);
+  EXPECT_FALSE(dut.wait_discovery(milliseconds(50), stop));  // the beacon is still missing
+  dut.offer_beacons(levyswarm_msgs::msg::BeaconStates{});
+  EXPECT_TRUE(dut.wait_discovery(milliseconds(50), stop));
+}
+
+}  // namespace
+}  // namespace levyswarm::world_node

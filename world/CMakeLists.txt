@@ -15,6 +15,6 @@ add_library(levyswarm::world ALIAS levyswarm_world)
 target_include_directories(levyswarm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_world
-  PUBLIC levyswarm::rng levyswarm::beacon
+  PUBLIC levyswarm::rng levyswarm::sensor_frame levyswarm::beacon
   PRIVATE PkgConfig::BULLET Threads::Threads)
 levyswarm_warnings(levyswarm_world)

@@ -1,4 +1,5 @@
 #include "levyswarm/agents/controller.h"
+#include "levyswarm/agents/angles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,11 +41,6 @@ PheromoneModel pheromone_model_from_string(std::string_view name) {
 }
 
 namespace {
-
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a;
-}
 
 bool finite_all(double a, double b, double c) {
   return std::isfinite(a) && std::isfinite(b) && std::isfinite(c);

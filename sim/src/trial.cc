@@ -26,12 +26,8 @@ agents::SensorFrame to_frame(const world::SensorReadings& r, double ir_max_range
   f.time_s = r.time_s;
   f.ir_ranges_m = r.ir_ranges_m;
   f.ir_max_range_m = ir_max_range_m;
-  f.neighbours.reserve(r.neighbours.size());
-  for (const auto& n : r.neighbours)
-    f.neighbours.push_back({n.id, n.range_m, n.bearing_rad, n.elevation_rad});
-  f.beacons.reserve(r.beacons.size());
-  for (const auto& b : r.beacons)
-    f.beacons.push_back({b.target_id, b.range_m, b.bearing_rad, b.elevation_rad, b.repelling});
+  f.neighbours = r.neighbours;  // one reading type on both sides (agents/sensor_frame.h)
+  f.beacons = r.beacons;
   f.clearance_below_m = r.clearance_below_m;
   f.clearance_above_m = r.clearance_above_m;
   return f;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "levyswarm/agents/angles.h"
 #include "levyswarm/world/scenario.h"
 
 namespace levyswarm::world::internal {
@@ -87,7 +88,6 @@ double fast_atan2(double y, double x);
 /// four lanes at a time where the CPU has AVX2 (checked at run time), else one at a time.
 void body_bearings(double c, double s, const double* dx, const double* dy, double* out, int n);
 
-/// Wraps an angle to (-pi, pi].
-double wrap_angle(double a);
+using levyswarm::wrap_angle;  // levyswarm/agents/angles.h
 
 }  // namespace levyswarm::world::internal

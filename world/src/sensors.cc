@@ -357,8 +357,10 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
                 : sensing;
     if (d2 > radius * radius) continue;
     if (!t.found && hide_targets && occluded(ph, s, me.x_m, me.y_m, t.x_m, t.y_m)) continue;
-    out.beacons.push_back(
-        {t.id, std::sqrt(d2), internal::fast_atan2(cy * dy - sy * dx, cy * dx + sy * dy), t.found});
+    out.beacons.push_back({.target_id = t.id,
+                           .range_m = std::sqrt(d2),
+                           .bearing_rad = internal::fast_atan2(cy * dy - sy * dx, cy * dx + sy * dy),
+                           .repelling = t.found});
   }
 
   if (has_noise(c)) {

@@ -4,28 +4,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "levyswarm/agents/sensor_frame.h"
 #include "levyswarm/world/beacon.h"
 #include "levyswarm/world/scenario.h"
 #include "levyswarm/world/world.h"
 
 namespace levyswarm::world {
 
-/// Another robot within communication range (and in sight, with line_of_sight).
-struct NeighbourReading {
-  int32_t id = -1;           ///< the other robot's id
-  double range_m = 0.0;      ///< centre-to-centre distance, in metres
-  double bearing_rad = 0.0;  ///< direction in the body frame, CCW from forward, in (-pi, pi]
-  double elevation_rad = 0.0;  ///< underwater: above the level heading frame, in radians
-};
-
-/// A target beacon heard by a robot.
-struct BeaconReading {
-  int32_t target_id = -1;
-  double range_m = 0.0;      ///< horizontal distance from the robot's centre, in metres
-  double bearing_rad = 0.0;  ///< direction in the body frame, CCW from forward, in (-pi, pi]
-  bool repelling = false;    ///< true: a found target's pheromone; false: an unfound target
-  double elevation_rad = 0.0;  ///< underwater: above the level heading frame, in radians
-};
+/// A neighbour and a beacon as the brain reads them: one definition, agents/sensor_frame.h (the
+/// world's sensor models fill them; a neighbour is within communication range, and in sight
+/// with line_of_sight).
+using agents::BeaconReading;
+using agents::NeighbourReading;
 
 /// What one robot's sensors read at one step (the payload of rt/robot_<id>/sensors).
 struct SensorReadings {

@@ -18,6 +18,17 @@ double mean_free_path_3d(double target_density_per_m3, double sensing_range_m) {
   return 1.0 / (std::numbers::pi * sensing_range_m * sensing_range_m * target_density_per_m3);
 }
 
+double eq5_delta(double lambda_over_rv) {
+  const double l = std::log(lambda_over_rv);
+  return 1.0 / (l * l);
+}
+
+double unclamped_optimal_mu(double lambda_over_rv) { return 2.0 - eq5_delta(lambda_over_rv); }
+
+double mean_flights(double lambda_over_rv, double mu) {
+  return std::pow(lambda_over_rv, (mu - 1.0) / 2.0);
+}
+
 ExponentChoice optimal_exponent(double lambda_m, double sensing_range_m) {
   if (!(lambda_m > 0.0) || !std::isfinite(lambda_m) || !(sensing_range_m > 0.0) ||
       !std::isfinite(sensing_range_m))
@@ -31,11 +42,11 @@ ExponentChoice optimal_exponent(double lambda_m, double sensing_range_m) {
     c.delta = 2.0 - kMuMin;
     c.clamped = true;
   } else {
-    c.delta = 1.0 / (log_ratio * log_ratio);  // eq. 5
+    c.delta = eq5_delta(c.ratio);
   }
   c.mu = 2.0 - c.delta;  // eq. 4
   c.alpha = c.mu - 1.0;
-  c.mean_flights = std::pow(std::max(c.ratio, 1.0), (c.mu - 1.0) / 2.0);  // eq. 3
+  c.mean_flights = mean_flights(std::max(c.ratio, 1.0), c.mu);
   return c;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "levyswarm/agents/rng.h"
+#include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/agents/step_length.h"
 
 namespace levyswarm::experiment {
@@ -100,13 +101,8 @@ double torus_distance(double ax, double ay, double bx, double by, double side) {
 
 double theory_lambda_m(const TheoryParams& p) { return p.lambda_over_rv * p.sensing_range_m; }
 
-double predicted_optimal_mu(double lambda_over_rv) {
-  const double l = std::log(lambda_over_rv);
-  return 2.0 - 1.0 / (l * l);
-}
-
 double mean_field_eta(double mu, double lambda_m, double r_v) {
-  const double flights = std::pow(lambda_m / r_v, (mu - 1.0) / 2.0);
+  const double flights = agents::mean_flights(lambda_m / r_v, mu);
   // <l> = integral of l P(l) over [r_v, lambda] + lambda P(l > lambda), P(l) = (mu-1) r_v^(mu-1) l^-mu.
   double mean_l;
   if (std::fabs(mu - 2.0) < 1e-9) {

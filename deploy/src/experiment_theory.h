@@ -43,7 +43,4 @@ TheoryResult simulate_viswanathan(const TheoryParams& p, uint64_t seed);
 /// eta = 1 / (N <l>), N = (lambda/r_v)^((mu-1)/2), <l> the mean flight truncated at lambda.
 double mean_field_eta(double mu, double lambda_m, double sensing_range_m);
 
-/// The paper's eqs. 4-5: mu_opt = 2 - 1 / (ln(lambda/r_v))^2.
-double predicted_optimal_mu(double lambda_over_rv);
-
 }  // namespace levyswarm::experiment

@@ -17,6 +17,7 @@
 
 #include "levyswarm/sim/atomic_file.h"
 #include "experiment_theory.h"
+#include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/sim/process_flags.h"
 #include "stats.h"
 
@@ -496,7 +497,7 @@ std::string summarize_dir(const fs::path& dir) {
           best = i;
         }
       }
-      const double mu_opt = predicted_optimal_mu(ratio);
+      const double mu_opt = agents::unclamped_optimal_mu(ratio);
       Json jt;
       jt["lambda_over_rv"] = ratio;
       jt["predicted_mu_opt"] = mu_opt;

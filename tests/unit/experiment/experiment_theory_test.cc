@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "levyswarm/agents/auto_exponent.h"
+
 namespace levyswarm::experiment {
 namespace {
 
@@ -60,7 +62,7 @@ TEST(Theory, BudgetEndsATrialAsCensored) {
 }
 
 TEST(Theory, PredictedOptimumAndMeanField) {
-  EXPECT_NEAR(predicted_optimal_mu(100), 2.0 - 1.0 / std::pow(std::log(100.0), 2), 1e-12);
+  EXPECT_NEAR(agents::unclamped_optimal_mu(100), 2.0 - 1.0 / std::pow(std::log(100.0), 2), 1e-12);
   // The mean-field curve peaks near the predicted optimum (eqs. 4-5 are its approximation).
   double best_mu = 0;
   double best = 0;
@@ -71,7 +73,7 @@ TEST(Theory, PredictedOptimumAndMeanField) {
       best_mu = mu;
     }
   }
-  EXPECT_NEAR(best_mu, predicted_optimal_mu(1000), 0.1);
+  EXPECT_NEAR(best_mu, agents::unclamped_optimal_mu(1000), 0.1);
 }
 
 TEST(Theory, RejectsBadParams) {

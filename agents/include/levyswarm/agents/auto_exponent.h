@@ -24,6 +24,15 @@ double mean_free_path_2d(double target_density_per_m2, double sensing_range_m);
 /// 3D analogue, lambda = 1 / (pi r_v^2 rho), rho per cubic metre.
 double mean_free_path_3d(double target_density_per_m3, double sensing_range_m);
 
+/// Eq. 5: delta = 1 / (ln(lambda / r_v))^2 for the ratio lambda / r_v (> 1).
+double eq5_delta(double lambda_over_rv);
+
+/// Eqs. 4-5 as the paper writes them, without the auto mode's clamp: mu_opt = 2 - delta.
+double unclamped_optimal_mu(double lambda_over_rv);
+
+/// Eq. 3: the mean number of flights between successive targets, (lambda / r_v)^((mu - 1) / 2).
+double mean_flights(double lambda_over_rv, double mu);
+
 /// Eqs. 3-5 for the given lambda and r_v. mu is kept in [kMuMin, 2]; a ratio below e^(1/(2-kMuMin))
 /// gives mu = kMuMin with clamped = true. Throws std::invalid_argument for non-positive inputs.
 ExponentChoice optimal_exponent(double lambda_m, double sensing_range_m);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -41,6 +42,21 @@ int main(int argc, char** argv) {
   CLI::App* replay_cmd = levyswarm::cli::add_replay(app, replay);
   levyswarm::cli::KeysOptions keys;
   CLI::App* keys_cmd = levyswarm::cli::add_keys(app, keys);
+  // A word that names no subcommand is named back in one line, before CLI11 reads the rest
+  // (which would print the whole help for `frobnicate --help`, and exit 0).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      found = found || sub->check_name(argv[1]);
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!found) {
+      std::fprintf(stderr, "levyswarm: unknown subcommand '%s' (one of: %s; see levyswarm --help)\n",
+                   argv[1], known.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

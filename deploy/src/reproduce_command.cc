@@ -24,15 +24,15 @@ using Json = nlohmann::json;
 
 const std::vector<ReproduceItem>& reproduce_items() {
   static const std::vector<ReproduceItem> items = {
-      {"fig8", "the paper's Fig. 8: search time vs targets, 10 robots"},
-      {"fig9", "the paper's Fig. 9: search time vs robots, 8 targets"},
-      {"alpha", "the Levy exponent alpha"},
-      {"theory", "Viswanathan's idealised search, eta vs mu"},
-      {"pheromone", "sensitivity: pheromone model x radius"},
-      {"decay", "sensitivity: a fading pheromone's half-life"},
-      {"field", "sensitivity: the potential field's k_rep x rho_0"},
-      {"fl_step", "sensitivity: the fixed-length baseline's step"},
-      {"occlusion", "sensitivity: line of sight on or off"},
+      {"fig8", "the paper's Fig. 8: search time vs targets, 10 robots", "", "", ""},
+      {"fig9", "the paper's Fig. 9: search time vs robots, 8 targets", "", "", ""},
+      {"alpha", "the Levy exponent alpha", "", "", ""},
+      {"theory", "Viswanathan's idealised search, eta vs mu", "", "", ""},
+      {"pheromone", "sensitivity: pheromone model x radius", "", "", ""},
+      {"decay", "sensitivity: a fading pheromone's half-life", "", "", ""},
+      {"field", "sensitivity: the potential field's k_rep x rho_0", "", "", ""},
+      {"fl_step", "sensitivity: the fixed-length baseline's step", "", "", ""},
+      {"occlusion", "sensitivity: line of sight on or off", "", "", ""},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
   };

@@ -328,7 +328,12 @@ def test_cli_errors_are_one_line(r):
         check(rc == 1 and "robot 99" in err and err.strip().count("\n") == 0, err)
         rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--robots", "0"], check_rc=False)
         check(rc != 0 and "--robots" in err, err)
-    return 4
+        # An unknown subcommand is named, with or without --help after it.
+        for extra in ([], ["--help"]):
+            rc, out, err = r.run([r.exe("levyswarm"), "frobnicate"] + extra, check_rc=False)
+            check(rc != 0 and "unknown subcommand 'frobnicate'" in err and err.strip().count("\n") == 0
+                  and out == "", f"exit {rc}: {err}{out}")
+    return 6
 
 
 def test_picture_and_trajectory(r):

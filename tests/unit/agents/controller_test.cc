@@ -157,7 +157,7 @@ TEST(Controller, NeighbourBeyondRho0OrFieldOffIsIgnored) {
 }
 
 // Ticks until the robot stops turning in place (eq. 9: a steering state turns, then goes).
-MotionCommand tick_until_moving(Dut& dut, const SensorFrame& f, int limit = 200) {
+[[maybe_unused]] MotionCommand tick_until_moving(Dut& dut, const SensorFrame& f, int limit = 200) {
   MotionCommand c = dut.tick(f);
   for (int i = 0; i < limit && c.linear_mps == 0.0 && !c.claim_target; ++i) c = dut.tick(f);
   return c;
@@ -236,7 +236,9 @@ TEST(Controller, DisperseEndsTheStepOnEnteringThenIgnoresTheSignalUntilLeft) {
   int turning = 1;
   while (dut.s.mode == Mode::kTurning && turning < 500) {
     c = dut.tick(f);
-    if (dut.s.mode == Mode::kTurning) EXPECT_EQ(c.angular_radps, omega);
+    if (dut.s.mode == Mode::kTurning) {
+      EXPECT_EQ(c.angular_radps, omega);
+    }
     ++turning;
   }
   EXPECT_NEAR(turning * kDt, p.turn.turn_duration_s, 2 * kDt);

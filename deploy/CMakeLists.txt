@@ -20,32 +20,17 @@ add_executable(levyswarm src/main.cc)
 target_link_libraries(levyswarm PRIVATE levyswarm::cli)
 levyswarm_warnings(levyswarm)
 
-# Experiments (issue 5): the statistics and Viswanathan's idealised search are pure; the runner
-# and the report read experiment files and results folders.
-add_library(levyswarm_stats STATIC
-  src/stats.cc
-  src/experiment_theory.cc
-)
-add_library(levyswarm::stats ALIAS levyswarm_stats)
-target_include_directories(levyswarm_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(levyswarm_stats PUBLIC levyswarm::agents)
-levyswarm_warnings(levyswarm_stats)
-
+# The experiment runner and `reproduce` drive the launcher (distributed trials), so they stay with
+# the front door; the experiment files, statistics, theory and report are experiment/'s.
 add_library(levyswarm_experiment STATIC
-  src/experiment_config.cc
   src/experiment.cc
-  src/report.cc
   src/reproduce_command.cc
 )
 add_library(levyswarm::experiment ALIAS levyswarm_experiment)
 target_include_directories(levyswarm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# yaml-cpp for the scenario loader's checked reader (levyswarm/config/yaml_section.h), reused so that
-# experiment files fail with the same one-line messages as scenario files.
 target_link_libraries(levyswarm_experiment
-  PUBLIC levyswarm::cli levyswarm::stats
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
-target_compile_definitions(levyswarm_experiment PRIVATE
-  LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts"
-  LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  PUBLIC levyswarm::cli levyswarm::experiment_files
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(levyswarm_experiment PRIVATE LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 levyswarm_warnings(levyswarm_experiment)
 target_link_libraries(levyswarm PRIVATE levyswarm::experiment)

@@ -9,7 +9,7 @@
 
 #include <CLI/App.hpp>
 
-#include "experiment_config.h"
+#include "levyswarm/experiment/experiment_config.h"
 
 namespace levyswarm::experiment {
 

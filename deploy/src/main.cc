@@ -16,7 +16,7 @@
 #include "observe_command.h"
 #include "keys_command.h"
 #include "levyswarm/sim/process_flags.h"
-#include "report.h"
+#include "levyswarm/experiment/report.h"
 #include "reproduce_command.h"
 #include "run_command.h"
 #include "sample_steps.h"

@@ -16,7 +16,7 @@
 
 #include "levyswarm/sim/atomic_file.h"
 #include "experiment.h"
-#include "report.h"
+#include "levyswarm/experiment/report.h"
 
 namespace levyswarm::experiment {
 namespace fs = std::filesystem;
@@ -342,7 +342,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
     std::string extra;
     if (!item.extra_script.empty()) {
       const fs::path out = dir / "figures" / ("extra-" + item.extra_image);
-      const std::string cmd = "/usr/bin/python3 '" + (source / "deploy" / "scripts" / item.extra_script).string() +
+      const std::string cmd = "/usr/bin/python3 '" + (source / "experiment" / "scripts" / item.extra_script).string() +
                               "' '" + dir.string() + "' '" + out.string() + "'";
       FILE* p = ::popen(cmd.c_str(), "r");
       if (!p) throw std::runtime_error("cannot run " + item.extra_script);

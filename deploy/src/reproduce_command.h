@@ -29,7 +29,7 @@ struct ReproduceItem {
   /// Its figures go to docs/images/ under this prefix instead of the name (a figure of that
   /// name that reproduce does not make is there already); empty: the name.
   std::string image_prefix;
-  /// A script of deploy/scripts run as `/usr/bin/python3 SCRIPT DIR OUT.png` after the report:
+  /// A script of experiment/scripts run as `/usr/bin/python3 SCRIPT DIR OUT.png` after the report:
   /// its stdout (Markdown) follows the generated tables, OUT.png goes to docs/images/extra_image.
   std::string extra_script;
   std::string extra_image;

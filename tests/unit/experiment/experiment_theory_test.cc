@@ -1,4 +1,4 @@
-#include "experiment_theory.h"
+#include "levyswarm/experiment/experiment_theory.h"
 
 #include <cmath>
 

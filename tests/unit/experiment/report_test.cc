@@ -1,4 +1,4 @@
-#include "report.h"
+#include "levyswarm/experiment/report.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "stats.h"
+#include "levyswarm/experiment/stats.h"
 
 #include <cmath>
 #include <limits>

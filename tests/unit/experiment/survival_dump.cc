@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "stats.h"
+#include "levyswarm/experiment/stats.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The survival statistics of deploy/src/stats.h against statsmodels (0.13), within 1e-9 relative.
+"""The survival statistics of experiment/include/levyswarm/experiment/stats.h against statsmodels (0.13), within 1e-9 relative.
 
 usage: survival_statsmodels_test.py PATH/TO/survival_dump
 Runs survival_dump (tests/unit/experiment/survival_dump.cc) on the data sets below and compares

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "experiment_theory.h"
+#include "levyswarm/experiment/experiment_theory.h"
 #include "levyswarm/sim/process_flags.h"
 
 namespace levyswarm::experiment {

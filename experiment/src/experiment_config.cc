@@ -1,4 +1,4 @@
-#include "experiment_config.h"
+#include "levyswarm/experiment/experiment_config.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "report.h"
+#include "levyswarm/experiment/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,13 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "levyswarm/sim/atomic_file.h"
-#include "experiment_theory.h"
+#include "levyswarm/experiment/experiment_theory.h"
 #include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/sim/process_flags.h"
-#include "stats.h"
+#include "levyswarm/experiment/stats.h"
 
 #ifndef LEVYSWARM_SCRIPTS_DIR
-#define LEVYSWARM_SCRIPTS_DIR "deploy/scripts"
+#define LEVYSWARM_SCRIPTS_DIR "experiment/scripts"
 #endif
 
 namespace levyswarm::experiment {

@@ -1,6 +1,6 @@
 #pragma once
 // `levyswarm report DIR`: statistics of an experiment's trials (stats.h) into DIR/summary.json
-// and DIR/report.md, then the figures (deploy/scripts/plot_experiment.py) into DIR/figures/.
+// and DIR/report.md, then the figures (experiment/scripts/plot_experiment.py) into DIR/figures/.
 
 #include <filesystem>
 #include <string>

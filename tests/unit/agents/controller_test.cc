@@ -156,13 +156,6 @@ TEST(Controller, NeighbourBeyondRho0OrFieldOffIsIgnored) {
   EXPECT_EQ(levy.s.counters.field_entries, 0u);
 }
 
-// Ticks until the robot stops turning in place (eq. 9: a steering state turns, then goes).
-[[maybe_unused]] MotionCommand tick_until_moving(Dut& dut, const SensorFrame& f, int limit = 200) {
-  MotionCommand c = dut.tick(f);
-  for (int i = 0; i < limit && c.linear_mps == 0.0 && !c.claim_target; ++i) c = dut.tick(f);
-  return c;
-}
-
 TEST(Controller, CatchesATargetThenAvoidsItsPheromone) {
   ControllerParams p = fixed_params();
   p.pheromone.model = PheromoneModel::kAvoid;

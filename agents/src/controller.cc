@@ -183,6 +183,13 @@ const BeaconReading* nearest_unfound(const CleanFrame& f, const ControllerState&
 
 }  // namespace
 
+// The field and the pheromone in 2D and 3D alike: mode m from now on, an entry counted when it
+// is new.
+void enter(ControllerState& s, Mode m, uint64_t& entries) {
+  if (s.mode != m) ++entries;
+  s.mode = m;
+}
+
 MotionCommand bound_command(MotionCommand c, const ControllerParams& p) {
   auto bound = [](double v, double lo, double hi) {
     return std::isnan(v) ? 0.0 : std::clamp(v, lo, hi);
@@ -395,8 +402,7 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
   if (p.potential_field.enabled) {
     const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
     if (force.squaredNorm() > 0.0) {
-      if (s.mode != Mode::kPotentialField) ++s.counters.field_entries;
-      s.mode = Mode::kPotentialField;
+      enter(s, Mode::kPotentialField, s.counters.field_entries);
       // The force's size sets the speed (section IV-A), its direction the heading.
       MotionCommand c = steer_3d(p, force);
       const double scale = field_speed_mps(force.norm(), p.potential_field, p.speed_mps) / p.speed_mps;
@@ -412,8 +418,7 @@ MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const Senso
 
   const Eigen::Vector3d away = away_from_signals(p, f);
   if (away.squaredNorm() > 0.0) {
-    if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
-    s.mode = Mode::kAvoidingPheromone;
+    enter(s, Mode::kAvoidingPheromone, s.counters.pheromone_entries);
     return bound_command(steer_3d(p, away), p);
   }
   if (s.mode == Mode::kAvoidingPheromone) {
@@ -505,8 +510,7 @@ MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const Clean
     const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
     const double size = force.head<2>().norm();
     if (size > 0.0) {
-      if (s.mode != Mode::kPotentialField) ++s.counters.field_entries;
-      s.mode = Mode::kPotentialField;
+      enter(s, Mode::kPotentialField, s.counters.field_entries);
       // Away along the force, as fast as the force says (section IV-A), within the body's limit.
       return drive(p, std::atan2(force.y(), force.x()),
                    field_speed_mps(size, p.potential_field, p.speed_mps));
@@ -516,8 +520,7 @@ MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const Clean
 
   const Eigen::Vector3d away = away_from_signals(p, f);
   if (away.head<2>().squaredNorm() > 0.0) {
-    if (s.mode != Mode::kAvoidingPheromone) ++s.counters.pheromone_entries;
-    s.mode = Mode::kAvoidingPheromone;
+    enter(s, Mode::kAvoidingPheromone, s.counters.pheromone_entries);
     return drive(p, std::atan2(away.y(), away.x()), p.speed_mps);
   }
   if (s.mode == Mode::kAvoidingPheromone) begin_walk(p, s, rng);

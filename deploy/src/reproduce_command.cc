@@ -14,9 +14,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_file.h"
+#include "levyswarm/sim/atomic_file.h"
 #include "experiment.h"
-#include "report.h"
+#include "levyswarm/experiment/report.h"
 
 namespace levyswarm::experiment {
 namespace fs = std::filesystem;
@@ -272,7 +272,7 @@ std::size_t count_trials(const fs::path& dir) {
 }
 
 void copy_atomically(const fs::path& from, const fs::path& to) {
-  cli::write_file_atomically(to, read_text(from));
+  sim::write_file_atomically(to, read_text(from));
 }
 
 }  // namespace
@@ -342,7 +342,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
     std::string extra;
     if (!item.extra_script.empty()) {
       const fs::path out = dir / "figures" / ("extra-" + item.extra_image);
-      const std::string cmd = "/usr/bin/python3 '" + (source / "deploy" / "scripts" / item.extra_script).string() +
+      const std::string cmd = "/usr/bin/python3 '" + (source / "experiment" / "scripts" / item.extra_script).string() +
                               "' '" + dir.string() + "' '" + out.string() + "'";
       FILE* p = ::popen(cmd.c_str(), "r");
       if (!p) throw std::runtime_error("cannot run " + item.extra_script);
@@ -396,7 +396,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
       if (!d.extra.empty()) body += "\n" + d.extra;
       text = replace_block(text, d.name, body);
     }
-    cli::write_file_atomically(doc, text);
+    sim::write_file_atomically(doc, text);
   }
   if (!options.quiet) {
     std::fprintf(stderr, "reproduce: %zu experiments in %.0f s (commit %s):", done.size(), total_s,

@@ -1,0 +1,549 @@
+#include "levyswarm/experiment/experiment_config.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "levyswarm/agents/rng.h"
+#include "levyswarm/config/loader.h"
+// The scenario loader's checked YAML reader, so that both kinds of file fail alike.
+#include "levyswarm/config/yaml_section.h"
+
+namespace levyswarm::experiment {
+
+using config::ConfigError;
+using config::internal::closed;
+using config::internal::left_open;
+using config::internal::positive;
+using config::internal::Section;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+std::string read_text(const std::filesystem::path& file, const char* what) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot open the " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// "1.5" for 1.5, "2" for 2, "0.8" for 0.8: the shortest text that reads back the same.
+std::string number_id(double v, int min_decimals = 0) {
+  char buf[32];
+  for (int d = min_decimals; d <= 6; ++d) {
+    std::snprintf(buf, sizeof buf, "%.*f", d, v);
+    if (std::stod(buf) == v) return buf;
+  }
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Free text (a name, a path).
+void read_text_key(Section& s, std::string_view key, std::string& out) {
+  YAML::Node n = s.raw(key);
+  if (!n) return;
+  if (!n.IsScalar()) s.fail(key, "expected text");
+  out = n.Scalar();
+}
+
+std::vector<int> read_int_list(Section& s, std::string_view key, int lo, int hi) {
+  std::vector<double> raw;
+  s.read(key, raw, closed(lo, hi));
+  std::vector<int> out;
+  for (double v : raw) {
+    if (v != std::floor(v)) s.fail(key, "expected integers in [" + std::to_string(lo) + ", " +
+                                            std::to_string(hi) + "], got " + number_id(v, 1));
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+std::vector<std::string> read_strategies(Section& s) {
+  std::vector<std::string> out;
+  YAML::Node list = s.raw("strategies");
+  if (!list) return {"levy+apf", "levy", "fixed"};
+  const char* allowed = "a list of levy+apf | levy | fixed";
+  if (!list.IsSequence() || list.size() == 0) s.fail("strategies", std::string("expected ") + allowed);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string v = list[i].IsScalar() ? list[i].Scalar() : "";
+    if (v != "levy+apf" && v != "levy" && v != "fixed")
+      s.fail("strategies", "item " + std::to_string(i) + ": expected " + allowed + ", got '" + v + "'");
+    for (const auto& seen : out)
+      if (seen == v) s.fail("strategies", "'" + v + "' is listed twice");
+    out.push_back(v);
+  }
+  return out;
+}
+
+// alpha: a list of stability indices in (0, 2] and/or "auto".
+struct AlphaValue {
+  double alpha = 0;
+  bool is_auto = false;
+  int line = 0;  // of the item in the experiment file
+};
+std::vector<AlphaValue> read_alphas(Section& s) {
+  std::vector<AlphaValue> out;
+  YAML::Node list = s.raw("alpha");
+  if (!list) return out;
+  const char* allowed = "a list of numbers in (0, 2] or auto";
+  if (!list.IsSequence() || list.size() == 0) s.fail("alpha", std::string("expected ") + allowed);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string v = list[i].IsScalar() ? list[i].Scalar() : "";
+    const int line = list[i].Mark().line + 1;
+    if (v == "auto") {
+      out.push_back({0, true, line});
+      continue;
+    }
+    char* end = nullptr;
+    const double a = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(a > 0 && a <= 2))
+      s.fail("alpha", "item " + std::to_string(i) + ": expected " + allowed + ", got '" + v + "'");
+    out.push_back({a, false, line});
+  }
+  return out;
+}
+
+// One key is the other or lies inside it ("controller.steps" and "controller.steps.alpha").
+bool overlaps(const std::string& a, const std::string& b) {
+  auto inside = [](const std::string& k, const std::string& p) {
+    return k.size() > p.size() && k.compare(0, p.size(), p) == 0 && k[p.size()] == '.';
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+void set_flow_style(YAML::Node n) {
+  if (n.IsSequence()) {
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (std::size_t i = 0; i < n.size(); ++i) set_flow_style(n[i]);
+  } else if (n.IsMap()) {
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto kv : n) set_flow_style(kv.second);
+  }
+}
+
+// A value as one line of YAML that reads back as the same value.
+std::string flow_text(const YAML::Node& n) {
+  YAML::Node copy = YAML::Clone(n);
+  set_flow_style(copy);
+  YAML::Emitter out;
+  out << copy;
+  return out.c_str();
+}
+
+bool is_quoted(const YAML::Node& n) { return n.Tag() == "!"; }
+
+// A plain scalar that reads as a number, e.g. "0.5", "10", "1e3".
+std::optional<double> plain_number(const YAML::Node& n) {
+  if (!n.IsScalar() || is_quoted(n)) return std::nullopt;
+  const std::string& t = n.Scalar();
+  double v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+// The JSON of a YAML value: numbers, true/false and null typed, quoted text as text.
+Json json_of(const YAML::Node& n) {
+  if (n.IsSequence()) {
+    Json a = Json::array();
+    for (std::size_t i = 0; i < n.size(); ++i) a.push_back(json_of(n[i]));
+    return a;
+  }
+  if (n.IsMap()) {
+    Json o = Json::object();
+    for (const auto& kv : n) o[kv.first.Scalar()] = json_of(kv.second);
+    return o;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& t = n.Scalar();
+  if (is_quoted(n)) return t;
+  if (t == "true" || t == "True" || t == "TRUE") return true;
+  if (t == "false" || t == "False" || t == "FALSE") return false;
+  long long i = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), i);
+  if (ec == std::errc() && end == t.data() + t.size()) return i;
+  if (const std::optional<double> v = plain_number(n)) return *v;
+  return t;
+}
+
+// A `factors:` entry: a scenario key, its levels and each level's part of a condition id.
+struct Factor {
+  std::string key;
+  std::vector<FactorSetting> levels;
+  std::vector<std::string> id_parts;
+};
+
+// Why a key cannot be a factor (the trial overrides or another factor set it), or "".
+std::string reserved_reason(const std::string& key, const ExperimentSpec& spec, bool alpha_swept) {
+  if (key == "robots" || key == "targets") return "use the experiment's " + key + ": list (it is a factor already)";
+  if (key == "seed") return "every trial's seed comes from first_seed: (the same across conditions)";
+  if (key == "strategy") return "use strategies:";
+  if (key == "max_time_s") return "the experiment's max_time_s: sets every trial's limit";
+  if (key == "control_period_steps" && spec.control_period_steps)
+    return "the experiment's control_period_steps: sets it";
+  if (alpha_swept && overlaps(key, "controller.steps.alpha")) return "alpha: sweeps controller.steps.alpha already";
+  return "";
+}
+
+// The shortest dotted tail of each key that no other key ends with: "k_rep", or
+// "targets.range_m" beside "neighbours.range_m".
+std::vector<std::string> short_names(const std::vector<std::string>& keys) {
+  auto ends_with = [](const std::string& key, const std::string& tail) {
+    return key == tail || (key.size() > tail.size() && key.compare(key.size() - tail.size(), tail.size(), tail) == 0 &&
+                           key[key.size() - tail.size() - 1] == '.');
+  };
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    std::string name = keys[i];
+    for (std::size_t dot = keys[i].rfind('.'); dot != std::string::npos && dot > 0;
+         dot = keys[i].rfind('.', dot - 1)) {
+      const std::string tail = keys[i].substr(dot + 1);
+      bool unique = true;
+      for (std::size_t k = 0; k < keys.size(); ++k)
+        if (k != i && ends_with(keys[k], tail)) unique = false;
+      if (unique) {
+        name = tail;
+        break;
+      }
+    }
+    out.push_back(name);
+  }
+  return out;
+}
+
+// Each level's part of a condition id: NAME + number ("k_rep0.5"), NAME_text ("generator_cms"),
+// or NAME_vI (the I-th value, 1-based) for lists, maps, long texts, and texts that would clash.
+std::vector<std::string> id_parts(const std::string& name, const std::vector<YAML::Node>& values) {
+  std::vector<std::string> labels;
+  bool by_position = false;
+  for (const YAML::Node& v : values) {
+    if (const std::optional<double> x = plain_number(v)) {
+      labels.push_back(number_id(*x));
+      continue;
+    }
+    if (!v.IsScalar()) by_position = true;
+    std::string text = v.IsScalar() ? v.Scalar() : "";
+    for (char& ch : text)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '+' || ch == '-')) ch = '_';
+    if (text.empty() || text.size() > 32) by_position = true;
+    labels.push_back("_" + text);
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (labels[i] == labels[k]) by_position = true;
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    out.push_back(name + (by_position ? "_v" + std::to_string(i + 1) : labels[i]));
+  return out;
+}
+
+std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool alpha_swept) {
+  std::vector<Factor> out;
+  YAML::Node map = root.raw("factors");
+  if (!map) return out;
+  if (!map.IsMap() || map.size() == 0)
+    root.fail("factors", "expected a mapping of scenario keys to lists of values, e.g. "
+                         "controller.potential_field.k_rep: [0.5, 2]");
+  Section section(map, root.file(), "factors");  // refuses a key given twice
+  std::vector<std::vector<YAML::Node>> values;
+  for (const auto& kv : map) {
+    Factor f;
+    f.key = kv.first.Scalar();
+    try {
+      config::internal::split_key_path(f.key);
+    } catch (const ConfigError& e) {
+      section.fail(f.key, e.problem());
+    }
+    if (const std::string why = reserved_reason(f.key, spec, alpha_swept); !why.empty()) section.fail(f.key, why);
+    for (const Factor& g : out)
+      if (overlaps(g.key, f.key)) section.fail(f.key, "overlaps factors." + g.key + ": set each key once");
+    const YAML::Node list = kv.second;
+    if (!list.IsSequence() || list.size() == 0)
+      section.fail(f.key, "expected a list of values, e.g. [0.5, 2] (one condition each)");
+    values.emplace_back();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node v = list[i];
+      config::internal::check_unique_keys(v, *root.file(), section.key_path(f.key) + "[" + std::to_string(i) + "]");
+      FactorSetting level{f.key, flow_text(v), json_of(v).dump(), v.Mark().line + 1};
+      for (const FactorSetting& seen : f.levels)
+        if (seen.yaml == level.yaml)
+          section.fail_at(v, f.key, "item " + std::to_string(i) + ": " + level.yaml + " is listed twice");
+      f.levels.push_back(level);
+      values.back().push_back(v);
+    }
+    out.push_back(f);
+  }
+  std::vector<std::string> keys;
+  for (const Factor& f : out) keys.push_back(f.key);
+  const std::vector<std::string> names = short_names(keys);
+  for (std::size_t j = 0; j < out.size(); ++j) out[j].id_parts = id_parts(names[j], values[j]);
+  return out;
+}
+
+// Loads a condition's derived scenario with its trials' overrides, for every strategy; an error
+// is reported at the line of the experiment's value it is about.
+void check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
+                     const Condition& c, int alpha_line) {
+  std::vector<std::string> keys;
+  std::vector<std::string> names;
+  std::vector<int> lines;
+  if (c.alpha || c.alpha_auto) {
+    keys.push_back("controller.steps.alpha");
+    names.push_back("alpha");
+    lines.push_back(alpha_line);
+  }
+  for (const FactorSetting& s : c.settings) {
+    keys.push_back(s.key);
+    names.push_back("factors." + s.key);
+    lines.push_back(s.line);
+  }
+  try {
+    config::RunConfig run =
+        has_derived_scenario(c)
+            ? config::parse_run_config(condition_scenario_text(spec, c),
+                                       spec.scenario_file.string() + " (condition " + c.id + ")")
+            : base;
+    run.scenario.robot_count = c.robots;
+    run.scenario.target_count = c.targets;
+    run.scenario.max_time_s = spec.max_time_s;
+    if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
+    for (const std::string& strategy : spec.strategies) {
+      run.strategy = agents::strategy_from_string(strategy);
+      config::validate(run);
+    }
+  } catch (const ConfigError& e) {
+    const int i = config::error_key_index(e, keys);
+    std::string problem = e.problem();
+    if (!e.key().empty() && (i < 0 || e.key() != keys[static_cast<std::size_t>(i)]))
+      problem = e.key() + ": " + problem;
+    // A constraint between keys may hold for other combinations: name this one.
+    if (e.key().empty() || i < 0) problem += " (condition " + c.id + ")";
+    if (i >= 0) {
+      const auto k = static_cast<std::size_t>(i);
+      throw ConfigError(*root.file(), lines[k], names[k], problem);
+    }
+    // Not about a key the experiment sets: the robot or target count with the base scenario.
+    root.fail(root.has("robots") ? "robots" : root.has("targets") ? "targets" : "scenario", problem);
+  }
+}
+
+void read_swarm(Section& root, ExperimentSpec& spec) {
+  std::string scenario;
+  read_text_key(root, "scenario", scenario);
+  if (scenario.empty()) root.fail("scenario", "required: the base scenario file, e.g. ../paper.yaml");
+  spec.scenario_file = spec.file.parent_path() / scenario;
+  spec.scenario_text = read_text(spec.scenario_file, "scenario file");
+  // The base scenario must load on its own: its errors name its own file and line.
+  const config::RunConfig base = config::parse_run_config(spec.scenario_text, spec.scenario_file.string());
+  spec.strategies = read_strategies(root);
+  root.read("max_time_s", spec.max_time_s, positive());
+  if (root.has("control_period_steps")) {
+    int period = 1;
+    root.read("control_period_steps", period, closed(1, 1000));
+    spec.control_period_steps = period;
+  }
+  std::vector<int> robots = {base.scenario.robot_count};
+  std::vector<int> targets = {base.scenario.target_count};
+  if (root.has("robots")) robots = read_int_list(root, "robots", 1, 100000);
+  if (root.has("targets")) targets = read_int_list(root, "targets", 0, 100000);
+  std::vector<AlphaValue> alphas = read_alphas(root);
+  const bool sweep_alpha = !alphas.empty();
+  if (!sweep_alpha) alphas.push_back({});
+  const std::vector<Factor> factors = read_factors(root, spec, sweep_alpha);
+  for (const Factor& f : factors) spec.factor_keys.push_back(f.key);
+
+  spec.x_factor = robots.size() > 1 ? "robots" : targets.size() > 1 ? "targets" : sweep_alpha ? "alpha" : "robots";
+  if (robots.size() == 1 && targets.size() == 1 && !sweep_alpha)
+    for (const Factor& f : factors)
+      if (f.levels.size() > 1) {
+        spec.x_factor = f.key;
+        break;
+      }
+  if (root.has("x")) {
+    std::vector<std::string> allowed = {"robots", "targets", "alpha"};
+    allowed.insert(allowed.end(), spec.factor_keys.begin(), spec.factor_keys.end());
+    std::string x;
+    read_text_key(root, "x", x);
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    if (std::find(allowed.begin(), allowed.end(), x) == allowed.end())
+      root.fail("x", "expected one of: " + list + "; got '" + x + "'");
+    spec.x_factor = x;
+  } else {
+    root.raw("x");
+  }
+
+  // The grid: axes robots, targets, alpha, then each factor; x varies fastest.
+  std::vector<std::size_t> sizes = {robots.size(), targets.size(), alphas.size()};
+  for (const Factor& f : factors) sizes.push_back(f.levels.size());
+  std::size_t x_axis = spec.x_factor == "robots" ? 0 : spec.x_factor == "targets" ? 1 : 2;
+  for (std::size_t j = 0; j < factors.size(); ++j)
+    if (factors[j].key == spec.x_factor) x_axis = 3 + j;
+  std::vector<std::size_t> order;
+  for (std::size_t a = 0; a < sizes.size(); ++a)
+    if (a != x_axis) order.push_back(a);
+  order.push_back(x_axis);
+  std::vector<std::size_t> at(sizes.size(), 0);
+  std::set<std::string> ids;
+  for (bool more = true; more;) {
+    Condition c;
+    c.robots = robots[at[0]];
+    c.targets = targets[at[1]];
+    c.id = "r" + std::to_string(c.robots) + "-t" + std::to_string(c.targets);
+    const AlphaValue& a = alphas[at[2]];
+    if (sweep_alpha) {
+      c.alpha_auto = a.is_auto;
+      if (!a.is_auto) c.alpha = a.alpha;
+      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "-a" + std::string here.
+      c.id += "-a";
+      c.id += a.is_auto ? std::string("auto") : number_id(a.alpha);
+    }
+    for (std::size_t j = 0; j < factors.size(); ++j) {
+      c.settings.push_back(factors[j].levels[at[3 + j]]);
+      c.id += "-";
+      c.id += factors[j].id_parts[at[3 + j]];
+    }
+    if (!ids.insert(c.id).second)
+      root.fail("factors", "two conditions get the id '" + c.id + "': give the values distinct names");
+    check_condition(root, spec, base, c, a.line);
+    spec.conditions.push_back(c);
+    // The next grid point, the last axis of `order` fastest.
+    more = false;
+    for (std::size_t k = order.size(); k-- > 0;) {
+      if (++at[order[k]] < sizes[order[k]]) {
+        more = true;
+        break;
+      }
+      at[order[k]] = 0;
+    }
+  }
+}
+
+void read_theory(Section& root, ExperimentSpec& spec) {
+  std::vector<double> mus;
+  std::vector<double> ratios;
+  root.read("mu", mus, left_open(1.0, 10.0));
+  root.read("lambda_over_rv", ratios, left_open(1.0, 1e9));
+  if (mus.empty()) root.fail("mu", "required: a list of exponents in (1, 10]");
+  if (ratios.empty()) root.fail("lambda_over_rv", "required: a list of ratios > 1");
+  TheoryParams& p = spec.theory;
+  root.read("sensing_range_m", p.sensing_range_m, positive());
+  root.read("targets_in_box", p.targets_in_box, closed(1, 10000000));
+  root.read("finds_per_trial", p.finds, closed(1, 100000000));
+  root.read("max_flights_per_trial", p.max_flights);
+  if (p.max_flights < 1) root.fail("max_flights_per_trial", "expected an integer >= 1");
+  spec.x_factor = "mu";
+  root.read("x", spec.x_factor, {"mu"});
+  for (double ratio : ratios)
+    for (double mu : mus) {
+      Condition c;
+      c.lambda_over_rv = ratio;
+      c.mu = mu;
+      c.id = "lr" + number_id(ratio) + "-mu" + number_id(mu, 2);
+      spec.conditions.push_back(c);
+    }
+}
+
+}  // namespace
+
+ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::path& file) {
+  auto name = std::make_shared<const std::string>(file.string());
+  const YAML::Node doc = config::internal::load_document(yaml, *name);
+  config::internal::check_unique_keys(doc, *name, "");
+  if (!doc.IsMap()) throw ConfigError(*name + ": expected a mapping of experiment keys");
+  ExperimentSpec spec;
+  spec.file = file;
+  spec.text = std::string(yaml);
+  Section root(doc, name, "");
+  read_text_key(root, "name", spec.name);
+  if (spec.name.empty()) root.fail("name", "required: the experiment's name (also results/<name>)");
+  for (char ch : spec.name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'))
+      root.fail("name", "expected letters, digits, '-' and '_' only, got '" + spec.name + "'");
+  read_text_key(root, "description", spec.description);
+  std::string kind = "swarm";
+  root.read("kind", kind, {"swarm", "theory"});
+  spec.kind = kind == "swarm" ? Kind::kSwarm : Kind::kTheory;
+  root.read("trials", spec.trials, closed(1, 100000));
+  root.read("first_seed", spec.first_seed);
+  if (spec.kind == Kind::kSwarm) {
+    read_swarm(root, spec);
+  } else {
+    read_theory(root, spec);
+  }
+  root.finish();
+  spec.hash = mix64(hash_name(spec.text) ^ mix64(hash_name(spec.scenario_text)));
+  return spec;
+}
+
+ExperimentSpec load_experiment(const std::filesystem::path& file) {
+  return parse_experiment(read_text(file, "experiment file"), file);
+}
+
+std::vector<TrialSpec> enumerate_trials(const ExperimentSpec& spec) {
+  std::vector<TrialSpec> out;
+  const std::vector<std::string> none = {""};
+  const auto& strategies = spec.kind == Kind::kSwarm ? spec.strategies : none;
+  for (std::size_t c = 0; c < spec.conditions.size(); ++c)
+    for (const auto& s : strategies)
+      for (int i = 0; i < spec.trials; ++i) {
+        TrialSpec t;
+        t.condition = c;
+        t.strategy = s;
+        t.seed = spec.first_seed + static_cast<uint64_t>(i);
+        t.key = spec.conditions[c].id + (s.empty() ? "" : "-" + s) + "-s" + std::to_string(t.seed);
+        out.push_back(t);
+      }
+  return out;
+}
+
+bool has_derived_scenario(const Condition& c) { return c.alpha || c.alpha_auto || !c.settings.empty(); }
+
+std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c) {
+  if (!has_derived_scenario(c)) return spec.scenario_text;
+  YAML::Node doc = YAML::Load(spec.scenario_text);
+  std::string sets;
+  if (c.alpha || c.alpha_auto) {
+    doc["controller"]["steps"]["alpha"] = c.alpha_auto ? std::string("auto") : number_id(*c.alpha);
+    sets = std::string("controller.steps.alpha: ") + (c.alpha_auto ? "auto" : number_id(*c.alpha));
+  }
+  for (const FactorSetting& s : c.settings) {
+    config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
+    sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
+  }
+  YAML::Emitter out;
+  out << doc;
+  return std::string("# ") + spec.scenario_file.filename().string() + " with " + sets + " (experiment " +
+         spec.name + ")\n" + out.c_str() + "\n";
+}
+
+sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {
+  const Condition& c = spec.conditions[t.condition];
+  sim::RunOverrides o;
+  o.seed = t.seed;
+  o.robots = c.robots;
+  o.targets = c.targets;
+  o.strategy = t.strategy;
+  o.max_time_s = spec.max_time_s;
+  o.control_period_steps = spec.control_period_steps;
+  return o;
+}
+
+TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c) {
+  TheoryParams p = spec.theory;
+  p.mu = c.mu;
+  p.lambda_over_rv = c.lambda_over_rv;
+  return p;
+}
+
+}  // namespace levyswarm::experiment

@@ -43,6 +43,11 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   $sudo apt-get update -qq
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  # A build tree configured before these packages came (deploy/levyswarm, then deploy/test)
+  # looks for them again: the tests that need them are built, not skipped.
+  if [ -f "$LEVYSWARM_BUILD/build.ninja" ]; then
+    cmake -S "$LEVYSWARM_ROOT" -B "$LEVYSWARM_BUILD" >/dev/null
+  fi
 fi
 
 # LEVYSWARM_WERROR=1 (CI) makes every warning of our code an error.

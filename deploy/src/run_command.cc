@@ -64,6 +64,11 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->capture_default_str();
   sub->add_option("--view-linger", o.view_linger_s,
                   "seconds the view stays up after the run (default: until Ctrl-C)");
+  sub->add_option("--observers", o.observers,
+                  "distributed: wait for N outside readers of rt/swarm/arena (a ROS 2 tool, another "
+                  "DDS vendor's program) before step 0, so that they see the run from its start")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   sub->add_option("--pace", l.pace,
                   "distributed: at most this many simulated seconds per wall second, to watch "
                   "(e.g. 1 = real time; 0: as fast as it goes)")
@@ -127,8 +132,8 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   if (!o.picture_file.empty()) sim::check_picture_name(o.picture_file);
   const bool observe = !o.observe.record_file.empty() || o.observe.view;
   if (!o.observe.record_file.empty()) check_recording_name(o.observe.record_file);
-  if (o.embedded && (observe || o.launch.pace > 0))
-    throw std::runtime_error("--record, --view and --pace watch the bus: they need the distributed mode (no --embedded)");
+  if (o.embedded && (observe || o.launch.pace > 0 || o.observers > 0))
+    throw std::runtime_error("--record, --view, --observers and --pace watch the bus: they need the distributed mode (no --embedded)");
   if (o.embedded) return run_embedded_command(o, stop);
   LaunchOptions l = o.launch;
   // Fast DDS 2.9 cannot secure discovery through a Discovery Server (that came with 2.10): a
@@ -142,7 +147,7 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   l.picture_file = o.picture_file;
   // The recorder and the view join the run's bus before its processes start.
   std::unique_ptr<RunObserver> observer;
-  if (observe) l.observers = 1;
+  l.observers = (observe ? 1 : 0) + o.observers;
   if (observe)
     l.on_bus_ready = [&](const bus::BusOptions& bo) {
       observer = std::make_unique<RunObserver>(o.observe, bo, o.launch.quiet);

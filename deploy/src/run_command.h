@@ -20,6 +20,9 @@ struct RunOptions {
   bool multicast = false;       ///< distributed: multicast discovery instead of a local server
   ObserverOptions observe;      ///< distributed: --record FILE.mcap, --view
   double view_linger_s = -1;    ///< after the run, keep the view this many s (-1: until Ctrl-C)
+  /// Distributed: readers of rt/swarm/arena from outside (ROS 2 tools, another DDS vendor's
+  /// programs, recorders of one's own) the world waits for before step 0, beside --record/--view.
+  int observers = 0;
 };
 
 CLI::App* add_run(CLI::App& app, RunOptions& options);

@@ -59,11 +59,12 @@ levyswarm_add_test(NAME node_start_test SOURCES node_start_test.cc
                    LABELS system PROPERTIES RESOURCE_LOCK dds TIMEOUT 300)
 target_compile_definitions(node_start_test PRIVATE LEVYSWARM_TEST_DOMAIN=${node_start_domain})
 # A second DDS vendor (issue 18): Cyclone DDS programs read every topic of a run, and drive
-# robot 0 as its brain (tests/system/cyclone/). Domains base+32 and base+34. Without Cyclone
+# robot 0 as its brain (tests/system/cyclone/), and read a `levyswarm run --observers 1`.
+# Domains base+32, base+34 and base+36. Without Cyclone
 # they skip (exit 77) with one line.
 add_subdirectory(cyclone)
 set(domain_offset 32)
-foreach(t reader_decodes_every_topic controller_drives_robot_0)
+foreach(t reader_decodes_every_topic controller_drives_robot_0 reader_joins_levyswarm_run)
   math(EXPR domain "${LEVYSWARM_TEST_DOMAIN_BASE} + ${domain_offset}")
   math(EXPR domain_offset "${domain_offset} + 2")
   add_test(NAME system.cyclone.${t}

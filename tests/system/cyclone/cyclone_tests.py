@@ -89,6 +89,25 @@ def test_reader_decodes_every_topic(r):
     return 1
 
 
+def test_reader_joins_levyswarm_run(r):
+    """The reader as a ROS 2 user runs it: `levyswarm run --multicast --observers 1` waits for it
+    (a Discovery Server is Fast DDS's own: another vendor joins by multicast), and it sees the
+    run from step 0 to the end, as the run's JSON line says."""
+    run = r.start([r.exe("levyswarm"), "run", PAPER, "--max-time", str(MAX_TIME_READER_S), "-q",
+                   "--multicast", "--observers", "1", "--domain", str(r.domain)])
+    reader = r.start([cyclone("cyclone_reader"), "--domain", str(r.domain), "--robots", "10",
+                      "--timeout", "240"], env=cyclone_env(100))
+    res, _ = finish(run, "levyswarm run")
+    seen, err = finish(reader, "cyclone_reader")
+    c, steps = seen["counts"], res["steps"]
+    check(seen["errors"] == 0, f"cyclone_reader's checks failed:\n{err}")
+    check(c["ground_truth"] == steps, f"{c['ground_truth']} ground truths of {steps} steps: not from step 0")
+    check(seen["phase"] == 2 and seen["step"] == steps, f"final status {seen['phase']} at {seen['step']}")
+    finds = sorted(res["finds"], key=lambda f: f["id"])
+    check(seen["found"] == [f["found"] for f in finds], f"found flags {seen['found']} != {finds}")
+    return 1
+
+
 def test_controller_drives_robot_0(r):
     """A Cyclone program is robot 0's brain for a whole lockstep run: every step answered in
     time, no command rejected, and the body drove."""

@@ -33,7 +33,9 @@ foreach(idl ${LEVYSWARM_IDL})
   get_filename_component(name ${idl} NAME)
   set(out ${gen_root}/${dir})
   # fastddsgen also writes the types an IDL includes beside it; it runs in a scratch folder of
-  # its own (parallel runs would race on those copies) and only this IDL's files are kept.
+  # its own (parallel runs would race on those copies) and only this IDL's files are kept. Its
+  # preprocessor's temporary files (fixed names such as Header.idl.cc, in /tmp by default) go
+  # there too, or two build trees generating at once break each other's types.
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch/${idl})
   set(files ${name}.cxx ${name}.h ${name}PubSubTypes.cxx ${name}PubSubTypes.h)
   list(TRANSFORM files PREPEND ${out}/ OUTPUT_VARIABLE outputs)
@@ -41,8 +43,9 @@ foreach(idl ${LEVYSWARM_IDL})
   add_custom_command(
     OUTPUT ${outputs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${out}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch}/tmp
     COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR}
-            -d ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl > /dev/null
+            -d ${scratch} -t ${scratch}/tmp ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl > /dev/null
     COMMAND ${CMAKE_COMMAND} -E copy ${scratch_files} ${out}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
     COMMENT "fastddsgen ${idl}.idl"

@@ -29,7 +29,9 @@ levyswarm_warnings(levyswarm_mcap)
 add_library(levyswarm_record_node STATIC
   node/bus_tap.cc
   node/bus_replay.cc
+  node/host_domains.cc
   node/raw_type.cc
+  node/recording_file.cc
 )
 add_library(levyswarm::record_node ALIAS levyswarm_record_node)
 target_include_directories(levyswarm_record_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)

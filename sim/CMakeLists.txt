@@ -4,6 +4,7 @@
 add_library(levyswarm_sim STATIC
   src/atomic_file.cc
   src/embedded_run.cc
+  src/json_text.cc
   src/lockstep.cc
   src/recording.cc
   src/trial.cc

@@ -32,6 +32,7 @@ add_subdirectory(unit/record)
 add_subdirectory(unit/view)
 add_subdirectory(unit/hw_bridge)
 add_subdirectory(system)
+add_subdirectory(docs)
 
 # Dependencies point down only, and no folder reaches into another's src/ (DESIGN.md).
 add_test(NAME layering_check

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -10,8 +11,12 @@
 #include <nlohmann/json.hpp>
 
 #include "agent_node.h"
+#include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/json_text.h"
 #include "levyswarm/sim/trial.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
@@ -38,7 +43,7 @@ int main(int argc, char** argv) {
   app.add_option("--counters", counters_file,
                  "at the end, write each hosted robot's controller counters and time in each "
                  "mode to this JSON file (atomically; levyswarm run merges them into its result)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-agent")) return *code;
   const auto& stop = sim::install_stop_signals();
   std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
   try {
@@ -61,14 +66,26 @@ int main(int argc, char** argv) {
       nlohmann::ordered_json robots = nlohmann::ordered_json::array();
       for (const auto& [robot, counters] : stats.controller)
         robots.push_back({{"id", robot}, {"counters", sim::counters_json(counters)}});
-      sim::write_file_atomically(counters_file, nlohmann::ordered_json{{"robots", robots}}.dump() + "\n");
+      sim::write_file_atomically(counters_file, sim::json_text(nlohmann::ordered_json{{"robots", robots}}) + "\n");
     }
+    if (stats.other_run)
+      std::fprintf(stderr, "levyswarm-agent[%s]: %llu frames and acks of another run on this domain ignored\n",
+                   who.c_str(), static_cast<unsigned long long>(stats.other_run));
     if (stats.rejected_frames)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed sensor frames refused\n", who.c_str(),
                    static_cast<unsigned long long>(stats.rejected_frames));
-    return EXIT_SUCCESS;
+    return bus::kExitOk;
+  } catch (const bus::Refused& e) {
+    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
+    return bus::kExitRefused;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
+    return bus::kExitUsage;
+  } catch (const std::invalid_argument& e) {  // no --id/--ids, a bad list, a robot not in the run
+    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
+    return bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
-    return EXIT_FAILURE;
+    return bus::kExitFailure;
   }
 }

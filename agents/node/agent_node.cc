@@ -72,7 +72,8 @@ struct Brain {
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash) {}
+  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash), others_(run_hash) {}
+  bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
   Brain& add(std::unique_ptr<Brain> b) {
@@ -90,6 +91,11 @@ class Node {
     // step allocates nothing here.
     while (r->take_next_sample(&sensors_msg_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      // Another run's world on this domain: its frames would advance this brain's stream.
+      if (others_.from_other_run(info)) {
+        ++stats_.other_run;
+        continue;
+      }
       // A malformed frame never reaches the controller: unanswered, the body is held still.
       if (!bus::check_sensors(sensors_msg_)) {
         ++stats_.rejected_frames;
@@ -109,6 +115,10 @@ class Node {
     dds::SampleInfo info;
     while (r->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (others_.from_other_run(info)) {
+        ++stats_.other_run;
+        continue;
+      }
       auto it = by_id_.find(a.robot_id());
       if (it == by_id_.end()) continue;
       Brain& b = *it->second;
@@ -121,7 +131,7 @@ class Node {
 
   void on_status(dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    const bus::StatusVerdict v = bus::take_status(*r, run_hash_);
+    const bus::StatusVerdict v = bus::take_status(*r, run_hash_, own_run_seen_);
     if (!v.error.empty()) error_ = v.error;
     if (v.ends_run) done_ = true;
     cv_.notify_all();
@@ -153,7 +163,7 @@ class Node {
                                                        std::chrono::duration<double>(timeout_s)));
     rearm_ = false;
     cv_.wait_until(lock, until, [&] { return done_ || stop || rearm_; });
-    if (!error_.empty()) throw std::runtime_error(error_);
+    if (!error_.empty()) throw bus::Refused(error_);  // only a status of another configuration
     return done_;
   }
 
@@ -231,6 +241,8 @@ class Node {
 
   const agents::ControllerParams params_;
   const uint64_t run_hash_;
+  bus::OtherRuns others_;  // the participant's discovery listener
+  bool own_run_seen_ = false;  // our world's status arrived: another's is another run's
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::unique_ptr<Brain>> brains_;
@@ -254,8 +266,10 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
     bo.name = "agent_" + std::to_string(o.robot_ids.front()) +
               (o.robot_ids.size() > 1 ? "-" + std::to_string(o.robot_ids.back()) : "");
   if (bo.participant_id < 0) bo.participant_id = bus::kFirstAgentParticipantId + o.robot_ids.front();
+  bo.run_hash = run_hash;  // the world tells this run's brains from another's by it
   // The node outlives the participant: DDS threads may call its listener until then.
   Node node(params, run_hash);
+  if (!bo.discovery_listener) bo.discovery_listener = &node.others();
   bus::Participant participant(bo);
   node.attach(participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events"));
   std::vector<dds::DataReader*> readers;

@@ -19,7 +19,11 @@ struct AgentNodeOptions {
   std::vector<int32_t> robot_ids;  ///< the robots this process hosts (one by default)
   uint64_t seed = 1;               ///< trial seed: robot i's stream is (seed, i)
   /// Wall-clock wait for the beacon's acknowledgement of a claim before answering anyway, in s.
-  double claim_ack_timeout_s = 2.0;
+  /// Longer than the world's step deadline (5 s): while the beacon is out of reach the world,
+  /// not the agent, gives up on the step (the robot is held and the run says it is incomplete);
+  /// a command sent ahead of its claim's ack would let the world close the step before the
+  /// beacon heard the claim, and the claim would be lost (a 3 s network cut did that at 2 s).
+  double claim_ack_timeout_s = 6.0;
 };
 
 struct AgentStats {
@@ -29,6 +33,7 @@ struct AgentStats {
   uint64_t claims = 0;
   uint64_t ack_timeouts = 0;
   uint64_t superseded = 0;        ///< held commands dropped for a newer frame (real-time bodies)
+  uint64_t other_run = 0;         ///< frames and acks from another run's processes, ignored
   /// Each hosted robot's controller counters at the end, by ascending robot id.
   std::vector<std::pair<int32_t, agents::ControllerCounters>> controller;
 };

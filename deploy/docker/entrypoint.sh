@@ -3,6 +3,7 @@
 # Everyone gets the scenario, the run's overrides, the domain and discovery from the environment:
 #   LEVYSWARM_SCENARIO   scenario file (default: the image's config/paper.yaml)
 #   LEVYSWARM_ARGS       overrides for every process, e.g. "--seed 3 --max-time 60"
+#   LEVYSWARM_WORLD_ARGS the world's own flags, e.g. "--pace 1 --step-deadline 1"
 #   LEVYSWARM_DOMAIN     DDS domain id (default 0)
 #   LEVYSWARM_PROFILE    participant profile (default levyswarm_udp: no SHM between containers)
 #   LEVYSWARM_DISCOVERY_SERVER  HOST:PORT of a Discovery Server, a name allowed (unset:
@@ -20,7 +21,7 @@ bus="--domain $domain --dds-participant-profile $profile"
   bus="$bus --discovery-server $LEVYSWARM_DISCOVERY_SERVER"
 # shellcheck disable=SC2086 # LEVYSWARM_ARGS is a list of flags
 case "$role" in
-  world) exec levyswarm-world "$scenario" ${LEVYSWARM_ARGS:-} $bus "$@" ;;
+  world) exec levyswarm-world "$scenario" ${LEVYSWARM_ARGS:-} ${LEVYSWARM_WORLD_ARGS:-} $bus "$@" ;;
   beacon) exec levyswarm-beacon "$scenario" ${LEVYSWARM_ARGS:-} $bus "$@" ;;
   agent)
     ids=${LEVYSWARM_ROBOT_IDS:-}

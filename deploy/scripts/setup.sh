@@ -21,6 +21,7 @@ packages=(
 test_packages=(
   python3-statsmodels  # the survival statistics check (tests/unit/experiment/survival_statsmodels_test.py)
   iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
+  debootstrap  # the compose rigs' local base image (tests/system/docker_rig_test.py)
   nodejs chromium  # the recording and browser tests (tests/js, tests/system/observe.cmake)
   aseba  # hw_bridge tests: asebaplayground's Thymios; node-mavlink (tests/system/mavlink) uses nodejs
   locales  # localedef's en_US source: Debian's Aseba compiler needs that locale (aseba_failsafe_test)
@@ -31,6 +32,10 @@ if [ "${LEVYSWARM_TEST_PACKAGES:-0}" = 1 ]; then
   packages+=("${test_packages[@]}")
   # A Debian nodejs comes without npm; other builds of nodejs ship it.
   command -v npm >/dev/null 2>&1 || packages+=(npm)
+  # The compose rigs' engine (docker_rig_test.py); never over Docker's own docker-ce, which
+  # docker.io would replace.
+  [ -x /usr/sbin/dockerd ] || [ -x /usr/bin/dockerd ] || command -v dockerd >/dev/null 2>&1 ||
+    packages+=(docker.io)
 fi
 missing=()
 for p in "${packages[@]}"; do

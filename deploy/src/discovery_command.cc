@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/sim/process_flags.h"
 
@@ -80,7 +81,7 @@ int run_discovery_server(const DiscoveryServerOptions& o, const std::atomic<bool
   server->get()->set_listener(nullptr);
   server.reset();
   std::fprintf(stderr, "levyswarm discovery-server: stopped\n");
-  return EXIT_SUCCESS;
+  return bus::kExitOk;
 }
 
 }  // namespace levyswarm::cli

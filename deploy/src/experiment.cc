@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -18,8 +19,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/sim/embedded_run.h"
+#include "levyswarm/sim/json_text.h"
 #include "launcher.h"
 #include "levyswarm/bus/topics.h"
 
@@ -49,9 +52,11 @@ std::string duration_text(double s) {
 // Count, rate and ETA on stderr: one updating line on a terminal, a line every 10 s otherwise.
 class ProgressBar {
  public:
-  ProgressBar(bool enabled, std::size_t total, std::size_t done_before)
+  // done_before trials (censored_before of them censored) were finished by an earlier run: the
+  // counts cover the whole experiment, the rate only this run's trials.
+  ProgressBar(bool enabled, std::size_t total, std::size_t done_before, std::size_t censored_before)
       : enabled_(enabled), tty_(::isatty(2) != 0), total_(total), done_(done_before),
-        before_(done_before) {}
+        before_(done_before), censored_(censored_before) {}
 
   void finished(bool censored, bool failed) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -104,7 +109,7 @@ class ProgressBar {
   std::size_t total_;
   std::size_t done_;
   std::size_t before_;
-  std::size_t censored_ = 0;
+  std::size_t censored_;
   std::size_t failed_ = 0;
   bool dirty_ = false;
   Clock::time_point start_ = Clock::now();
@@ -191,7 +196,7 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
                                ", this file " + m["hash"].get<std::string>() +
                                "): use another --out, or move that folder away");
   } else {
-    sim::write_file_atomically(manifest_file, m.dump(2) + "\n");
+    sim::write_file_atomically(manifest_file, sim::json_text(m, 2) + "\n");
   }
   // Every parameter, recorded beside the results: the experiment file and its scenario.
   sim::write_file_atomically(out / "experiment.yaml", spec.text);
@@ -208,14 +213,17 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
     if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
 }
 
-bool finished_trial(const fs::path& file) {
+// A trial file's "censored" flag when it holds a result; nothing when it holds none (missing,
+// unreadable, or an interrupted run, which a resume runs again).
+std::optional<bool> finished_trial(const fs::path& file) {
   std::ifstream in(file);
-  if (!in) return false;
+  if (!in) return std::nullopt;
   try {
     const Json j = Json::parse(in);
-    return j.contains("run");
+    if (!j.contains("run") || j["run"].value("interrupted", false)) return std::nullopt;
+    return j.value("censored", false);
   } catch (const std::exception&) {
-    return false;
+    return std::nullopt;
   }
 }
 
@@ -280,9 +288,28 @@ bool is_censored(const ExperimentSpec& spec, const Json& run) {
 
 fs::path trials_dir(const fs::path& out_dir) { return out_dir / "trials"; }
 
+FinishedTrials scan_trials(const std::vector<TrialSpec>& all, const fs::path& out_dir) {
+  FinishedTrials f;
+  for (const auto& t : all) {
+    const auto censored = finished_trial(trials_dir(out_dir) / (t.key + ".json"));
+    if (!censored) {
+      f.pending.push_back(t);
+      continue;
+    }
+    ++f.finished;
+    if (*censored) ++f.censored;
+  }
+  return f;
+}
+
 std::string trial_record(const ExperimentSpec& spec, const TrialSpec& t, const std::string& run_json) {
   const Condition& c = spec.conditions[t.condition];
   const Json run = Json::parse(run_json);
+  if (run.value("interrupted", false))
+    throw std::runtime_error("trial " + t.key + " was interrupted: not a result (a rerun runs it again)");
+  if (!run.value("complete", true))
+    throw std::runtime_error("trial " + t.key + " is incomplete (" + run.value("incomplete_reason", std::string()) +
+                             "): not a result (a rerun runs it again)");
   Json j;
   j["experiment"] = spec.name;
   j["condition"] = c.id;
@@ -291,7 +318,7 @@ std::string trial_record(const ExperimentSpec& spec, const TrialSpec& t, const s
   j["seed"] = t.seed;
   j["censored"] = is_censored(spec, run);
   j["run"] = run;
-  return j.dump() + "\n";
+  return sim::json_text(j) + "\n";
 }
 
 std::string run_theory_trial(const ExperimentSpec& spec, const TrialSpec& t) {
@@ -312,7 +339,7 @@ std::string run_theory_trial(const ExperimentSpec& spec, const TrialSpec& t) {
   j["box_side_m"] = r.box_side_m;
   j["budget_exhausted"] = r.budget_exhausted;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - start).count();
-  return j.dump();
+  return sim::json_text(j);
 }
 
 CLI::App* add_experiment(CLI::App& app, ExperimentOptions& o) {
@@ -341,9 +368,8 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
   const fs::path out = o.out_dir.empty() ? fs::path("results") / spec.name : fs::path(o.out_dir);
   prepare_out_dir(spec, out);
   const std::vector<TrialSpec> all = enumerate_trials(spec);
-  std::vector<TrialSpec> pending;
-  for (const auto& t : all)
-    if (!finished_trial(trials_dir(out) / (t.key + ".json"))) pending.push_back(t);
+  const FinishedTrials before = scan_trials(all, out);
+  const std::vector<TrialSpec>& pending = before.pending;
 
   const bool distributed = o.distributed && spec.kind == Kind::kSwarm;
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(pending.size(), 1))));
@@ -351,22 +377,11 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
     std::fprintf(stderr, "experiment %s: %zu trials, %zu already in %s, %zu to run (%s, %d job%s)\n",
                  spec.name.c_str(), all.size(), all.size() - pending.size(), out.string().c_str(),
                  pending.size(), distributed ? "distributed" : "embedded", jobs, jobs == 1 ? "" : "s");
-  ProgressBar progress(!o.quiet, all.size(), all.size() - pending.size());
-
-  // The launcher's own domain choice keeps each claimed domain until the process ends; a batch
-  // of hundreds of trials would run out, so each job claims one domain and reuses it.
-  int span = 1;
-  if (distributed) {
-    int max_robots = 1;
-    for (const auto& c : spec.conditions) max_robots = std::max(max_robots, c.robots);
-    span = cli::domains_spanned(bus::kFirstAgentParticipantId + max_robots - 1);
-  }
+  ProgressBar progress(!o.quiet, all.size(), before.finished, before.censored);
 
   std::atomic<std::size_t> next{0};
   std::atomic<int> failed{0};
   auto worker = [&]() {
-    int domain = -1;
-    if (distributed) domain = cli::claim_free_domain(10, 200, span);
     for (;;) {
       if (stop) return;
       const std::size_t i = next.fetch_add(1);
@@ -378,15 +393,17 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
         if (spec.kind == Kind::kTheory) {
           run_json = run_theory_trial(spec, t);
         } else if (distributed) {
+          // Each trial's `levyswarm run` takes a free domain of this host (and its lock, which
+          // ends with it), so parallel jobs never share one.
           std::vector<std::string> args = {cli::bin_dir() + "/levyswarm", "run",
-                                           scenario_for(spec, c, out).string(), "-q", "--domain",
-                                           std::to_string(domain)};
+                                           scenario_for(spec, c, out).string(), "-q"};
           for (const auto& a : trial_overrides(spec, t).as_args()) args.push_back(a);
           fs::create_directories(out / "logs");
           const fs::path err_file = out / "logs" / (t.key + ".stderr");
           const int code = run_child(args, err_file, stop, run_json);
           if (stop) return;
-          if (code != 0 || run_json.empty())
+          // An incomplete run (exit 4) still prints its line: trial_record names the reason.
+          if ((code != bus::kExitOk && code != bus::kExitIncomplete) || run_json.empty())
             throw std::runtime_error("the distributed run exited with " + std::to_string(code) +
                                      " (its stderr: " + err_file.string() + ")");
           fs::remove(err_file);
@@ -429,14 +446,14 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
     if (!o.quiet)
       std::fprintf(stderr, "stopped: the finished trials are kept in %s; run the same command to go on\n",
                    out.string().c_str());
-    return 130;
+    return bus::kExitInterrupted;
   }
   if (failed > 0) {
     std::fprintf(stderr, "%d trial(s) failed; rerun the same command to retry them\n", failed.load());
-    return 1;
+    return bus::kExitFailure;
   }
   if (!o.quiet) std::fprintf(stderr, "done: %s (levyswarm report %s)\n", out.string().c_str(), out.string().c_str());
-  return 0;
+  return bus::kExitOk;
 }
 
 }  // namespace levyswarm::experiment

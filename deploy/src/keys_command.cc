@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/sim/process_flags.h"
@@ -264,14 +265,16 @@ CLI::App* add_keys(CLI::App& app, KeysOptions& o) {
 int run_keys_command(const CLI::App& keys, const KeysOptions& o) {
   if (*keys.get_subcommand("init")) {
     keys_init(o.dir);
-    std::fprintf(stderr, "levyswarm keys: CA and governance in %s\n", o.dir.c_str());
+    std::fprintf(stderr, "levyswarm keys: CA and governance in %s\n",
+                 fs::path(o.dir).lexically_normal().string().c_str());
   } else {
     for (const auto& name : o.names) grants_for(name);  // every name checked before any is made
     for (const auto& name : o.names) keys_add(o.dir, name);
-    std::fprintf(stderr, "levyswarm keys: %zu enclave(s) added to %s/enclaves\n", o.names.size(),
-                 o.dir.c_str());
+    // Normalised: "keys/" gives keys/enclaves, not keys//enclaves.
+    std::fprintf(stderr, "levyswarm keys: %zu enclave(s) added to %s\n", o.names.size(),
+                 (fs::path(o.dir) / "enclaves").lexically_normal().string().c_str());
   }
-  return 0;
+  return bus::kExitOk;
 }
 
 }  // namespace levyswarm::cli

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -27,6 +28,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/bus/security.h"
 #include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/topics.h"
 
@@ -76,12 +79,67 @@ int claim_free_domain(int first, int last, int span) {
 }
 
 void mark_domains_in_use(int first, int span) {
-  // A shared lock: runs that were given the same domain on purpose (parts of one swarm) coexist,
-  // while claim_free_domain, which needs an exclusive lock, passes these domains by. The fds
-  // stay open for the life of the process.
+  // A shared lock, for the life of the process: claim_free_domain passes these domains by, and
+  // a run given one of them (lock_given_domains, exclusive) is refused.
   for (int s = first; s < first + std::max(1, span); ++s) {
     const int fd = open_domain_lock(s);
     if (fd >= 0 && ::flock(fd, LOCK_SH | LOCK_NB) != 0) ::close(fd);
+  }
+}
+
+DomainLocks::DomainLocks(DomainLocks&& other) noexcept : fds_(std::move(other.fds_)) { other.fds_.clear(); }
+
+DomainLocks::~DomainLocks() {
+  for (int fd : fds_) ::close(fd);
+}
+
+DomainLocks lock_given_domains(int first, int span, int& held) {
+  // Exclusive, like claim_free_domain's: a second run on a domain that a run of this host holds
+  // (by default or by --domain) would mix their samples, so it is refused instead.
+  DomainLocks locks;
+  held = -1;
+  for (int s = first; s < first + std::max(1, span); ++s) {
+    const int fd = open_domain_lock(s);
+    if (fd < 0) continue;  // no /tmp to lock in: nothing to coordinate with either
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      held = s;
+      return DomainLocks();  // releases what was taken
+    }
+    locks.fds_.push_back(fd);
+  }
+  return locks;
+}
+
+std::vector<std::string> enclave_names(int robots, int robots_per_process) {
+  const int group = std::max(1, robots_per_process);
+  std::vector<std::string> names = {"world", "beacon"};
+  for (int first = 0; first < robots; first += group) {
+    const int last = std::min(robots, first + group) - 1;
+    names.push_back("agent_" + std::to_string(first) + (first == last ? "" : "-" + std::to_string(last)));
+  }
+  return names;
+}
+
+void check_keystore(const std::string& dir, const std::vector<std::string>& names) {
+  auto slurp = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  std::string ca, ca_file;
+  for (const auto& name : names) {
+    const bus::EnclaveFiles f = bus::check_enclave(dir, name);
+    // Each enclave verifies against its own copy of the CA; enclaves of two keystores would
+    // pass alone and never authenticate each other (a discovery barrier timeout, no error).
+    const std::string this_ca = slurp(f.identity_ca);
+    if (ca_file.empty()) {
+      ca = this_ca;
+      ca_file = f.identity_ca;
+    } else if (this_ca != ca || slurp(f.permissions_ca) != ca) {
+      throw bus::BusError("security: " + f.identity_ca + ": another CA than " + ca_file +
+                          "'s (enclaves of two keystores?): its participant would never be "
+                          "matched; add it again with levyswarm keys add " + dir + " " + name);
+    }
   }
 }
 
@@ -273,10 +331,28 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const int group = std::max(1, o.robots_per_agent_process);
   // An agent's participant id is kFirstAgentParticipantId + its first robot's id.
   const int max_participant_id = bus::kFirstAgentParticipantId + (robots - 1) / group * group;
-  if (bo.domain < 0)
+  DomainLocks given_domain_locks;  // a --domain run holds its domains' locks until it ends
+  if (bo.domain < 0) {
     bo.domain = claim_free_domain(10, 200, domains_spanned(max_participant_id));
-  else
-    mark_domains_in_use(bo.domain, domains_spanned(max_participant_id));
+  } else {
+    int held = -1;
+    given_domain_locks = lock_given_domains(bo.domain, domains_spanned(max_participant_id), held);
+    if (held >= 0) {
+      std::fprintf(stderr, "levyswarm: DDS domain %d is in use by another levyswarm run on this "
+                           "host (/tmp/levyswarm-domain-%d.lock is locked): give another --domain, "
+                           "or none for a free one\n", held, held);
+      return bus::kExitRefused;
+    }
+  }
+  // The keystore once, here, rather than the same error from every process it would start.
+  if (const std::string dir = bus::resolve_security_dir(bo.security_dir); !dir.empty()) {
+    try {
+      check_keystore(dir, enclave_names(robots, group));
+    } catch (const bus::BusError& e) {
+      std::fprintf(stderr, "levyswarm: %s\n", e.what());
+      return bus::kExitUsage;
+    }
+  }
 
   // A Discovery Server in this process: multicast discovery of 100+ processes takes a minute
   // or never ends (FASTDDS-NOTES); clients of one server find each other in seconds.
@@ -388,7 +464,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
 
   // Collect the world's stdout (its JSON line) while watching every child.
   std::string out;
-  int code = EXIT_SUCCESS;
+  int code = bus::kExitOk;
   std::string failure;
   bool stopping = false;
   for (;;) {
@@ -442,9 +518,9 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     json_line = with_swarm_counters(json_line, counter_files, robots);
   if (!failure.empty()) throw std::runtime_error(failure + "; the run was stopped");
   if (!(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 0)) {
-    if (stop) return 130;
-    code = WIFEXITED(world.status) ? WEXITSTATUS(world.status) : EXIT_FAILURE;
-    if (code == 0) code = EXIT_FAILURE;
+    if (stop) return bus::kExitInterrupted;
+    code = WIFEXITED(world.status) ? WEXITSTATUS(world.status) : bus::kExitFailure;
+    if (code == 0) code = bus::kExitFailure;
   }
   return code;
 }

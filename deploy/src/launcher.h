@@ -5,6 +5,8 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "levyswarm/bus/participant.h"
 #include "levyswarm/sim/process_flags.h"
@@ -36,7 +38,9 @@ struct LaunchOptions {
   std::function<void(const bus::BusOptions&)> on_bus_ready;
 };
 
-/// Runs the trial; returns the world's JSON line in json_line and the exit code to give.
+/// Runs the trial; returns the world's JSON line in json_line and the exit code to give
+/// (bus::kExitRefused, with one line on stderr and nothing started, when another run of this
+/// host holds the given domain; bus::kExitUsage for a missing or foreign keystore).
 /// Throws std::runtime_error when a process cannot be started.
 int launch(const LaunchOptions& options, const std::atomic<bool>& stop, std::string& json_line);
 
@@ -51,8 +55,36 @@ int claim_free_domain(int first = 10, int last = 200, int span = 1);
 /// (1 up to id 119; a run of 200 one-robot agents needs 2).
 int domains_spanned(int max_participant_id);
 
-/// Marks domains first .. first+span-1 as used by this process (a run given --domain), so that
-/// claim_free_domain in other runs on this host passes them by.
+/// Marks domains first .. first+span-1 as used by this process (a replay given --domain), so
+/// that runs on this host pass them by (claim_free_domain) or are refused (lock_given_domains).
 void mark_domains_in_use(int first, int span);
+
+/// The lock files of the domains a run was given (--domain), held until this is destroyed.
+class DomainLocks {
+ public:
+  DomainLocks() = default;
+  DomainLocks(DomainLocks&& other) noexcept;
+  DomainLocks& operator=(DomainLocks&& other) noexcept {
+    std::swap(fds_, other.fds_);
+    return *this;
+  }
+  ~DomainLocks();
+
+ private:
+  friend DomainLocks lock_given_domains(int first, int span, int& held);
+  std::vector<int> fds_;
+};
+
+/// Locks domains first .. first+span-1 for this run, exclusively, so that another levyswarm
+/// run on this host, given one of them or choosing a free one, is refused or passes them by.
+/// When a run already holds one, returns no locks and sets held to that domain (else -1).
+DomainLocks lock_given_domains(int first, int span, int& held);
+
+/// The enclave name of every process a run of `robots` robots starts (world, beacon, agents).
+std::vector<std::string> enclave_names(int robots, int robots_per_process);
+
+/// Checks every enclave of names in keystore dir (bus::check_enclave) and that they share one
+/// CA; throws bus::BusError with one line naming the file.
+void check_keystore(const std::string& dir, const std::vector<std::string>& names);
 
 }  // namespace levyswarm::cli

@@ -15,6 +15,9 @@
 #include "experiment.h"
 #include "observe_command.h"
 #include "keys_command.h"
+#include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/config/loader.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 #include "levyswarm/experiment/report.h"
 #include "reproduce_command.h"
@@ -54,14 +57,10 @@ int main(int argc, char** argv) {
     if (!found) {
       std::fprintf(stderr, "levyswarm: unknown subcommand '%s' (one of: %s; see levyswarm --help)\n",
                    argv[1], known.c_str());
-      return 2;
+      return levyswarm::bus::kExitUsage;
     }
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const auto code = levyswarm::sim::parse_command_line(app, argc, argv, "levyswarm")) return *code;
   const auto& stop = levyswarm::sim::install_stop_signals();
   try {
     if (*sample_steps_cmd) levyswarm::cli::run_sample_steps(sample_steps, std::cout);
@@ -73,9 +72,12 @@ int main(int argc, char** argv) {
     if (*view_cmd) return levyswarm::cli::run_view_command(view, stop);
     if (*replay_cmd) return levyswarm::cli::run_replay_command(replay, stop);
     if (*keys_cmd) return levyswarm::cli::run_keys_command(*keys_cmd, keys);
+  } catch (const levyswarm::config::ConfigError& e) {  // a bad scenario, experiment or --set
+    std::fprintf(stderr, "levyswarm: %s\n", e.what());
+    return levyswarm::bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm: %s\n", e.what());
-    return EXIT_FAILURE;
+    return levyswarm::bus::kExitFailure;
   }
-  return EXIT_SUCCESS;
+  return levyswarm::bus::kExitOk;
 }

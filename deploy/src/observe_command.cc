@@ -11,10 +11,14 @@
 
 #include "bus_replay.h"
 #include "bus_tap.h"
+#include "host_domains.h"
+#include "launcher.h"
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/record/mcap_reader.h"
 #include "levyswarm/sim/process_flags.h"
 #include "levyswarm/view/view_service.h"
+#include "recording_file.h"
 
 namespace levyswarm::cli {
 
@@ -30,9 +34,14 @@ CLI::App* add_view(CLI::App& app, ViewOptions& o) {
       "view",
       "Serve a live view of a running swarm (or of a recording, --open) on a web page on "
       "localhost: arena, obstacles, targets, robots with heading, controller state and trails.");
+  o.bus.domain = -1;
   sim::add_bus_flags(*sub, o.bus);
+  sub->get_option("--domain")->description(
+      "DDS domain id (0-232); default: the one that a levyswarm run on this host holds");
   sub->add_option("--open", o.recording, "play this MCAP recording instead of joining the bus")
       ->check(CLI::ExistingFile);
+  sub->add_flag("--allow-partial", o.allow_partial,
+                "recording: play what a truncated file (no summary or footer) holds instead of refusing it");
   sub->add_option("--host", o.host, "address to serve on")->capture_default_str();
   sub->add_option("--port", o.port, "TCP port of the page (0: any free port)")
       ->check(CLI::Range(0, 65535))
@@ -57,20 +66,32 @@ bool wait_or_stop(const std::atomic<bool>& stop, double duration_s, Clock::time_
 
 }  // namespace
 
-int run_view_command(const ViewOptions& o, const std::atomic<bool>& stop) {
+// Opens a recording for view or replay, printing what a partial one holds; a bad or refused file
+// is a bad input file: exit code 2, as for a bad scenario (docs/exit-codes.md).
+std::unique_ptr<record::McapReader> open_for(const std::string& file, bool allow_partial, const char* who) {
+  check_recording_name(file);
+  auto opened = record::open_recording(file, allow_partial);
+  if (!opened.partial_note.empty()) std::fprintf(stderr, "%s: %s\n", who, opened.partial_note.c_str());
+  return std::move(opened.reader);
+}
+
+int run_view_command(const ViewOptions& o, const std::atomic<bool>& stop) try {
   view::ViewModel model;
   view::WebServerOptions wo{o.host, o.port};
   const auto start = Clock::now();
   if (!o.recording.empty()) {
-    check_recording_name(o.recording);
-    record::McapReader(o.recording, true);  // a bad file is one line, before the page is up
+    // A bad file is one line, before the page is up.
+    const auto reader = open_for(o.recording, o.allow_partial, "levyswarm view");
     view::ViewPublisher publisher(model, wo, std::filesystem::path(o.recording).filename().string(), false);
-    std::fprintf(stderr, "levyswarm view: %s on %s\n", o.recording.c_str(), publisher.url().c_str());
-    std::atomic<bool> done{false};
+    std::fprintf(stderr, "levyswarm view: %s on %s (playing starts when the first page connects)\n",
+                 o.recording.c_str(), publisher.url().c_str());
+    std::atomic<bool> done{false}, halt{false};  // halt: Ctrl-C or --duration
     std::string error;
     std::thread player([&] {
       try {
-        view::play_recording(o.recording, model, {o.rate, o.loop}, stop);
+        // From its start for the first page, not from wherever it got to before anyone looked.
+        while (!halt && publisher.connections() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        view::play_recording(*reader, model, {o.rate, o.loop}, halt);
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -80,27 +101,40 @@ int run_view_command(const ViewOptions& o, const std::atomic<bool>& stop) {
     while (!wait_or_stop(stop, o.duration_s, start)) {
       if (done && !error.empty()) break;
     }
+    halt = true;
     player.join();
     if (!error.empty()) throw std::runtime_error(error);
-    return stop ? 130 : EXIT_SUCCESS;
+    return stop ? bus::kExitInterrupted : bus::kExitOk;
   }
   bus::BusOptions bo = o.bus;
   if (bo.name.empty()) bo.name = "view";
+  std::fprintf(stderr, "%s\n", record::settle_observed_bus(bo, "levyswarm view").c_str());
   view::ViewSink sink(model);
   record::BusTap tap(bo, {&sink});
   view::ViewPublisher publisher(model, wo, "domain " + std::to_string(bo.domain), true);
-  std::fprintf(stderr, "levyswarm view: domain %d on %s\n", bo.domain, publisher.url().c_str());
+  std::fprintf(stderr, "levyswarm view: the page is on %s\n", publisher.url().c_str());
   while (!wait_or_stop(stop, o.duration_s, start)) {
   }
   tap.close();
-  return stop ? 130 : EXIT_SUCCESS;
+  return stop ? bus::kExitInterrupted : bus::kExitOk;
+} catch (const record::BadRecording& e) {
+  std::fprintf(stderr, "levyswarm: %s\n", e.what());
+  return bus::kExitUsage;
+} catch (const std::invalid_argument& e) {
+  std::fprintf(stderr, "%s\n", e.what());  // names "levyswarm view" itself
+  return bus::kExitUsage;
 }
 
 CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "replay", "Republish an MCAP recording on the bus, topic by topic, paced by its simulated time.");
   sub->add_option("file", o.file, "the recording (.mcap)")->required()->check(CLI::ExistingFile);
+  o.bus.domain = -1;
   sim::add_bus_flags(*sub, o.bus);
+  sub->get_option("--domain")->description(
+      "DDS domain id (0-232); default: a free one on this host (printed, with the view command to watch it)");
+  sub->add_flag("--allow-partial", o.allow_partial,
+                "replay what a truncated file (no summary or footer) holds instead of refusing it");
   sub->add_option("--rate", o.rate, "simulated seconds per wall second (0: as fast as possible)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -111,13 +145,26 @@ CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& o) {
   return sub;
 }
 
-int run_replay_command(const ReplayCommandOptions& o, const std::atomic<bool>& stop) {
-  check_recording_name(o.file);
-  const auto s = record::replay(o.file, o.bus, {o.rate, o.wait_for_readers_s}, stop);
+int run_replay_command(const ReplayCommandOptions& o, const std::atomic<bool>& stop) try {
+  const auto reader = open_for(o.file, o.allow_partial, "levyswarm replay");
+  bus::BusOptions bo = o.bus;
+  // A domain of its own, held like a run's, so that `levyswarm view` with no --domain finds it
+  // and no run on this host takes it meanwhile.
+  const bool given = bo.domain >= 0;
+  if (given)
+    mark_domains_in_use(bo.domain, 1);
+  else
+    bo.domain = claim_free_domain(10, 200, 1);
+  std::fprintf(stderr, "levyswarm replay: DDS domain %d (%s); watch it with: levyswarm view --domain %d\n",
+               bo.domain, given ? "given by --domain" : "a free one on this host", bo.domain);
+  const auto s = record::replay(*reader, bo, {o.rate, o.wait_for_readers_s}, stop);
   std::fprintf(stderr, "levyswarm replay: %llu messages on %llu topics republished on domain %d\n",
                static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.channels),
-               o.bus.domain);
-  return stop ? 130 : EXIT_SUCCESS;
+               bo.domain);
+  return stop ? bus::kExitInterrupted : bus::kExitOk;
+} catch (const record::BadRecording& e) {
+  std::fprintf(stderr, "levyswarm: %s\n", e.what());
+  return bus::kExitUsage;
 }
 
 struct RunObserver::Impl {

@@ -20,6 +20,7 @@ struct ViewOptions {
   std::string recording;   ///< non-empty: play this .mcap instead of joining the bus
   double rate = 1.0;       ///< recording: simulated seconds per wall second
   bool loop = false;       ///< recording: play again from the start at the end
+  bool allow_partial = false;  ///< recording: play what a truncated file holds instead of refusing it
   double duration_s = 0;   ///< stop after this many wall seconds (0: at Ctrl-C)
 };
 
@@ -31,6 +32,7 @@ struct ReplayCommandOptions {
   bus::BusOptions bus;
   double rate = 1.0;
   double wait_for_readers_s = 5.0;
+  bool allow_partial = false;  ///< replay what a truncated file holds instead of refusing it
 };
 
 CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& options);

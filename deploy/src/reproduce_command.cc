@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "experiment.h"
 #include "levyswarm/experiment/report.h"
@@ -67,11 +68,9 @@ CLI::App* add_reproduce(CLI::App& app, ReproduceOptions& o) {
 namespace {
 
 std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::optional<std::string> text = sim::read_file(p);
+  if (!text) throw std::runtime_error("cannot read " + p.string());
+  return *text;
 }
 
 // "abc123def456" or "abc123def456+changes" (uncommitted changes to tracked files), or "unknown".
@@ -326,18 +325,18 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
     const auto t0 = Clock::now();
     const std::size_t before = count_trials(dir);
     const int code = run_experiment_command(eo, stop);
-    if (code == 130 || stop) return 130;
+    if (code == bus::kExitInterrupted || stop) return bus::kExitInterrupted;
     if (code != 0) {
       std::fprintf(stderr, "reproduce: %s failed (exit %d); its finished trials are kept in %s\n",
                    item.name.c_str(), code, dir.c_str());
-      return 1;
+      return bus::kExitFailure;
     }
     ReportOptions ro;
     ro.dir = dir.string();
     ro.quiet = true;  // the report's tables go to its files and docs/, not the terminal
     if (const int rc = run_report_command(ro); rc != 0) {
       std::fprintf(stderr, "reproduce: the report of %s failed (exit %d)\n", item.name.c_str(), rc);
-      return 1;
+      return bus::kExitFailure;
     }
     std::string extra;
     if (!item.extra_script.empty()) {
@@ -350,7 +349,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
       while (std::fgets(buf, sizeof buf, p)) extra += buf;
       if (::pclose(p) != 0) {
         std::fprintf(stderr, "reproduce: %s of %s failed\n", item.extra_script.c_str(), item.name.c_str());
-        return 1;
+        return bus::kExitFailure;
       }
     }
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -404,7 +403,7 @@ int run_reproduce_command(const ReproduceOptions& options, const std::atomic<boo
     for (const auto& d : done) std::fprintf(stderr, " %s %.0f s;", d.name.c_str(), d.wall_s);
     std::fprintf(stderr, "%s\n", options.docs ? " docs/ rewritten" : "");
   }
-  return 0;
+  return bus::kExitOk;
 }
 
 }  // namespace levyswarm::experiment

@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/security.h"
 #include "levyswarm/bus/run_status.h"
@@ -47,8 +48,10 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_option("--discovery-timeout", l.discovery_timeout_s,
-                  "distributed: seconds the discovery barrier waits without any process newly matched")
+                  "distributed: seconds the discovery barrier waits without any process newly matched "
+                  "(with --security, default 20)")
       ->check(CLI::PositiveNumber)
+      ->each([&o](const std::string&) { o.discovery_timeout_given = true; })
       ->capture_default_str();
   sub->add_option("--step-deadline", l.step_deadline_s,
                   "distributed: seconds a robot may take to answer before it is held still")
@@ -77,6 +80,12 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
 }
 
 namespace {
+
+// Secure simple discovery in Fast DDS 2.9 leaves an endpoint unmatched in about one start in
+// four on a loaded host (docs/security.md, measured): a start that misses waits out the barrier,
+// so secure runs get a shorter barrier (a good start matches in 1-3 s) and more starts.
+constexpr int kSecureStarts = 5;
+constexpr double kSecureDiscoveryTimeoutS = 20.0;
 
 class ProgressLine {
  public:
@@ -119,11 +128,12 @@ int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
     opts.on_step = [&](const world::WorldState& s, const std::vector<agents::Mode>& modes) {
       recorder.add(s, modes);
     };
-  const sim::RunResult result = sim::run_embedded(trial, opts);
+  sim::RunResult result = sim::run_embedded(trial, opts);
+  result.interrupted = stop;
   progress.done();
   recorder.finish(trial, result);
   std::cout << sim::to_json_line(result) << std::endl;
-  return stop ? 130 : EXIT_SUCCESS;
+  return stop ? bus::kExitInterrupted : bus::kExitOk;
 }
 
 }  // namespace
@@ -140,6 +150,7 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   // secure run discovers by multicast.
   const bool secure = !bus::resolve_security_dir(l.bus.security_dir).empty();
   l.discovery_server = !o.multicast && !secure;  // (and none given: launch() checks that)
+  if (secure && !o.discovery_timeout_given) l.discovery_timeout_s = kSecureDiscoveryTimeoutS;
   if (secure && !o.multicast && !o.launch.quiet)
     std::cerr << "levyswarm run: security on: discovery by multicast (Fast DDS 2.9 cannot secure a "
                  "Discovery Server)\n";
@@ -155,16 +166,26 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   std::string json;
   int code = 0;
   try {
-    // Secure simple discovery in Fast DDS 2.9 leaves an endpoint unmatched in about one run in
-    // ten (docs/security.md); nothing is simulated before the barrier, so a fresh start gives
-    // the same result. Not with an observer, whose recording would hold both starts.
-    const int attempts = secure && !observe ? 3 : 1;
-    for (int attempt = 1;; ++attempt) {
+    // Nothing is simulated before the barrier, so a fresh start gives the same result. Not
+    // with an observer, whose recording would hold both starts.
+    const int attempts = secure && !observe ? kSecureStarts : 1;
+    int attempt = 1;
+    for (;; ++attempt) {
       code = launch(l, stop, json);
       if (code != bus::kExitDiscoveryFailed || attempt == attempts || stop) break;
       std::cerr << "levyswarm run: secure discovery missed an endpoint (a Fast DDS 2.9 fault); "
                    "starting again (attempt " << attempt + 1 << " of " << attempts << ")\n";
     }
+    // Said even with -q: a result is trusted more when one knows how it was got.
+    if (attempt > 1 && code != bus::kExitDiscoveryFailed)
+      std::cerr << "levyswarm run: this result needed " << attempt << " starts (secure discovery "
+                   "missed an endpoint in " << attempt - 1 << "; nothing had been simulated)\n";
+    if (code == bus::kExitDiscoveryFailed && !stop)
+      std::cerr << "levyswarm run: discovery failed in " << attempt << " start(s) of "
+                << l.discovery_timeout_s << " s each"
+                << (o.discovery_timeout_given ? "" : " (--discovery-timeout S waits less)")
+                << (secure ? "; secure discovery misses now and then (docs/security.md)" : "")
+                << "\n";
   } catch (...) {
     // A failed run's recording is finished too: it shows what went wrong.
     if (observer) {

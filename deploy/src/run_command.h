@@ -23,6 +23,7 @@ struct RunOptions {
   /// Distributed: readers of rt/swarm/arena from outside (ROS 2 tools, another DDS vendor's
   /// programs, recorders of one's own) the world waits for before step 0, beside --record/--view.
   int observers = 0;
+  bool discovery_timeout_given = false;  ///< --discovery-timeout was on the command line
 };
 
 CLI::App* add_run(CLI::App& app, RunOptions& options);

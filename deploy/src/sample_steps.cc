@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "levyswarm/config/loader.h"
+#include "levyswarm/sim/json_text.h"
 
 namespace levyswarm::cli {
 
@@ -84,7 +85,7 @@ void write_summary(const agents::StepLengthParams& p, const SampleStepsOptions& 
   // What `fixed_step_m: mean` gives FL: the estimate every process computes (its own stream).
   j["fixed_step_m"] = agents::mean_step_m(p);
   j["fixed_step_samples"] = p.generator == agents::StepGenerator::kFixed ? 0 : agents::kMeanStepSamples;
-  out << j.dump() << '\n';
+  out << sim::json_text(j) << '\n';
 }
 
 }  // namespace

@@ -18,7 +18,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.lines  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_axes  # noqa: E402  (beside this script)
 
 LABELS = {"levy+apf": "L+P (Levy + potential field)", "levy": "L (Levy)", "fixed": "FL (fixed length)"}
 STYLE = {"levy+apf": ("tab:blue", "o"), "levy": ("tab:orange", "s"), "fixed": ("tab:gray", "^")}
@@ -30,6 +32,11 @@ X_LABELS = {"targets": "number of targets", "robots": "number of robots",
 def has_survival(s):
     """Summaries written before the survival statistics have no km_* fields."""
     return all("rmst_s" in g for c in s["conditions"] for g in c["groups"].values())
+
+
+def any_ci_cut(s):
+    """Whether a mean's t interval was cut at 0 (`levyswarm report`: a time cannot be negative)."""
+    return any(g.get("ci95_low_cut") for c in s["conditions"] for g in c["groups"].values())
 
 
 def center_and_ci(g, survival):
@@ -98,16 +105,12 @@ def series_groups(s):
 
 
 def x_scale(s):
-    """'categorical', 'log' (positive values spanning at least a factor of 10, not for targets
-    or alpha, whose paper axes are linear) or 'linear'."""
+    """'categorical', 'log' (figure_figure_axes.scale_for: positive values spanning at least a factor of 10;
+    not for targets or alpha, whose paper axes are linear) or 'linear'."""
     if s.get("x_categorical"):
         return "categorical"
     xs = [c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"]
-    if not xs:  # alpha auto alone
-        return "linear"
-    if s["x"] not in ("targets", "alpha") and min(xs) > 0 and max(xs) >= 10 * min(xs):
-        return "log"
-    return "linear"
+    return figure_axes.scale_for(xs, log_allowed=s["x"] not in ("targets", "alpha"))
 
 
 def set_x_axis(s, ax, scale):
@@ -118,20 +121,8 @@ def set_x_axis(s, ax, scale):
         ax.set_xticks(range(len(labels)))
         ax.set_xticklabels(labels)
         ax.set_xlim(-0.5, len(labels) - 0.5)
-    elif scale == "log":
-        ax.set_xscale("log")
-        ax.set_xticks(plain)
-        ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
-        ax.get_xaxis().set_minor_formatter(matplotlib.ticker.NullFormatter())
-    elif plain:
-        span = plain[-1] - plain[0]
-        gaps = [b - a for a, b in zip(plain, plain[1:])]
-        # The values themselves as ticks where they are few and far enough apart to read.
-        if span > 0 and len(plain) <= 10 and min(gaps) >= 0.04 * span:
-            ax.set_xticks(plain)
-            ax.set_xticklabels([f"{v:g}" for v in plain])
-        pad = 0.06 * span if span > 0 else 0.5
-        ax.set_xlim(plain[0] - pad, plain[-1] + pad)
+    else:
+        figure_axes.set_numeric_axis(ax, plain, scale)
     if x in X_LABELS:
         ax.set_xlabel(X_LABELS[x])
     else:
@@ -236,6 +227,7 @@ def swarm_figure(s):
     for ax, conditions in zip(axes.flat, groups):
         not_reached |= swarm_panel(s, ax, conditions, scale)
         set_x_axis(s, ax, scale)
+        figure_axes.plain_y(ax)
         if others:
             ax.set_title(", ".join(setting_text(k, conditions[0]) for k in others), fontsize=9)
     for ax in axes.flat[n:]:
@@ -260,7 +252,7 @@ def swarm_figure(s):
                 labels.append(lab)
     keys = statistic_keys(not_reached) if survival else []
     shown = ("RMST (restricted mean up to the limit) with 95% CI, and KM median" if survival
-             else "mean, error bars 95% CI (t)")
+             else "mean, error bars 95% CI (t" + (", cut at 0)" if any_ci_cut(s) else ")"))
     title = (f"{s['experiment']}: {s['description']}\n"
              f"{s['trials_per_group']} paired trials per point: {shown}")
     if n == 1:
@@ -358,7 +350,8 @@ def theory_figure(s, fig):
         g = [c["groups"]["theory"] for c in cs]
         ax.errorbar(mu, [x["mean"] for x in g],
                     yerr=[[x["mean"] - x["ci95_low"] for x in g], [x["ci95_high"] - x["mean"] for x in g]],
-                    marker="o", capsize=2, color="tab:blue", label="simulation (95% CI)")
+                    marker="o", capsize=2, color="tab:blue",
+                    label="simulation (95% CI" + (", cut at 0)" if any_ci_cut(s) else ")"))
         ax.plot(mu, [c["mean_field_eta_lambda"] for c in cs], ls="--", color="tab:gray",
                 label="mean field (Viswanathan eq. 2)")
         t = next(x for x in s["theory"] if x["lambda_over_rv"] == ratio)

@@ -16,17 +16,21 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 import warnings  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_axes  # noqa: E402  (beside this script)
 
 warnings.simplefilter("ignore", UserWarning)  # small paired samples: scipy says so, we know
 
 LABEL = {"levy+apf": "L+P", "levy": "L", "fixed": "FL"}
 
 
-def main(results, out_file):
+def underwater_figure(results):
+    """The figure and the markdown lines of a results folder."""
+    lines = []
     found = collections.defaultdict(dict)   # (robots, strategy) -> seed -> targets found
     first = collections.defaultdict(list)   # (robots, strategy) -> first find time (limit if none)
     limit = 0.0
@@ -42,19 +46,20 @@ def main(results, out_file):
     robots = sorted({k[0] for k in found})
     strategies = [s for s in LABEL if any(k[1] == s for k in found)]
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    print("| AUVs | strategy | trials | targets found (mean of 6) | all found | first find, median (s) |")
-    print("|---|---|---|---|---|---|")
+    lines.append("| AUVs | strategy | trials | targets found (mean of 6) | all found | first find, median (s) |")
+    lines.append("|---|---|---|---|---|---|")
     for s in strategies:
         means = [np.mean(list(found[(r, s)].values())) for r in robots]
         sems = [np.std(list(found[(r, s)].values()), ddof=1) / np.sqrt(len(found[(r, s)]))
                 for r in robots]
+        # Mean +- one s.e. of counts in [0, 6] stays in [0, 6] (se <= mean and <= 6 - mean).
         a.errorbar(robots, means, yerr=sems, marker="o", capsize=3, label=LABEL[s])
         b.plot(robots, [np.median(first[(r, s)]) for r in robots], marker="o", label=LABEL[s])
         for r in robots:
             v = list(found[(r, s)].values())
-            print(f"| {r} | {LABEL[s]} | {len(v)} | {np.mean(v):.2f} | {sum(1 for x in v if x == 6)} "
-                  f"| {np.median(first[(r, s)]):.0f} |")
-    print()
+            lines.append(f"| {r} | {LABEL[s]} | {len(v)} | {np.mean(v):.2f} | "
+                         f"{sum(1 for x in v if x == 6)} | {np.median(first[(r, s)]):.0f} |")
+    lines.append("")
     for r in robots:
         for x, y in (("levy+apf", "levy"), ("levy", "fixed"), ("levy+apf", "fixed")):
             if (r, x) not in found or (r, y) not in found:
@@ -64,23 +69,25 @@ def main(results, out_file):
             dy = [found[(r, y)][k] for k in seeds]
             diff = [p - q for p, q in zip(dx, dy)]
             p = stats.wilcoxon(dx, dy).pvalue if any(diff) else 1.0
-            print(f"- {r} AUVs, {LABEL[x]} vs {LABEL[y]}: mean difference "
-                  f"{np.mean(diff):+.2f} targets, paired Wilcoxon p = {p:.3f} (n = {len(seeds)})")
-    a.set_xlabel("AUVs")
+            lines.append(f"- {r} AUVs, {LABEL[x]} vs {LABEL[y]}: mean difference "
+                         f"{np.mean(diff):+.2f} targets, paired Wilcoxon p = {p:.3f} (n = {len(seeds)})")
+    scale = figure_axes.scale_for(robots)
+    for ax in (a, b):
+        ax.set_xlabel("AUVs")
+        figure_axes.set_numeric_axis(ax, robots, scale)
+        figure_axes.plain_y(ax)
+        ax.legend()
     a.set_ylabel(f"targets found by {limit:.0f} s (of 6)")
-    a.set_xscale("log")
-    a.set_xticks(robots, [str(r) for r in robots])
-    a.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
-    a.legend()
     a.set_title("3D search: targets found (mean, s.e.)", fontsize=10)
-    b.set_xlabel("AUVs")
     b.set_ylabel("first find, median (s)")
-    b.set_xscale("log")
-    b.set_xticks(robots, [str(r) for r in robots])
-    b.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
-    b.legend()
     b.set_title("time to the first find", fontsize=10)
     fig.tight_layout()
+    return fig, lines
+
+
+def main(results, out_file):
+    fig, lines = underwater_figure(results)
+    print("\n".join(lines))
     tmp = out_file + ".tmp" + os.path.splitext(out_file)[1]
     fig.savefig(tmp, dpi=110)
     os.replace(tmp, out_file)

@@ -5,10 +5,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
+#include <optional>
 #include <set>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -17,6 +16,8 @@
 #include "levyswarm/config/loader.h"
 // The scenario loader's checked YAML reader, so that both kinds of file fail alike.
 #include "levyswarm/config/yaml_section.h"
+#include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/json_text.h"
 
 namespace levyswarm::experiment {
 
@@ -30,11 +31,9 @@ using Json = nlohmann::ordered_json;
 namespace {
 
 std::string read_text(const std::filesystem::path& file, const char* what) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open the " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::optional<std::string> text = sim::read_file(file);
+  if (!text) throw ConfigError(file.string() + ": cannot open the " + what);
+  return *text;
 }
 
 // "1.5" for 1.5, "2" for 2, "0.8" for 0.8: the shortest text that reads back the same.
@@ -274,7 +273,7 @@ std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node v = list[i];
       config::internal::check_unique_keys(v, *root.file(), section.key_path(f.key) + "[" + std::to_string(i) + "]");
-      FactorSetting level{f.key, flow_text(v), json_of(v).dump(), v.Mark().line + 1};
+      FactorSetting level{f.key, flow_text(v), sim::json_text(json_of(v)), v.Mark().line + 1};
       for (const FactorSetting& seen : f.levels)
         if (seen.yaml == level.yaml)
           section.fail_at(v, f.key, "item " + std::to_string(i) + ": " + level.yaml + " is listed twice");

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "levyswarm/sim/atomic_file.h"
+#include "levyswarm/sim/json_text.h"
 #include "levyswarm/experiment/experiment_theory.h"
 #include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/sim/process_flags.h"
@@ -47,6 +48,11 @@ constexpr const char* kSurvivalNote =
     "Moeschberger's Greenwood-type SE and a normal 95% CI cut at 0 and tau. Log-rank: two-sided "
     "chi-square test with 1 dof of equal finishing rates; it treats the two strategies' trials "
     "as independent samples (it ignores the pairing by seed).";
+
+constexpr const char* kCiCutNote =
+    "* The t interval of the mean reached below 0, which a time or an efficiency cannot: its "
+    "low end is cut at 0 (the symmetric t interval is a poor fit to these skewed values; the "
+    "KM median's interval, on the cloglog scale, and the RMST's are the ones to read).";
 
 constexpr const char* kTestNote =
     "Two-sided tests. Paired (the same seeds, hence the same obstacles, targets and starts): "
@@ -140,6 +146,7 @@ Json summary_json(const stats::Summary& s) {
   j["sd"] = s.sd;
   j["ci95_low"] = s.ci_low;
   j["ci95_high"] = s.ci_high;
+  j["ci95_low_cut"] = s.ci_low_cut;
   j["min"] = s.min;
   j["max"] = s.max;
   return j;
@@ -202,7 +209,7 @@ std::string factor_text(const Json& v) {
     std::snprintf(buf, sizeof buf, "%g", v.get<double>());
     return buf;
   }
-  return v.dump();
+  return sim::json_text(v);
 }
 
 // The x axis: a number per condition, or (a value that is not a number: text, true/false, a
@@ -414,7 +421,8 @@ std::string summarize_dir(const fs::path& dir) {
       }
       trials_total += static_cast<int>(trials.size());
       censored_total += censored;
-      Json g = summary_json(stats::summarize(v));
+      // Search times and eta x lambda are >= 0: so is the low end of their mean's interval.
+      Json g = summary_json(stats::summarize(v, 0.95, 0.0));
       g["censored"] = censored;
       g["expected"] = manifest["trials"];
       if (swarm) add_survival(g, trials, manifest["max_time_s"].get<double>());
@@ -540,7 +548,7 @@ std::string summarize_dir(const fs::path& dir) {
   totals["censored"] = censored_total;
   out["totals"] = totals;
   out["wall_time_s_sum"] = wall_total;  // summed over trials (not elapsed); not in report.md
-  return out.dump(2) + "\n";
+  return sim::json_text(out, 2) + "\n";
 }
 
 namespace {
@@ -639,6 +647,7 @@ std::string markdown_report(const std::string& summary_text) {
   md << columns.rule() << "|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (swarm ? "---|---|" : "")
      << "\n";
   const char* f = swarm ? "%.1f" : "%.4f";
+  bool any_cut = false;
   for (const auto& c : s["conditions"]) {
     for (const auto& [strategy, g] : c["groups"].items()) {
       md << columns.cells(c) << "| ";
@@ -646,7 +655,8 @@ std::string markdown_report(const std::string& summary_text) {
       md << g["n"].get<int>();
       if (g["n"] != g["expected"]) md << " of " << g["expected"];
       md << " | " << fmt(f, g["mean"]) << " | " << fmt(f, g["median"]) << " | " << fmt(f, g["sd"])
-         << " | [" << fmt(f, g["ci95_low"]) << ", " << fmt(f, g["ci95_high"]) << "] | "
+         << " | [" << fmt(f, g["ci95_low"]) << (g.value("ci95_low_cut", false) ? "*" : "") << ", "
+         << fmt(f, g["ci95_high"]) << "] | "
          << g["censored"].get<int>() << " |";
       if (swarm)
         md << " " << with_ci(g["km_median_s"], g["km_median_ci_s"]) << " | "
@@ -655,8 +665,10 @@ std::string markdown_report(const std::string& summary_text) {
                                            ", " + fmt("%.1f", g["rmst_ci_s"][1]) + "]")
            << " |";
       md << "\n";
+      any_cut = any_cut || g.value("ci95_low_cut", false);
     }
   }
+  if (any_cut) md << "\n" << kCiCutNote << "\n";
   if (swarm) {
     md << "\n## Strategies compared within each condition\n\n";
     md << columns.header() << "| A | B | test | n | statistic | A lower in | median A - B (s) | p | log-rank p |\n";

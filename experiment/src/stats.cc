@@ -14,6 +14,14 @@ namespace levyswarm::stats {
 
 namespace {
 
+// Ties for the rank tests: values within a relative 1e-9 of each other. Two equal search times
+// reached along different floating-point paths (step x dt, a difference of two such times)
+// differ in their last bits, and an exact comparison would rank them, so that p depended on
+// rounding noise (alpha 1.8's L+P vs L: two differences of 46.208 s, 0.33 or 0.35 by the noise).
+bool same_value(double x, double y) {
+  return std::fabs(x - y) <= 1e-9 * std::max(std::fabs(x), std::fabs(y));
+}
+
 // Continued fraction of the incomplete beta function (modified Lentz).
 double beta_continued_fraction(double x, double a, double b) {
   constexpr double kTiny = 1e-300;
@@ -56,7 +64,7 @@ double tie_term(std::vector<double> values) {
   double sum = 0;
   for (std::size_t i = 0; i < values.size();) {
     std::size_t j = i;
-    while (j < values.size() && values[j] == values[i]) ++j;
+    while (j < values.size() && same_value(values[j], values[i])) ++j;
     const double t = static_cast<double>(j - i);
     sum += t * t * t - t;
     i = j;
@@ -102,7 +110,7 @@ double student_t_quantile(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
-Summary summarize(std::vector<double> v, double confidence) {
+Summary summarize(std::vector<double> v, double confidence, double lowest) {
   if (!(confidence > 0 && confidence < 1))
     throw std::invalid_argument("summarize: confidence must be in (0, 1)");
   Summary s;
@@ -123,6 +131,10 @@ Summary summarize(std::vector<double> v, double confidence) {
   const double half = t * s.sd / std::sqrt(static_cast<double>(n));
   s.ci_low = s.mean - half;
   s.ci_high = s.mean + half;
+  if (s.ci_low < lowest) {
+    s.ci_low = lowest;
+    s.ci_low_cut = true;
+  }
   return s;
 }
 
@@ -134,7 +146,7 @@ std::vector<double> average_ranks(const std::vector<double>& values) {
   std::vector<double> ranks(values.size());
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i;
-    while (j < order.size() && values[order[j]] == values[order[i]]) ++j;
+    while (j < order.size() && same_value(values[order[j]], values[order[i]])) ++j;
     const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1 .. j
     for (std::size_t k = i; k < j; ++k) ranks[order[k]] = rank;
     i = j;
@@ -150,7 +162,7 @@ RankTest wilcoxon_signed_rank(const std::vector<double>& a, const std::vector<do
   std::vector<double> d;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double diff = a[i] - b[i];
-    if (diff == 0) {
+    if (same_value(a[i], b[i])) {
       ++r.zeros;
     } else {
       d.push_back(diff);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <memory>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "bridge_node.h"
 #include "levyswarm/hw_bridge/mavlink_driver.h"
 #include "levyswarm/hw_bridge/thymio.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-no-vehicle-failsafe", allow_no_failsafe,
                "mavlink: drive a vehicle even if none of its own failsafes would stop it when this "
                "bridge, its host or the link dies (DANGEROUS; warned about at every connect)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-bridge")) return *code;
   const auto& stop = sim::install_stop_signals();
   const std::string who = "levyswarm-bridge[robot " + std::to_string(id) + "]";
   try {
@@ -72,9 +74,15 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s.loop.commands), static_cast<unsigned long long>(s.loop.rejected),
                    static_cast<unsigned long long>(s.loop.stale), static_cast<unsigned long long>(s.loop.watchdog_stops),
                    static_cast<unsigned long long>(s.robot_lost));
-    return EXIT_SUCCESS;
+    return bus::kExitOk;
+  } catch (const config::ConfigError& e) {  // a bad bridge file
+    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
+    return bus::kExitUsage;
+  } catch (const std::invalid_argument& e) {  // a bad --address
+    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
+    return bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-    return EXIT_FAILURE;
+    return bus::kExitFailure;
   }
 }

@@ -18,10 +18,9 @@ namespace levyswarm::record {
 namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
-ReplayStats replay(const std::filesystem::path& file, bus::BusOptions bo, const ReplayOptions& o,
+ReplayStats replay(const McapReader& reader, bus::BusOptions bo, const ReplayOptions& o,
                    const std::atomic<bool>& stop) {
   if (o.rate < 0) throw std::runtime_error("replay rate must be >= 0");
-  const McapReader reader(file, true);
   if (bo.name.empty()) bo.name = "replay";
   bus::Participant participant(bo);
   auto* dp = participant.get();

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "levyswarm/bus/participant.h"
+#include "levyswarm/record/mcap_reader.h"
 
 namespace levyswarm::record {
 
@@ -22,8 +23,9 @@ struct ReplayStats {
   uint64_t skipped_channels = 0;  ///< not "cdr", or no DDS type name
 };
 
-/// Replays file; returns when done or when stop is set. Throws std::runtime_error.
-ReplayStats replay(const std::filesystem::path& file, bus::BusOptions bus, const ReplayOptions& o,
+/// Replays a recording (opened with open_recording); returns when done or when stop is set.
+/// Throws std::runtime_error.
+ReplayStats replay(const McapReader& reader, bus::BusOptions bus, const ReplayOptions& o,
                    const std::atomic<bool>& stop);
 
 }  // namespace levyswarm::record

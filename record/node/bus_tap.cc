@@ -103,9 +103,13 @@ void BusTap::subscribe_pending() {
     if (stop_) return;
     if (known_topics_.count(d.topic)) continue;  // one reader per topic: the first writer decides
     // The arena last: a world that waits for its observers waits for a reader of the arena,
-    // and by then the ground truth and the clock are subscribed too (complete from step 0).
-    if (d.topic == bus::kArenaTopic && !(known_topics_.count(bus::kGroundTruthTopic) &&
-                                         known_topics_.count(bus::kClockTopic)) &&
+    // and by then the ground truth, the clock and the claims' topics are subscribed too
+    // (complete from step 0; under load the beacon's writers were found after a short run's
+    // end). A bus without some of them (a replay of part of a run) waits 5 s at most.
+    const bool rest_known = known_topics_.count(bus::kGroundTruthTopic) && known_topics_.count(bus::kClockTopic) &&
+                            known_topics_.count(bus::kBeaconsTopic) && known_topics_.count(bus::kClaimsTopic) &&
+                            known_topics_.count(bus::kClaimAcksTopic);
+    if (d.topic == bus::kArenaTopic && !rest_known &&
         std::chrono::steady_clock::now() - start_ < std::chrono::seconds(5)) {
       later.push_back(d);
       continue;

@@ -5,11 +5,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include "bus_tap.h"
+#include "host_domains.h"
+#include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
@@ -22,20 +26,30 @@ int main(int argc, char** argv) {
   bool until_finished = false, quiet = false;
   app.add_option("file", file, "the recording, e.g. run.mcap (written as FILE.part, renamed when done)")
       ->required();
+  bo.domain = -1;
   sim::add_bus_flags(app, bo);
+  app.get_option("--domain")->description(
+      "DDS domain id (0-232); default: the one that a levyswarm run on this host holds");
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--until-finished", until_finished, "stop when the world says the run finished or failed");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-recorder")) return *code;
   const auto& stop = sim::install_stop_signals();
   try {
-    if (!file.ends_with(".mcap")) throw std::runtime_error("recording '" + file + "': expected a .mcap file");
+    if (!file.ends_with(".mcap")) throw std::invalid_argument("recording '" + file + "': expected a .mcap file");
+    std::string domain_line;
+    try {
+      domain_line = record::settle_observed_bus(bo, "levyswarm-recorder");
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return bus::kExitUsage;
+    }
     record::McapSink sink(file);
     if (bo.name.empty()) bo.name = "recorder";
     record::BusTap recorder(bo, {&sink});
     const auto start = std::chrono::steady_clock::now();
-    if (!quiet) std::fprintf(stderr, "levyswarm-recorder: recording domain %d to %s\n", bo.domain, file.c_str());
+    if (!quiet) std::fprintf(stderr, "%s; recording to %s\n", domain_line.c_str(), file.c_str());
     while (!stop) {
       if (until_finished && recorder.swarm_finished()) break;
       if (duration_s > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration_s))
@@ -51,9 +65,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "levyswarm-recorder: %llu messages on %llu topics written to %s\n",
                    static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.topics),
                    file.c_str());
-    return EXIT_SUCCESS;
+    return bus::kExitOk;  // Ctrl-C is how a recording is ended: the file is complete
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "levyswarm-recorder: %s\n", e.what());
+    return bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm-recorder: %s\n", e.what());
-    return EXIT_FAILURE;
+    return bus::kExitFailure;
   }
 }

@@ -38,7 +38,7 @@ class Cursor {
 
  private:
   void need(std::size_t n) {
-    if (s_.size() - pos_ < n) throw std::runtime_error(what_ + ": a record is shorter than its fields");
+    if (s_.size() - pos_ < n) throw BadRecording(what_ + ": a record is shorter than its fields");
   }
   std::string_view s_;
   std::size_t pos_ = 0;
@@ -49,16 +49,16 @@ class Cursor {
 
 McapReader::McapReader(const std::filesystem::path& path, bool allow_partial) : file_(path.string()) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(file_ + ": cannot open");
+  if (!in) throw BadRecording(file_ + ": cannot open");
   std::ostringstream ss;
   ss << in.rdbuf();
   bytes_ = ss.str();
   const std::string_view all(bytes_);
-  if (all.substr(0, kMagic.size()) != kMagic) throw std::runtime_error(file_ + ": not an MCAP file (bad magic)");
+  if (all.substr(0, kMagic.size()) != kMagic) throw BadRecording(file_ + ": not an MCAP file (bad magic)");
   const bool has_end = all.size() >= 2 * kMagic.size() + 29 &&
                        all.substr(all.size() - kMagic.size()) == kMagic;
   if (!has_end && !allow_partial)
-    throw std::runtime_error(file_ + ": truncated MCAP file (no closing magic; a recording that was not closed?)");
+    throw BadRecording(file_ + ": truncated MCAP file (no closing magic; a recording that was not closed?)");
 
   // The data section: records from after the magic up to Data End (or the end of a partial file).
   std::size_t pos = kMagic.size();
@@ -69,14 +69,14 @@ McapReader::McapReader(const std::filesystem::path& path, bool allow_partial) : 
     const uint64_t n = len.get<uint64_t>();
     if (n > all.size() - pos - 9) {
       if (allow_partial && !has_end) break;  // the record being written when the writer died
-      throw std::runtime_error(file_ + ": record at byte " + std::to_string(pos) + " runs past the end");
+      throw BadRecording(file_ + ": record at byte " + std::to_string(pos) + " runs past the end");
     }
     const std::string_view content = all.substr(pos + 9, n);
     if (op == kDataEnd) {
       Cursor c(content, file_);
       const uint32_t crc = c.get<uint32_t>();
       if (crc != 0 && crc != crc32(0, all.substr(0, pos)))
-        throw std::runtime_error(file_ + ": data section CRC mismatch");
+        throw BadRecording(file_ + ": data section CRC mismatch");
       pos += 9 + n;
       data_end = true;
       break;
@@ -86,26 +86,27 @@ McapReader::McapReader(const std::filesystem::path& path, bool allow_partial) : 
     pos += 9 + n;
   }
   if (!data_end && !(allow_partial && !has_end))
-    throw std::runtime_error(file_ + ": no Data End record");
+    throw BadRecording(file_ + ": no Data End record");
 
   complete_ = has_end && data_end;
+  read_bytes_ = complete_ ? bytes_.size() : pos;
   if (complete_) {
     // Footer: the last 20 bytes of content before the magic.
     const std::size_t footer = all.size() - kMagic.size() - 29;
-    if (static_cast<uint8_t>(all[footer]) != kFooter) throw std::runtime_error(file_ + ": no footer");
+    if (static_cast<uint8_t>(all[footer]) != kFooter) throw BadRecording(file_ + ": no footer");
     Cursor f(all.substr(footer + 9, 20), file_);
     const uint64_t summary_start = f.get<uint64_t>();
     f.get<uint64_t>();  // summary_offset_start
     const uint32_t crc = f.get<uint32_t>();
     if (summary_start != 0) {
-      if (summary_start > footer) throw std::runtime_error(file_ + ": summary starts past the footer");
+      if (summary_start > footer) throw BadRecording(file_ + ": summary starts past the footer");
       if (crc != 0 && crc != crc32(0, all.substr(summary_start, footer + 25 - summary_start)))
-        throw std::runtime_error(file_ + ": summary CRC mismatch");
+        throw BadRecording(file_ + ": summary CRC mismatch");
       for (std::size_t p = summary_start; p < footer;) {
         Cursor h(all.substr(p, 9), file_);
         const auto op = h.get<uint8_t>();
         const uint64_t n = h.get<uint64_t>();
-        if (n > footer - p - 9) throw std::runtime_error(file_ + ": summary record runs past the footer");
+        if (n > footer - p - 9) throw BadRecording(file_ + ": summary record runs past the footer");
         if (op == kStatistics) {
           Cursor c(all.substr(p + 9, n), file_);
           statistics_.message_count = c.get<uint64_t>();
@@ -125,7 +126,7 @@ McapReader::McapReader(const std::filesystem::path& path, bool allow_partial) : 
         p += 9 + n;
       }
       if (statistics_.message_count != messages_.size())
-        throw std::runtime_error(file_ + ": statistics count " + std::to_string(statistics_.message_count) +
+        throw BadRecording(file_ + ": statistics count " + std::to_string(statistics_.message_count) +
                                  " messages, the file holds " + std::to_string(messages_.size()));
       return;
     }
@@ -149,11 +150,11 @@ void McapReader::parse_records(std::string_view records, bool in_chunk) {
     const auto op = h.get<uint8_t>();
     const uint64_t n = h.get<uint64_t>();
     if (n > records.size() - pos - 9)
-      throw std::runtime_error(file_ + (in_chunk ? ": a chunk's record" : ": a record") + " runs past its end");
+      throw BadRecording(file_ + (in_chunk ? ": a chunk's record" : ": a record") + " runs past its end");
     Cursor c(records.substr(pos + 9, n), file_);
     switch (op) {
       case kHeader:
-        if (in_chunk) throw std::runtime_error(file_ + ": a header inside a chunk");
+        if (in_chunk) throw BadRecording(file_ + ": a header inside a chunk");
         break;
       case kSchema: {
         McapSchema s;
@@ -161,7 +162,7 @@ void McapReader::parse_records(std::string_view records, bool in_chunk) {
         s.name = c.string();
         s.encoding = c.string();
         s.data = c.string();
-        if (s.id == 0) throw std::runtime_error(file_ + ": schema id 0 is reserved");
+        if (s.id == 0) throw BadRecording(file_ + ": schema id 0 is reserved");
         schemas_[s.id] = s;
         break;
       }
@@ -177,7 +178,7 @@ void McapReader::parse_records(std::string_view records, bool in_chunk) {
           ch.metadata[k] = m.string();
         }
         if (ch.schema_id != 0 && !schemas_.count(ch.schema_id))
-          throw std::runtime_error(file_ + ": channel " + ch.topic + " before its schema");
+          throw BadRecording(file_ + ": channel " + ch.topic + " before its schema");
         channels_[ch.id] = ch;
         break;
       }
@@ -189,23 +190,23 @@ void McapReader::parse_records(std::string_view records, bool in_chunk) {
         m.publish_time_ns = c.get<uint64_t>();
         m.data = c.rest();
         if (!channels_.count(m.channel_id))
-          throw std::runtime_error(file_ + ": a message on channel " + std::to_string(m.channel_id) +
+          throw BadRecording(file_ + ": a message on channel " + std::to_string(m.channel_id) +
                                    " before the channel");
         messages_.push_back(m);
         break;
       }
       case kChunk: {
-        if (in_chunk) throw std::runtime_error(file_ + ": a chunk inside a chunk");
+        if (in_chunk) throw BadRecording(file_ + ": a chunk inside a chunk");
         c.get<uint64_t>();
         c.get<uint64_t>();
         const uint64_t size = c.get<uint64_t>();
         const uint32_t crc = c.get<uint32_t>();
         const std::string compression = c.string();
         if (!compression.empty())
-          throw std::runtime_error(file_ + ": chunk compression '" + compression + "' is not supported");
+          throw BadRecording(file_ + ": chunk compression '" + compression + "' is not supported");
         const std::string_view inner = c.bytes(c.get<uint64_t>());
-        if (inner.size() != size) throw std::runtime_error(file_ + ": chunk size mismatch");
-        if (crc != 0 && crc != crc32(0, inner)) throw std::runtime_error(file_ + ": chunk CRC mismatch");
+        if (inner.size() != size) throw BadRecording(file_ + ": chunk size mismatch");
+        if (crc != 0 && crc != crc32(0, inner)) throw BadRecording(file_ + ": chunk CRC mismatch");
         parse_records(inner, true);
         break;
       }

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "levyswarm/sim/json_text.h"
+
 #ifndef LEVYSWARM_SCRIPTS_DIR
 #define LEVYSWARM_SCRIPTS_DIR "deploy/scripts"
 #endif
@@ -119,7 +121,7 @@ void RunRecorder::finish(const Trial& trial, const RunResult& result) {
 
   const auto scene_file = std::filesystem::temp_directory_path() /
                           ("levyswarm-scene-" + std::to_string(::getpid()) + ".json");
-  write_file_atomically(scene_file, scene.dump());
+  write_file_atomically(scene_file, json_text(scene));
   const char* dir = std::getenv("LEVYSWARM_SCRIPTS_DIR");
   const std::string script = std::string(dir ? dir : LEVYSWARM_SCRIPTS_DIR) + "/draw_run.py";
   const std::string cmd = "/usr/bin/python3 '" + script + "' '" + scene_file.string() + "' '" +

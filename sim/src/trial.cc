@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "levyswarm/agents/rng.h"
+#include "levyswarm/sim/json_text.h"
 
 namespace levyswarm::sim {
 
@@ -76,12 +77,13 @@ constexpr std::pair<const char*, uint64_t Counters::*> kCounts[] = {
 
 }  // namespace
 
-nlohmann::ordered_json counters_json(const agents::ControllerCounters& c) {
+nlohmann::ordered_json counters_json(const agents::ControllerCounters& c, bool times_as_written) {
   nlohmann::ordered_json j;
   for (const auto& [name, field] : kCounts) j[name] = c.*field;
   nlohmann::ordered_json t;
   for (int m = 0; m < agents::kModeCount; ++m)
-    t[std::string(agents::to_string(static_cast<agents::Mode>(m)))] = c.time_in_mode_s[m];
+    t[std::string(agents::to_string(static_cast<agents::Mode>(m)))] =
+        times_as_written ? time_as_written(c.time_in_mode_s[m]) : c.time_in_mode_s[m];
   j["time_in_mode_s"] = t;
   return j;
 }
@@ -110,11 +112,11 @@ std::string with_controller(const std::string& json_line, const agents::Controll
   nlohmann::ordered_json out;
   for (auto it = in.begin(); it != in.end(); ++it) {
     if (it.key() == "controller") continue;
-    if (it.key() == "wall_time_s") out["controller"] = counters_json(c);
+    if (it.key() == "wall_time_s") out["controller"] = counters_json(c, true);
     out[it.key()] = it.value();
   }
-  if (!out.contains("controller")) out["controller"] = counters_json(c);
-  return out.dump();
+  if (!out.contains("controller")) out["controller"] = counters_json(c, true);
+  return json_text(out);
 }
 
 std::string to_json_line(const RunResult& r) {
@@ -124,9 +126,10 @@ std::string to_json_line(const RunResult& r) {
   j["targets"] = r.targets;
   j["strategy"] = r.strategy;
   j["mode"] = r.mode;
+  if (r.interrupted) j["interrupted"] = true;  // only then: a finished run's line is unchanged
   j["all_found"] = r.all_found;
-  j["search_time_s"] = r.search_time_s;
-  j["sim_time_s"] = r.sim_time_s;
+  j["search_time_s"] = time_as_written(r.search_time_s);
+  j["sim_time_s"] = time_as_written(r.sim_time_s);
   j["steps"] = r.steps;
   nlohmann::ordered_json found = nlohmann::ordered_json::array();
   for (const auto& t : r.outcome) {
@@ -134,25 +137,27 @@ std::string to_json_line(const RunResult& r) {
     e["id"] = t.id;
     e["found"] = t.found;
     e["found_by"] = t.found_by;
-    e["found_at_s"] = t.found_at_s;
+    e["found_at_s"] = time_as_written(t.found_at_s);
     found.push_back(e);
   }
   j["finds"] = found;
   j["held_commands"] = r.held_commands;
   nlohmann::ordered_json held = nlohmann::ordered_json::array();
   for (const auto& h : r.held_robots)
-    held.push_back({{"id", h.id}, {"held_steps", h.held_steps}, {"first_held_s", h.first_held_s},
-                    {"last_held_s", h.last_held_s}});
+    held.push_back({{"id", h.id}, {"held_steps", h.held_steps}, {"first_held_s", time_as_written(h.first_held_s)},
+                    {"last_held_s", time_as_written(h.last_held_s)}});
   j["held_robots"] = held;
   j["rejected_commands"] = r.rejected_commands;
   j["claims_accepted"] = r.claims_accepted;
   j["claims_rejected"] = r.claims_rejected;
-  if (r.controller) j["controller"] = counters_json(*r.controller);
+  j["complete"] = r.complete;
+  if (!r.complete) j["incomplete_reason"] = r.incomplete_reason;
+  if (r.controller) j["controller"] = counters_json(*r.controller, true);
   j["wall_time_s"] = r.wall_time_s;
   char hash[19];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.state_hash));
   j["hash"] = hash;
-  return j.dump();
+  return json_text(j);
 }
 
 }  // namespace levyswarm::sim

@@ -63,7 +63,7 @@ async function main() {
     const schema = reader.schemasById.get(ch.schemaId);
     const entry = { topic: ch.topic, message_encoding: ch.messageEncoding,
                     schema: schema ? schema.name : null, schema_encoding: schema ? schema.encoding : null,
-                    metadata: Object.fromEntries(ch.metadata), count: 0, decoded: 0 };
+                    metadata: Object.fromEntries(ch.metadata), count: 0, decoded: 0, zero_log_times: 0 };
     out.channels[ch.topic] = entry;
     if (schema && schema.encoding === "ros2idl" && ch.messageEncoding === "cdr") {
       try {
@@ -79,6 +79,7 @@ async function main() {
     const ch = reader.channelsById.get(m.channelId);
     const entry = out.channels[ch.topic];
     entry.count += 1;
+    if (m.logTime === 0n) entry.zero_log_times += 1;
     messages += 1;
     if (m.logTime < lastTime) ordered = false;
     lastTime = m.logTime;

@@ -11,9 +11,14 @@ set(levyswarm_system_tests
   picture_and_trajectory
   discovery_barrier_waits_while_robots_join
   golden_hash
+  silent_peer_is_not_waited_for
+  barrier_names_an_agent_of_another_configuration
+  another_runs_commands_are_never_used
+  two_runs_on_one_domain_never_mix_silently
+  barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+29 are used.
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+40 are used.
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})
@@ -27,6 +32,7 @@ include(netns.cmake)
 include(experiment.cmake)
 include(observe.cmake)
 include(security.cmake)
+include(exit_codes.cmake)
 # Real robots on the bus (hw_bridge): asebaplayground's Thymios, and a MAVLink vehicle emulator
 # checked with node-mavlink, a mixed swarm, and a killed world. Domains base+20, +22, +24, +26
 # (the dds lock keeps them from running with the other tests that use these).
@@ -74,3 +80,14 @@ foreach(t reader_decodes_every_topic controller_drives_robot_0 reader_joins_levy
   set_tests_properties(system.cyclone.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600
                        SKIP_RETURN_CODE 77)
 endforeach()
+# The compose rigs as containers (issue 18): deploy/docker-compose.yml and the Discovery Server
+# variant run on a Docker engine (started here if none runs) and equal the embedded run; a
+# killed agent container and a beacon off the network. Domain base+30, the netns test's: the dds
+# lock keeps them apart, and keeps the other DDS tests' CPU off the paced runs' timing. Without
+# a Docker engine it skips (exit 77) with one line. A missing base image takes minutes more once.
+math(EXPR docker_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 30")
+add_test(NAME system.docker_compose_rigs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_rig_test.py
+                 --bin ${PROJECT_BINARY_DIR}/bin --domain ${docker_domain})
+set_tests_properties(system.docker_compose_rigs PROPERTIES
+  LABELS system RESOURCE_LOCK dds TIMEOUT 1200 SKIP_RETURN_CODE 77)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The compose files are valid: `docker-compose config` parses and resolves them (no Docker
-# engine needed), and each defines the services a swarm needs, scalable agents, UDP only.
+# engine needed), and each defines the services a swarm needs, scalable agents, UDP only, an
+# explicit subnet. tests/system/docker_rig_test.py runs them on an engine.
 # Usage: compose_test.sh DEPLOY_DIR. Without docker-compose (Debian package docker-compose,
 # installed by deploy/scripts/setup.sh) it says why and exits 77 (ctest's SKIP_RETURN_CODE).
 set -euo pipefail
@@ -24,6 +25,11 @@ check_file() {  # file, services it must have
   grep -q "container_name" <<<"$out" && fail "$file: container_name set (breaks --scale agent=N)"
   grep -q "LEVYSWARM_PROFILE: levyswarm_udp" <<<"$out" || fail "$file: not on the UDP-only profile"
   grep -q "ipc: host" <<<"$out" && fail "$file: ipc: host would share /dev/shm between containers"
+  # An explicit subnet (a container rejoins with its own address), moved by LEVYSWARM_SUBNET.
+  grep -q "subnet: 10\.218\." <<<"$out" || fail "$file: no explicit subnet in 10.218.x"
+  local moved
+  moved=$(cd "$deploy" && LEVYSWARM_SUBNET=10.99.7.0/24 docker-compose -f "$file" config)
+  grep -q "subnet: 10.99.7.0/24" <<<"$moved" || fail "$file: LEVYSWARM_SUBNET does not set the subnet"
   echo "compose_test: $file: valid; services: $services"
 }
 check_file docker-compose.yml world beacon agent

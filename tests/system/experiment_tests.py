@@ -182,7 +182,7 @@ def test_bad_file_is_one_line(r, tmp):
     bad = os.path.join(tmp, "bad.yaml")
     with open(bad, "w") as f:
         f.write("name: bad\nscenario: ../nowhere.yaml\ntrails: 3\n")
-    _, out, err = r.run(["experiment", bad], expect_rc=1)
+    _, out, err = r.run(["experiment", bad], expect_rc=2)  # a bad file: usage (docs/exit-codes.md)
     lines = [l for l in err.splitlines() if l.strip()]
     check(len(lines) == 1 and lines[0].startswith("levyswarm: "), f"expected one line, got {err!r}")
     return 1

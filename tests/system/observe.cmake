@@ -6,6 +6,9 @@ set(levyswarm_observe_tests
   replay_republishes_a_recording
   view_in_a_browser
   observe_errors_are_one_line
+  view_says_a_run_finished
+  truncated_recording_is_refused
+  observers_find_the_swarm
 )
 math(EXPR observe_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 20")
 foreach(t ${levyswarm_observe_tests})

@@ -107,6 +107,14 @@ def test_run_records_the_bus(r):
             check(t["found"] == finds[t["id"]]["found"], f"target {t['id']} found")
             if t["found"]:
                 check(t["found_by"] == finds[t["id"]]["found_by"], f"target {t['id']} found_by")
+        # The beacons are logged at their step's simulated time (the last judged step), not at 0.
+        bc = ch["rt/swarm/beacons"]
+        bstamp = bc["last"]["header"]["stamp"]
+        bstamp_ns = bstamp["sec"] * 1_000_000_000 + bstamp.get("nanosec", bstamp.get("nsec", -1))
+        check(bc["count"] > 10, f"only {bc['count']} beacon states recorded")
+        check(bc["zero_log_times"] <= 2, f"{bc['zero_log_times']} of {bc['count']} beacon states logged at time 0")
+        check(bc["last_log_time_ns"] == bc["last"]["closed_step"] * 32_000_000 == bstamp_ns and bstamp_ns > 0,
+              f"beacons: log time {bc['last_log_time_ns']}, stamp {bstamp}, closed step {bc['last']['closed_step']}")
         check(ch["rt/swarm/status"]["last"]["phase"] == 2, "the last status is not 'finished'")
         arena = ch["rt/swarm/arena"]["last"]
         check(arena["width"] == 20.0 and arena["seed"] == 3 and len(arena["walls"]) == 4, f"arena {arena}")
@@ -188,8 +196,8 @@ def moved(first, second):
                 for b in second if b["id"] in a), default=0.0)
 
 
-def view_in_browser(r, url, shot, what):
-    _, out, err = r.run([NODE, os.path.join(JS, "view_check.js"), url, shot, "--gap-ms", "1500"],
+def view_in_browser(r, url, shot, what, extra=()):
+    _, out, err = r.run([NODE, os.path.join(JS, "view_check.js"), url, shot, "--gap-ms", "1500", *extra],
                         timeout=180)
     v = json.loads(out)
     check(v["console_errors"] == [], f"{what}: page errors {v['console_errors']}")
@@ -233,8 +241,14 @@ def test_view_in_a_browser(r):
                                    stdout=subprocess.PIPE, stderr=err_file, text=True)
         r.started.append(run)
         url = url_from(err_path, r"live view on (http://127\.0\.0\.1:\d+/)")
-        live = view_in_browser(r, url, os.path.join(shots, "view-live.png"), "live")
+        # A page opened 4 s into the run draws the trails from before it came: the server sends
+        # them on connecting. Without them a trail has at most one point per frame received.
+        live = view_in_browser(r, url, os.path.join(shots, "view-live.png"), "live", ["--late-ms", "4000"])
         check("live" in live["hud"], f"HUD: {live['hud']}")
+        first = live["first"]
+        check(first["history"] > 4 * 10 and first["longest_trail"] > first["frames"] + 10,
+              f"late page: {first['history']} trail points sent, longest trail {first['longest_trail']} "
+              f"after {first['frames']} frames")
         run.send_signal(signal.SIGINT)
         try:
             run.communicate(timeout=60)
@@ -250,12 +264,164 @@ def test_view_in_a_browser(r):
                                     stdout=subprocess.PIPE, stderr=err_file, text=True)
         r.started.append(view)
         url = url_from(err_path, r" on (http://127\.0\.0\.1:\d+/)")
-        played = view_in_browser(r, url, os.path.join(shots, "view-recording.png"), "recording")
+        # Opened 4 s late at rate 2, the page still sees the recording from its start: playing
+        # waits for the first page (else it would be 8 simulated s in).
+        played = view_in_browser(r, url, os.path.join(shots, "view-recording.png"), "recording",
+                                 ["--late-ms", "4000"])
         check("recording" in played["hud"], f"HUD: {played['hud']}")
+        check(played["first"]["t"] < 3.0, f"recording: the first page met it at t = {played['first']['t']} s")
         view.send_signal(signal.SIGINT)
         view.communicate(timeout=30)
         check(view.returncode == 130, f"view exit {view.returncode}")
         return 2
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def test_view_says_a_run_finished(r):
+    """A finished run's page says "run finished" where the real-time factor was (not "0.0x")."""
+    npm_ready()
+    tmp = tempfile.mkdtemp(prefix="levyswarm-view-")
+    try:
+        rec = os.path.join(tmp, "short.mcap")
+        r.run_json([r.exe("levyswarm"), "run", *trial(20), "-q", "--domain", str(r.domain), "--record", rec],
+                   timeout=300)
+        err_path = os.path.join(tmp, "view.err")
+        with open(err_path, "w") as err_file:
+            view = subprocess.Popen([r.exe("levyswarm"), "view", "--open", rec, "--port", "0", "--rate", "2"],
+                                    stdout=subprocess.PIPE, stderr=err_file, text=True)
+        r.started.append(view)
+        url = url_from(err_path, r" on (http://127\.0\.0\.1:\d+/)")
+        _, out, _ = r.run([NODE, os.path.join(JS, "view_check.js"), url, os.path.join(tmp, "end.png"),
+                           "--gap-ms", "2500", "--until-phase", "finished"], timeout=180)
+        v = json.loads(out)
+        check("x real time" in v["hud"], f"while playing the HUD shows no real-time factor: {v['hud']}")
+        check("run finished" in v["end_hud"] and "x real time" not in v["end_hud"], f"finished: HUD {v['end_hud']!r}")
+        view.send_signal(signal.SIGINT)
+        view.communicate(timeout=30)
+        return 2
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def one_line(err):
+    return [l for l in err.splitlines() if l.strip()]
+
+
+def test_truncated_recording_is_refused(r):
+    """A recording cut short is refused by replay and view (exit 2, one line) unless
+    --allow-partial, which uses what can be recovered and says how much."""
+    tmp = tempfile.mkdtemp(prefix="levyswarm-rec-")
+    try:
+        rec, cut = os.path.join(tmp, "whole.mcap"), os.path.join(tmp, "cut.mcap")
+        res = r.run_json([r.exe("levyswarm"), "run", *trial(120), "-q", "--domain", str(r.domain),
+                          "--record", rec], timeout=300)
+        with open(rec, "rb") as f:
+            data = f.read()
+        # Chunks are about 1 MiB: cut within the second one (the issue's case was the first 2 MB).
+        check(len(data) > 1.5 * 2**20, f"the recording is only {len(data)} bytes: no complete chunk to recover")
+        with open(cut, "wb") as f:
+            f.write(data[:min(2_000_000, len(data) * 3 // 4)])
+        d = str(r.domain + 1)
+        for args in (["replay", cut, "--domain", d, "--wait-for-readers", "0"], ["view", "--open", cut, "--port", "0"]):
+            rc, _, err = r.run([r.exe("levyswarm"), *args], timeout=60, check_rc=False)
+            lines = one_line(err)
+            check(rc == 2, f"{args[0]} of a truncated file: exit {rc}: {err}")
+            check(len(lines) == 1 and "truncated" in lines[0] and "--allow-partial" in lines[0], f"{args[0]}: {err!r}")
+        # Allowed: the replay republishes what is there and says how much, of what limit.
+        rc, _, err = r.run([r.exe("levyswarm"), "replay", cut, "--domain", d, "--rate", "0",
+                            "--wait-for-readers", "0", "--allow-partial"], timeout=120, check_rc=False)
+        check(rc == 0, f"replay --allow-partial: exit {rc}: {err}")
+        m = re.search(r"is truncated: recovered (\d+) messages, t = 0\.00 \.\. ([\d.]+) simulated s of the run's "
+                      r"time limit 120\.00 s", err)
+        check(m, f"replay --allow-partial says nothing of what it recovered: {err!r}")
+        got = int(m.group(1))
+        rep = re.search(r"(\d+) messages on \d+ topics republished", err)
+        check(rep and int(rep.group(1)) == got, f"recovered {got}, republished: {err!r}")
+        # Fewer messages than the whole file, and not reaching its end.
+        whole = re.search(r"(\d+) messages on", r.run([r.exe("levyswarm"), "replay", rec, "--domain", d, "--rate", "0",
+                                                        "--wait-for-readers", "0"], timeout=120)[2])
+        check(0 < got < int(whole.group(1)), f"recovered {got} of {whole.group(1)} messages")
+        check(float(m.group(2)) < res["steps"] * 0.032, f"recovered up to t = {m.group(2)} s")
+        rc, _, err = r.run([r.exe("levyswarm"), "view", "--open", cut, "--port", "0", "--allow-partial",
+                            "--duration", "1"], timeout=60, check_rc=False)
+        check(rc == 0 and f"recovered {got} messages" in err, f"view --allow-partial: exit {rc}: {err!r}")
+        return 6
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def domain_line(err, who):
+    m = re.search(who + r": DDS domain (\d+) \(", err)
+    check(m, f"{who} does not say which DDS domain it uses: {err!r}")
+    return int(m.group(1))
+
+
+def record_without_flags(r, rec, timeout=90):
+    """levyswarm-recorder with no --domain and no --discovery-server."""
+    return subprocess.run([r.exe("levyswarm-recorder"), rec, "--until-finished"], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_observers_find_the_swarm(r):
+    """Without --domain, `levyswarm replay` takes a free domain and prints the view command to
+    watch it; `levyswarm-recorder` (the same code as `levyswarm view`) joins the one swarm on
+    this host, a `levyswarm run` with its own Discovery Server included, or lists the domains in
+    use and asks for --domain."""
+    npm_ready()
+    tmp = tempfile.mkdtemp(prefix="levyswarm-rec-")
+    try:
+        rec = os.path.join(tmp, "a.mcap")
+        r.run_json([r.exe("levyswarm"), "run", *trial(10), "-q", "--domain", str(r.domain), "--record", rec],
+                   timeout=300)
+        checks = 0
+        # 1. A replay on a free domain, and a recorder with no flags.
+        err_path = os.path.join(tmp, "replay.err")
+        with open(err_path, "w") as err_file:
+            replay = subprocess.Popen([r.exe("levyswarm"), "replay", rec, "--rate", "5", "--wait-for-readers", "30"],
+                                      stdout=subprocess.PIPE, stderr=err_file, text=True)
+        r.started.append(replay)
+        url_from(err_path, r"(watch it with: levyswarm view --domain \d+)")
+        with open(err_path) as f:
+            d = domain_line(f.read(), "levyswarm replay")
+        with open(err_path) as f:
+            check(f"watch it with: levyswarm view --domain {d}\n" in f.read(), "replay: no exact view command")
+        again = os.path.join(tmp, "b.mcap")
+        p = record_without_flags(r, again)
+        if p.returncode == 2:
+            # Other levyswarm processes on this host: the recorder must name ours among them.
+            check(re.search(rf"DDS domains [\d, ]*\b{d}\b", p.stderr) and len(one_line(p.stderr)) == 1,
+                  f"recorder: {p.stderr!r}")
+            p = subprocess.run([r.exe("levyswarm-recorder"), again, "--until-finished", "--domain", str(d)],
+                               capture_output=True, text=True, timeout=90)
+        check(p.returncode == 0, f"recorder of the replay: exit {p.returncode}: {p.stderr}")
+        check(domain_line(p.stderr, "levyswarm-recorder") == d, f"recorder joined another domain: {p.stderr}")
+        replay.communicate(timeout=60)
+        check(replay.returncode == 0, f"replay exit {replay.returncode}")
+        b = mcap_check(r, again)
+        check(b["channels"].get("rt/swarm/ground_truth", {}).get("count", 0) > 100,
+              f"the recorder did not meet the replay: {sorted(b['channels'])}")
+        checks += 4
+        # 2. A `levyswarm run` with its own Discovery Server: a recorder given only its domain
+        # finds the server (without it, it would see nothing of the run).
+        d2 = r.domain + 1
+        run = subprocess.Popen([r.exe("levyswarm"), "run", *trial(30), "-q", "--pace", "6", "--domain", str(d2)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        r.started.append(run)
+        time.sleep(1.0)  # the run's server is up before its world takes a step
+        third = os.path.join(tmp, "c.mcap")
+        p = subprocess.run([r.exe("levyswarm-recorder"), third, "--until-finished", "--domain", str(d2)],
+                           capture_output=True, text=True, timeout=120)
+        out, err = run.communicate(timeout=120)
+        check(p.returncode == 0, f"recorder of the run: exit {p.returncode}: {p.stderr}")
+        check(f"Discovery Server 127.0.0.1:{7400 + 250 * d2 + 2}" in p.stderr,
+              f"recorder did not use the run's server: {p.stderr}")
+        res = json.loads(out)
+        gt = mcap_check(r, third)["channels"].get("rt/swarm/ground_truth")
+        check(gt is not None and gt["last"]["step"] == res["steps"] - 1,
+              f"the recorder did not follow the run to its end: {gt and gt['last']['step']} of {res['steps']}")
+        checks += 3
+        return checks
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -279,6 +445,8 @@ def test_observe_errors_are_one_line(r):
             rc, out, err = r.run(args, timeout=60, check_rc=False)
             lines = [l for l in err.splitlines() if l.strip()]
             check(rc != 0, f"{args[1:3]}: exit 0")
+            # A bad recording is a bad input file: 2, as a bad scenario (docs/exit-codes.md).
+            check(rc == 2 or text != "not an MCAP file", f"{args[1:3]}: exit {rc} for a bad recording")
             check(len(lines) == 1 and text in lines[0], f"{' '.join(args[-3:])}: stderr {err!r}")
         return len(cases)
     finally:

@@ -18,6 +18,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from system_tests import PAPER, Failure, check, comparable, run_main  # noqa: E402
+from trajectory_csv import read_trajectory  # noqa: E402
 
 # A small trial with robots 3 and 5 (the least-privilege tests) that finds targets early.
 SMALL = ["--seed", "1", "--robots", "6", "--targets", "4", "--max-time", "30"]
@@ -250,7 +251,7 @@ def run_json_of(r, args, env=None):
     return json_of(p.stdout())
 
 
-def run_with_probe(r, run_args, probe_args, robot):
+def run_with_probe(r, run_args, probe_args, robot, expect_rc=0):
     """Starts a run and the probe with it; returns (run JSON, probe JSON)."""
     run = Background(r, run_args + ["--discovery-timeout", "30"])
     # The probe starts with the run and tries for longer than the run lasts, restarts included.
@@ -259,7 +260,7 @@ def run_with_probe(r, run_args, probe_args, robot):
     pr.p.send_signal(signal.SIGINT)
     check(pr.wait(30) == 0, f"the probe failed: {pr.stderr()[-2000:]}")
     report_restarts(run)
-    check(rc == 0, f"the run failed (exit {rc}): {run.stderr()[-2000:]}")
+    check(rc == expect_rc, f"the run exited {rc}, not {expect_rc}: {run.stderr()[-2000:]}")
     return json_of(run.stdout()), json_of(pr.stdout())
 
 
@@ -272,11 +273,15 @@ def test_intruder_without_identity(r):
         ds = []  # multicast discovery: the intruder needs no address
         run_args = [r.exe("levyswarm"), "run", PAPER, *SMALL, "-q", "--domain", str(r.domain),
                     "--multicast"]
-        # Control: no security, the intruder reads robot 2's sensors and commands it.
-        res, pj = run_with_probe(r, run_args, ds, 2)
+        # Control: no security, the intruder reads robot 2's sensors and commands it. The run
+        # is not silently wrong: its commands answer steps the agent answered differently, so
+        # the run says it is incomplete (exit 4).
+        res, pj = run_with_probe(r, run_args, ds, 2, expect_rc=4)
         check(pj["matched"] > 0 and pj["frames"] > 0 and pj["forged"] > 0,
               f"control: the intruder reached nothing without security: {pj}")
         check(comparable(res) != comparable(ref), "control: forged commands changed nothing")
+        check(res.get("complete") is False and "answers differing" in res.get("incomplete_reason", ""),
+              f"control: a run with forged commands looks complete: {res}")
         # Security on: nothing.
         res, pj = run_with_probe(r, run_args + ["--security", ks], ds, 2)
         check(pj["participant"] == "created", f"the intruder could not even start: {pj}")
@@ -353,14 +358,10 @@ def test_secure_equals_insecure(r):
 # --- faults -------------------------------------------------------------------------------------
 
 def trajectory(path):
-    rows = {}
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-        check(header[:5] == ["step", "time_s", "robot", "x_m", "y_m"], f"header {header}")
-        for line in f:
-            c = line.split(",")
-            rows.setdefault(int(c[2]), []).append((int(c[0]), float(c[1]), float(c[3]), float(c[4])))
-    return rows
+    try:
+        return read_trajectory(path)
+    except ValueError as e:
+        raise Failure(str(e))
 
 
 def discovery_server(r):
@@ -401,11 +402,14 @@ def test_killed_agent_stops_and_rejoins(r):
         time.sleep(4.0)
         agents[3] = Background(r, [r.exe("levyswarm-agent"), *common, "--id", "3", "-q"])
         rc = world.wait(300)
-        check(rc == 0, f"the world stopped: exit {rc}: {world.stderr()[-2000:]}")
+        # Held commands: the result is not the trial's, and says so (exit 4, complete false).
+        check(rc == 4, f"the world exited {rc}, expected 4 (incomplete): {world.stderr()[-2000:]}")
         for i, a in agents.items():
             check(a.wait(30) == 0, f"agent {i}: {a.stderr()[-500:]}")
         check(beacon.wait(30) == 0, beacon.stderr()[-500:])
         res = json_of(world.stdout())
+        check(res["complete"] is False and "robot 3" in res["incomplete_reason"],
+              f"complete {res['complete']}, reason {res.get('incomplete_reason')!r}")
         check(res["sim_time_s"] >= 39.9 or res["all_found"], "the run did not go on")
         held = {h["id"]: h for h in res["held_robots"]}
         check(3 in held, f"robot 3 not reported: {res['held_robots']}")
@@ -502,7 +506,8 @@ def test_bad_commands_rejected(r):
                   for i in (0, 1, 3, 4, 5)]
         bad = probe(r, 2, 600, ["--bad", *UDP, *common[-2:]])
         rc = world.wait(400)
-        check(rc == 0, f"the world failed: {world.stderr()[-2000:]}")
+        # Refused commands: the run says it is incomplete (exit 4) and why.
+        check(rc == 4, f"the world exited {rc}, expected 4 (incomplete): {world.stderr()[-2000:]}")
         bad.p.send_signal(signal.SIGINT)
         check(bad.wait(30) == 0, bad.stderr())
         for a in agents + [beacon]:
@@ -529,6 +534,8 @@ def test_bad_commands_rejected(r):
               "robot 0 did not move either: the test proves nothing")
         held = {h["id"] for h in res["held_robots"]}
         check(2 in held, f"robot 2 not reported held: {res['held_robots']}")
+        check(res["complete"] is False and "commands refused" in res["incomplete_reason"],
+              f"complete {res['complete']}, reason {res.get('incomplete_reason')!r}")
     return 5
 
 

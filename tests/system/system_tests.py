@@ -169,7 +169,8 @@ def test_distributed_equals_embedded(r):
         check(dist["mode"] == "distributed", "mode")
         check(comparable(emb) == comparable(dist),
               f"{scenario} {strategy} seed {seed}: distributed differs from embedded:\n{emb}\n{dist}")
-        check(dist["held_commands"] == 0, f"{strategy} seed {seed}: held commands")
+        check(dist["held_commands"] == 0 and dist["complete"] is True,
+              f"{strategy} seed {seed}: held commands or incomplete: {dist}")
         n += 1
     return n
 
@@ -304,9 +305,12 @@ def test_missed_deadline_holds_the_robot(r):
     out = p.stdout.read()
     p.wait(timeout=240)
     reader.join(5)
-    check(p.returncode == 0, f"exit {p.returncode}: {''.join(err_lines[-5:])}")
+    # A run that held a robot is not the trial's result: it says so, and exits 4.
+    check(p.returncode == 4, f"exit {p.returncode}, expected 4 (incomplete): {''.join(err_lines[-5:])}")
     res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
     check(res["held_commands"] >= 2, f"held_commands = {res['held_commands']}")
+    check(res["complete"] is False and "robot 3:" in res["incomplete_reason"],
+          f"complete {res['complete']}, reason {res.get('incomplete_reason')!r}")
     check(res["sim_time_s"] >= 59.9 or res["all_found"], "the run did not go on")
     return 1
 
@@ -318,14 +322,14 @@ def test_cli_errors_are_one_line(r):
         with open(bad, "w") as f:
             f.write("robots: 10\nrobtos: 3\n")
         rc, out, err = r.run([r.exe("levyswarm"), "run", bad, "--embedded"], check_rc=False)
-        check(rc == 1, f"exit {rc}")
+        check(rc == 2, f"exit {rc}")  # a bad scenario file: usage (docs/exit-codes.md)
         check(err.strip().count("\n") == 0 and "bad.yaml:2" in err and "robtos" in err, err)
         rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--embedded", "--picture", "x.gif"],
                            check_rc=False)
         check(rc == 1 and ".png or .svg" in err and err.strip().count("\n") == 0, err)
         rc, _, err = r.run([r.exe("levyswarm-agent"), PAPER, "--id", "99", "--domain", str(r.domain)],
                            check_rc=False)
-        check(rc == 1 and "robot 99" in err and err.strip().count("\n") == 0, err)
+        check(rc == 2 and "robot 99" in err and err.strip().count("\n") == 0, err)
         rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--robots", "0"], check_rc=False)
         check(rc != 0 and "--robots" in err, err)
         # An unknown subcommand is named, with or without --help after it.
@@ -366,6 +370,153 @@ def test_picture_and_trajectory(r):
         check(len(lines) == 1 + res["steps"] * res["robots"], f"underwater: {len(lines)} csv lines")
         check(all(float(l.split(",")[5]) < 0.0 for l in lines[1:]), "underwater: a body above water")
     return 3
+
+
+def test_silent_peer_is_not_waited_for(r):
+    """A robot whose command writer matches but never writes (here a probe: a Cyclone writer
+    with XCDR2 only does the same to Fast DDS 2.9) is named once with the likely causes, then
+    no longer waited for: at the default step deadline the run takes a normal run's time plus
+    the three steps it took to tell. A reader asking for reliable sensors is named with the QoS
+    it asked for."""
+    common = [PAPER, "--max-time", "20", "--seed", "3", "--domain", str(r.domain)]
+    t0 = time.monotonic()
+    normal = r.run_json([r.exe("levyswarm"), "run", *common, "-q"], timeout=240)
+    normal_s = time.monotonic() - t0
+    t0 = time.monotonic()
+    world = r.start([r.exe("levyswarm-world"), *common, "-q"])
+    r.start([r.exe("levyswarm-beacon"), *common, "-q"])
+    for i in range(10):
+        if i != 3:
+            r.start([r.exe("levyswarm-agent"), *common, "--id", str(i), "-q"])
+    probe = [r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--seconds", "200"]
+    r.start(probe + ["--robot", "3", "--silent", "--participant-id", "2"])
+    reliable = r.start(probe + ["--robot", "5", "--reliable-sensors", "--participant-id", "3"])
+    try:
+        out, err = world.communicate(timeout=240)
+    except subprocess.TimeoutExpired:
+        raise Failure("the world did not end within 240 s with a silent robot")
+    silent_s = time.monotonic() - t0
+    print(f"wall time: normal run {normal_s:.1f} s, with a silent robot {silent_s:.1f} s")
+    check(world.returncode == 4, f"the world exited with {world.returncode}, expected 4 (incomplete): {err[-1500:]}")
+    named = [l for l in err.splitlines() if "robot 3: a writer of rt/robot_3/cmd_motion is matched" in l]
+    check(len(named) == 1, f"robot 3 named {len(named)} times: {err[-2000:]}")
+    check("XCDR2" in named[0] and "QoS" in named[0] and "dead" in named[0], named[0])
+    qos = [l for l in err.splitlines()
+           if "robot 5: a reader of rt/robot_5/sensors asked for RELIABLE; sensors are BEST_EFFORT" in l]
+    if len(qos) != 1:
+        reliable.kill()
+        raise Failure(f"the reliable reader named {len(qos)} times: {err[-2000:]}\nprobe: {reliable.communicate()}")
+    res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+    held = {h["id"]: h for h in res["held_robots"]}
+    check(list(held) == [3], f"held robots {list(held)}, expected [3]")
+    check(held[3]["held_steps"] == res["steps"], f"robot 3 held {held[3]['held_steps']} of {res['steps']} steps")
+    check(res["complete"] is False and "robot 3:" in res["incomplete_reason"],
+          f"a run with a silent robot is not marked incomplete: {res}")
+    # Three steps at the default 5 s deadline to tell, then full speed.
+    check(silent_s < normal_s + 3 * 5 + 20, f"{silent_s:.1f} s with a silent robot, {normal_s:.1f} s without")
+    check(normal["held_commands"] == 0 and normal["complete"] is True, f"the normal run: {normal}")
+    return 1
+
+
+def test_barrier_names_an_agent_of_another_configuration(r):
+    """An agent started with another --seed is refused; the world's barrier then says that an
+    agent for that robot answered with another configuration, not that none was seen."""
+    common = [PAPER, "--robots", "2", "--max-time", "5", "--domain", str(r.domain)]
+    world = r.start([r.exe("levyswarm-world"), *common, "--seed", "3", "--discovery-timeout", "4", "-q"])
+    r.start([r.exe("levyswarm-beacon"), *common, "--seed", "3", "-q"])
+    r.start([r.exe("levyswarm-agent"), *common, "--seed", "3", "--id", "0", "-q"])
+    other = r.start([r.exe("levyswarm-agent"), *common, "--seed", "99", "--id", "1", "-q"])
+    try:
+        _, err = world.communicate(timeout=120)
+        _, other_err = other.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        raise Failure("the world or the refused agent did not end")
+    check(world.returncode == 3, f"the world exited {world.returncode}, expected 3: {err}")
+    check(other.returncode != 0 and "different configuration" in other_err, f"agent 1: {other_err}")
+    check("robot 1: an agent answered with another configuration (its run hash differs" in err,
+          f"not named as another configuration: {err}")
+    check("no agent process seen" not in err, err)
+    return 1
+
+
+def test_another_runs_commands_are_never_used(r):
+    """A brain of another run (its participant announces another run hash) answering robot 2's
+    frames with its own commands: they are dropped and counted, the result equals the embedded
+    run's, and the run says it is incomplete and why."""
+    common = [PAPER, "--max-time", "20", "--seed", "3"]
+    emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded", "-q"])
+    bus = common + ["--domain", str(r.domain)]
+    world = r.start([r.exe("levyswarm-world"), *bus, "-q"])
+    r.start([r.exe("levyswarm-beacon"), *bus, "-q"])
+    for i in range(10):
+        r.start([r.exe("levyswarm-agent"), *bus, "--id", str(i), "-q"])
+    intruder = r.start([r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--robot", "2",
+                        "--run-hash", "0123456789abcdef", "--seconds", "200"])
+    try:
+        out, err = world.communicate(timeout=240)
+    except subprocess.TimeoutExpired:
+        raise Failure("the world did not end within 240 s")
+    intruder.send_signal(signal.SIGINT)
+    probe_out, _ = intruder.communicate(timeout=30)
+    forged = json.loads(probe_out.strip().splitlines()[-1])["forged"]
+    res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+    # (the world alone has no "controller": levyswarm run adds it from the agents' files)
+    same = {k: v for k, v in comparable(res).items() if k not in ("complete", "incomplete_reason")}
+    want = {k: v for k, v in comparable(emb).items() if k not in ("complete", "controller")}
+    check(same == want, f"another run's commands changed the result:\n{emb}\n{res}")
+    if forged == 0:
+        raise Failure(f"the intruder sent nothing: the test proves nothing ({probe_out})")
+    check(world.returncode == 4, f"the world exited {world.returncode}, expected 4: {err[-1500:]}")
+    check(res["complete"] is False and "another run" in res["incomplete_reason"],
+          f"complete {res['complete']}, reason {res.get('incomplete_reason')!r}")
+    print(f"intruder sent {forged} commands; reason: {res['incomplete_reason']}")
+    return 1
+
+
+def test_two_runs_on_one_domain_never_mix_silently(r):
+    """Two multicast runs on one explicit --domain, the second started a second after the first
+    with another seed: the first's result is the embedded one's, or it says it is incomplete and
+    why; never a different hash with "complete": true."""
+    common = [PAPER, "--max-time", "40", "-q", "--multicast", "--domain", str(r.domain)]
+    emb = r.run_json([r.exe("levyswarm"), "run", PAPER, "--max-time", "40", "--seed", "3", "-q", "--embedded"])
+    first = r.start([r.exe("levyswarm"), "run", *common, "--seed", "3", "--pace", "20"])
+    time.sleep(1.0)
+    second = r.start([r.exe("levyswarm"), "run", *common, "--seed", "4", "--pace", "20"])
+    try:
+        out, err = first.communicate(timeout=240)
+        second.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        raise Failure("a run did not end within 240 s")
+    lines = [l for l in out.splitlines() if l.startswith("{")]
+    check(lines, f"the first run printed no result (exit {first.returncode}): {err[-1500:]}")
+    res = json.loads(lines[0])
+    print(f"first run: exit {first.returncode}, complete {res['complete']}, hash {res['hash']} "
+          f"(embedded {emb['hash']}), reason {res.get('incomplete_reason')!r}; second: exit {second.returncode}")
+    if res["complete"]:
+        check(res["hash"] == emb["hash"] and first.returncode == 0,
+              f"a complete run with another hash, or exit {first.returncode}: {res}")
+    else:
+        check(first.returncode == 4 and res["incomplete_reason"], f"incomplete without a reason: {res}")
+    return 1
+
+
+def test_barrier_waits_for_every_agents_claims(r):
+    """The discovery barrier waits for the beacon to hear every agent process both ways (its
+    claims and their acks decide the result): a participant named as an agent that never writes
+    claims keeps step 0 from starting, and the barrier names the beacon's matches; the same run
+    without it starts (the control)."""
+    run = [r.exe("levyswarm"), "run", PAPER, "--robots", "2", "--max-time", "2", "-q", "--multicast",
+           "--domain", str(r.domain), "--discovery-timeout", "5"]
+    ok = r.run_json(run, timeout=120)
+    check(ok["complete"] is True, f"the control run: {ok}")
+    # An agent-named participant of no run (taken as this run's) with no claim writer.
+    r.start([r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--enclave", "agent_9",
+             "--robot", "0", "--silent", "--seconds", "60"])
+    p = subprocess.run(run, capture_output=True, text=True, timeout=120)
+    check(p.returncode == 3, f"exit {p.returncode}, expected 3 (barrier): {p.stderr[-1500:]}")
+    check("the beacon service matched with 2 of 3 agent processes' claim writers and 2 of 3 "
+          "claim-ack readers" in p.stderr, f"the barrier did not name the beacon's matches: {p.stderr[-1500:]}")
+    return 1
 
 
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}

@@ -79,6 +79,7 @@ void ViewModel::reset() {
   targets_.clear();
   bodies_.clear();
   modes_.clear();
+  trails_.clear();
   step_ = 0;
   time_s_ = 0;
   phase_ = -1;
@@ -99,7 +100,13 @@ void ViewModel::feed(std::string_view ros_name, std::string_view cdr) {
     step_ = m.step();
     time_s_ = m.time();
     bodies_.clear();
-    for (const auto& b : m.bodies()) bodies_.push_back({b.id(), b.x(), b.y(), b.z(), b.yaw()});
+    for (const auto& b : m.bodies()) {
+      bodies_.push_back({b.id(), b.x(), b.y(), b.z(), b.yaw()});
+      auto& trail = trails_[b.id()];
+      if (trail.empty() || std::hypot(trail.back().first - b.x(), trail.back().second - b.y()) > kTrailSpacingM)
+        trail.emplace_back(b.x(), b.y());
+      if (trail.size() > kTrailPoints) trail.pop_front();
+    }
     ++frame_version_;
   } else if (ros_name == "levyswarm_msgs/msg/RobotState") {
     levyswarm_msgs::msg::RobotState m;
@@ -162,8 +169,9 @@ std::string ViewModel::scene_json(uint64_t& version) const {
 std::string ViewModel::frame_json(double rtf, bool live, const std::string& source) const {
   std::lock_guard lock(mutex_);
   nlohmann::json j = {{"type", "frame"},   {"step", step_},       {"t", time_s_},
-                      {"rtf", std::round(rtf * 100.0) / 100.0}, {"live", live},
+                      {"rtf", nullptr}, {"live", live},
                       {"source", source},  {"phase", phase_name(phase_)}, {"rejected", rejected_}};
+  if (phase_ != 2 && phase_ != 3) j["rtf"] = std::round(rtf * 100.0) / 100.0;
   auto& robots = j["robots"] = nlohmann::json::array();
   for (const auto& b : bodies_) {
     const auto it = modes_.find(b.id);
@@ -181,6 +189,17 @@ std::string ViewModel::frame_json(double rtf, bool live, const std::string& sour
                        {"repel_radius", t.repel_radius_m}});
   }
   j["found"] = found;
+  return j.dump();
+}
+
+std::string ViewModel::trails_json() const {
+  std::lock_guard lock(mutex_);
+  nlohmann::json j = {{"type", "trails"}, {"step", step_}};
+  auto& robots = j["robots"] = nlohmann::json::object();
+  for (const auto& [id, trail] : trails_) {
+    auto& pts = robots[std::to_string(id)] = nlohmann::json::array();
+    for (const auto& [x, y] : trail) pts.push_back({mm(x), mm(y)});
+  }
   return j.dump();
 }
 

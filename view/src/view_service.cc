@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "levyswarm/record/mcap_reader.h"
 
 std::string_view levyswarm_view_file(std::string_view name);  // generated (view_files.cc)
 
@@ -21,6 +20,8 @@ ViewPublisher::ViewPublisher(const ViewModel& model, const WebServerOptions& opt
                              bool live)
     : model_(model), server_(options, std::string(view_page())), source_(std::move(source)), live_(live),
       host_(options.host) {
+  // A page opened late draws the trails from before it came.
+  server_.set_greeting([this] { return model_.trails_json(); });
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -64,10 +65,9 @@ void ViewPublisher::loop() {
   }
 }
 
-void play_recording(const std::filesystem::path& file, ViewModel& model, const PlaybackOptions& o,
+void play_recording(const record::McapReader& reader, ViewModel& model, const PlaybackOptions& o,
                     const std::atomic<bool>& stop) {
   if (!(o.rate > 0)) throw std::runtime_error("playback rate must be > 0");
-  const record::McapReader reader(file, true);
   std::map<uint16_t, std::string> ros_names;  // channel -> schema name
   for (const auto& [id, ch] : reader.channels()) {
     auto it = reader.schemas().find(ch.schema_id);

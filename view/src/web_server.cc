@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
@@ -23,6 +24,8 @@ struct WebServer::Impl {
   mutable std::mutex mutex;
   std::set<Handle, std::owner_less<Handle>> clients;
   std::string scene, frame;
+  std::function<std::string()> greeting;
+  std::size_t connections = 0;
 
   void send_all(const std::string& text, bool droppable) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -49,8 +52,10 @@ WebServer::WebServer(const WebServerOptions& o, std::string page) : impl_(std::m
     Impl& i = *impl_;
     std::lock_guard<std::mutex> lock(i.mutex);
     i.clients.insert(h);
+    ++i.connections;
     websocketpp::lib::error_code ec;
     if (!i.scene.empty()) i.server.send(h, i.scene, websocketpp::frame::opcode::text, ec);
+    if (i.greeting) i.server.send(h, i.greeting(), websocketpp::frame::opcode::text, ec);
     if (!i.frame.empty()) i.server.send(h, i.frame, websocketpp::frame::opcode::text, ec);
   });
   s.server.set_close_handler([this](Handle h) {
@@ -115,6 +120,16 @@ void WebServer::publish_frame(std::string json) {
     impl_->frame = json;
   }
   impl_->send_all(json, true);
+}
+
+void WebServer::set_greeting(std::function<std::string()> greeting) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->greeting = std::move(greeting);
+}
+
+std::size_t WebServer::connections() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->connections;
 }
 
 std::size_t WebServer::clients() const {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include "levyswarm/bus/sample_check.h"
@@ -21,12 +22,30 @@ namespace levyswarm::world_node {
 /// The wait before the next resend to a robot still silent: twice the last, at most 1 s.
 std::chrono::nanoseconds next_resend_interval(std::chrono::nanoseconds last);
 
+/// Control steps in a row a robot may miss, its command writer matched, before the world stops
+/// waiting for it (a peer whose samples never arrive: XCDR2 only, a QoS mismatch, a dead process).
+inline constexpr int kSilentAfterMisses = 3;
+
+/// A robot the lockstep stopped waiting for, or waits for again.
+struct PeerChange {
+  enum class Kind : uint8_t {
+    kSilent,     ///< matched, but missed silent_after steps in a row: no longer waited for
+    kAnswers,    ///< a silent robot's command arrived for the open step: waited for again
+    kRematched,  ///< a silent robot's command writers changed: waited for again
+  };
+  int robot = 0;
+  uint64_t step = 0;  ///< the control step it was decided at
+  Kind kind = Kind::kSilent;
+};
+
 class LockstepInbox {
  public:
   using Clock = std::chrono::steady_clock;
 
-  /// simulated[i]: robot i's body is this world's (else a bridge's: never waited for).
-  explicit LockstepInbox(const std::vector<bool>& simulated);
+  /// simulated[i]: robot i's body is this world's (else a bridge's: never waited for). Steps are
+  /// opened every control_period physics steps; a command for any other step is foreign.
+  explicit LockstepInbox(const std::vector<bool>& simulated, int control_period = 1,
+                         int silent_after = kSilentAfterMisses);
 
   /// Matched readers of robot i's sensors / writers of its commands (a count of 0: gone).
   void set_sensors_matched(int robot, int count);
@@ -35,8 +54,13 @@ class LockstepInbox {
 
   /// A command from robot for step k, with bus::check_command's verdict (k is unused for
   /// kBadStamp). Only an accepted command for the open step, the robot's first, is kept; a
-  /// rejected one for the open step holds the robot still for it. Everything else is counted.
+  /// rejected one for the open step holds the robot still for it. Everything else is counted:
+  /// stale (a step over, or a second answer) or foreign (a step this run never opened).
   void offer(int robot, bus::CommandVerdict verdict, uint64_t k, const world::BodyCommand& c);
+  /// A command from a participant of another run: dropped, counted (other_run).
+  void offer_other_run();
+  /// A beacon state from a participant of another run: dropped, counted.
+  void offer_other_run_beacons();
   /// The beacon service's latest state.
   void offer_beacons(const levyswarm_msgs::msg::BeaconStates& m);
 
@@ -48,13 +72,23 @@ class LockstepInbox {
 
   /// Waits until every simulated robot's two topics and the beacon are matched; gives up after
   /// patience without any of them newly matched (patience runs from the last progress).
-  bool wait_discovery(Clock::duration patience, const std::atomic<bool>& stop);
+  /// agent_processes (if set) counts the agent processes of this run seen now: the beacon must
+  /// report at least that many claim writers and claim-ack readers matched (claims and acks
+  /// decide the result as much as sensors and commands do).
+  bool wait_discovery(Clock::duration patience, const std::atomic<bool>& stop,
+                      const std::function<int()>& agent_processes = {});
+  /// Claim writers and ack readers short of agents (agents: as counted for wait_discovery);
+  /// both -1 while no beacon state is here.
+  std::pair<int, int> beacon_pairs_missing(int agents);
+  /// The beacon's latest state (default-constructed before the first).
+  levyswarm_msgs::msg::BeaconStates latest_beacons();
 
   /// Opens step k for commands.
   void expect(uint64_t k);
 
   /// Waits for every command of the open step until deadline, and fills out (one per robot;
-  /// held where missing). A robot whose command writer is gone is not waited for. After
+  /// held where missing). A robot whose command writer is gone, or that is silent (missed
+  /// silent_after steps in a row, see take_peer_changes), is not waited for. After
   /// resend_after, then at next_resend_interval's schedule, the simulated robots still silent
   /// are handed to resend (outside the lock). Returns how many robots were held.
   uint64_t collect(Clock::time_point deadline, std::chrono::nanoseconds resend_after,
@@ -65,7 +99,16 @@ class LockstepInbox {
   bool wait_closed(uint64_t k, Clock::time_point deadline, levyswarm_msgs::msg::BeaconStates& out,
                    const std::atomic<bool>& stop);
 
-  uint64_t stale();     ///< commands for a step not open, or a second one for a step
+  /// Robots that went silent or answer again since the last call, in the order they did.
+  std::vector<PeerChange> take_peer_changes();
+
+  uint64_t stale();     ///< commands for a step already over, or a second one for a step
+  uint64_t foreign();   ///< commands for a step this run has not opened (later, or not a control step)
+  uint64_t other_run();  ///< commands from a participant that announced another run
+  uint64_t other_run_beacons();  ///< beacon states from a participant of another run
+  /// Second answers to a step that differ from the one kept (two brains for one robot): a
+  /// repeat of the same answer, as a resent frame gets, is only stale.
+  uint64_t conflicting();
   uint64_t rejected();  ///< commands refused by check_command
   /// Refused commands by CommandVerdict (index 0 unused).
   std::array<uint64_t, 4> rejected_by();
@@ -73,18 +116,35 @@ class LockstepInbox {
 
  private:
   std::vector<int> missing_nts() const;  // missing_robots with mutex_ held
+  std::pair<int, int> pairs_missing_nts(int agents) const;
+
+  bool waited_for(std::size_t i) const {  // with mutex_ held
+    return simulated_[i] && cmd_matched_[i] > 0 && !silent_[i];
+  }
+  void set_cmd_matched_nts(std::size_t i, int count);
+  void arrived(std::size_t i);  // robot i's answer to the open step is in
+  void note_misses();           // at the end of a step: who missed it, who went silent
 
   const std::vector<bool> simulated_;
+  const uint64_t control_period_;
+  const int silent_after_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<int> cmd_matched_;
   std::vector<int> sensors_matched_;
   std::vector<bool> have_;
+  std::vector<int> missed_;    // control steps in a row the robot was waited for in vain
+  std::vector<bool> silent_;   // not waited for until it answers again
+  std::vector<PeerChange> changes_;
   std::size_t outstanding_ = 0;  // commands of the open step not yet here
   std::vector<world::BodyCommand> commands_;
   uint64_t waiting_step_ = 0;
   bool waiting_ = false;
   uint64_t stale_ = 0;
+  uint64_t foreign_ = 0;
+  uint64_t other_run_ = 0;
+  uint64_t other_run_beacons_ = 0;
+  uint64_t conflicting_ = 0;
   uint64_t resends_ = 0;
   std::array<uint64_t, 4> rejected_by_{};
   levyswarm_msgs::msg::BeaconStates beacons_;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <stdexcept>
 #include <iostream>
 #include <optional>
 
@@ -11,6 +12,7 @@
 
 #include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/run_status.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 #include "levyswarm/sim/recording.h"
 #include "world_node.h"
@@ -47,7 +49,7 @@ int main(int argc, char** argv) {
                  "mixed swarms: the robot ids this world simulates, e.g. 0-7 (default: all); the "
                  "others are real robots on levyswarm-bridge");
   app.add_flag("-q,--quiet", quiet, "no progress on stderr");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-world")) return *code;
   const auto& stop = sim::install_stop_signals();
   try {
     const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
@@ -91,18 +93,34 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(c.out_of_range),
                    static_cast<unsigned long long>(c.stale));
     };
+    // Not silenced by --quiet: a peer that never delivers is what a user must hear of.
+    options.on_notice = [](const std::string& line) {
+      std::fprintf(stderr, "levyswarm-world: %s\n", line.c_str());
+    };
     sim::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));
     if (recorder.wanted())
       options.on_step = [&recorder](const world::WorldState& s) { recorder.add(s, {}); };
-    const sim::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
+    sim::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
+    r.interrupted = stop;
     recorder.finish(trial, r);
     std::cout << sim::to_json_line(r) << std::endl;
-    return stop ? 130 : EXIT_SUCCESS;
+    if (stop) return bus::kExitInterrupted;
+    if (!r.complete) {
+      std::fprintf(stderr, "levyswarm-world: the run is incomplete: %s\n", r.incomplete_reason.c_str());
+      return bus::kExitIncomplete;
+    }
+    return bus::kExitOk;
   } catch (const world_node::DiscoveryFailed& e) {
     std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
     return bus::kExitDiscoveryFailed;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
+    return bus::kExitUsage;
+  } catch (const std::invalid_argument& e) {  // a bad --simulate list
+    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
+    return bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
-    return EXIT_FAILURE;
+    return bus::kExitFailure;
   }
 }

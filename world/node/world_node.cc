@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -19,11 +20,13 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
+#include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/sample_check.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/sim/lockstep.h"
 #include "lockstep_inbox.h"
+#include "peer_notice.h"
 #include "levyswarm_msgs/msg/ArenaPubSubTypes.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
 #include "levyswarm_msgs/msg/GroundTruthPubSubTypes.h"
@@ -43,41 +46,61 @@ std::chrono::nanoseconds seconds(double s) {
 }
 
 // Names of the participants this one has discovered, so that a failed discovery barrier can
-// tell "the robot's process was never seen" from "seen, but its topics did not match".
-class SeenParticipants : public dds::DomainParticipantListener {
+// tell "the robot's process was never seen" from "seen, but its topics did not match", and the
+// run each announced (bus::run_user_data), so that another run's brain is told apart.
+class SeenParticipants : public bus::OtherRuns {
  public:
-  void on_participant_discovery(dds::DomainParticipant*,
+  using bus::OtherRuns::OtherRuns;
+
+  void on_participant_discovery(dds::DomainParticipant* p,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     std::lock_guard lock(mutex_);
     const std::string name = info.info.m_participantName.to_string();
-    if (info.status == Status::DISCOVERED_PARTICIPANT) ++seen_[name];
-    else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
+    const auto& data = info.info.m_userData;
+    const auto hash = bus::run_hash_of(std::vector<uint8_t>(data.begin(), data.end()));
+    if (info.status == Status::DISCOVERED_PARTICIPANT) {
+      ++seen_[name];
+      if (hash && *hash != run_hash()) other_run_names_.insert(name);
+    } else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
       --seen_[name];
+    }
+    bus::OtherRuns::on_participant_discovery(p, std::move(info));
   }
   // Whether a participant named agent_<robot>, or agent_<first>-<last> with robot in that
-  // range, is known now.
-  bool has_agent_of(int robot) {
+  // range, is known now; with other_run, whether one announcing another run was ever seen.
+  bool has_agent_of(int robot, bool other_run = false) {
     std::lock_guard lock(mutex_);
     for (const auto& [name, count] : seen_) {
       int first = -1, last = -1;
-      if (count <= 0) continue;
+      if (other_run ? other_run_names_.count(name) == 0 : count <= 0) continue;
       const int fields = std::sscanf(name.c_str(), "agent_%d-%d", &first, &last);
       if (fields == 1 && first == robot) return true;
       if (fields == 2 && first <= robot && robot <= last) return true;
     }
     return false;
   }
-
+  // Agent processes of this run known now (participants named agent_...), each of which
+  // writes claims and reads their acks.
+  int agent_processes() {
+    std::lock_guard lock(mutex_);
+    int n = 0;
+    for (const auto& [name, count] : seen_)
+      if (count > 0 && name.rfind("agent_", 0) == 0 && other_run_names_.count(name) == 0) ++n;
+    return n;
+  }
  private:
   std::mutex mutex_;
   std::map<std::string, int> seen_;
+  std::set<std::string> other_run_names_;
 };
 
 // Hands what the bus's threads receive to the lockstep inbox: a robot's endpoints by pointer.
 class InboxListener : public dds::DataReaderListener, public dds::DataWriterListener {
  public:
-  InboxListener(LockstepInbox& inbox, int64_t dt_ns) : inbox_(inbox), dt_ns_(dt_ns) {}
+  using Notice = std::function<void(const std::string&)>;
+  InboxListener(LockstepInbox& inbox, SeenParticipants& seen, int64_t dt_ns, Notice notice)
+      : inbox_(inbox), seen_(seen), dt_ns_(dt_ns), notice_(std::move(notice)) {}
 
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
   void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
@@ -91,6 +114,20 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     if (auto it = writer_robot_.find(w); it != writer_robot_.end())
       inbox_.set_sensors_matched(it->second, s.current_count);
   }
+  // A reader that can never match a robot's sensors (a ROS 2 tool asking for reliable, say):
+  // named once per robot and policy, with what it asked for.
+  void on_offered_incompatible_qos(dds::DataWriter* w, const dds::OfferedIncompatibleQosStatus& s) override {
+    auto it = writer_robot_.find(w);
+    if (it == writer_robot_.end() || !notice_ || s.total_count == 0) return;
+    {
+      std::lock_guard lock(noticed_mutex_);
+      if (!noticed_.insert({it->second, s.last_policy_id}).second) return;
+    }
+    const dds::DataWriterQos& q = w->get_qos();
+    notice_(incompatible_reader_notice(it->second, w->get_topic()->get_name(), s.last_policy_id,
+                                       q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS,
+                                       q.durability().kind != dds::VOLATILE_DURABILITY_QOS));
+  }
 
   void on_data_available(dds::DataReader* r) override {
     auto it = reader_robot_.find(r);
@@ -99,6 +136,11 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     dds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      // Never acted on: a brain of another run (its participant announced another run hash).
+      if (seen_.from_other_run(info)) {
+        inbox_.offer_other_run();
+        continue;
+      }
       uint64_t k = 0;
       const bus::CommandVerdict verdict = bus::check_command(msg, dt_ns_, k);
       const auto& tw = msg.twist();
@@ -113,8 +155,15 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   void take_beacons(dds::DataReader* r) {
     levyswarm_msgs::msg::BeaconStates msg;
     dds::SampleInfo info;
-    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) inbox_.offer_beacons(msg);
+    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      // Another run's beacon never judges this run's claims.
+      if (seen_.from_other_run(info)) {
+        inbox_.offer_other_run_beacons();
+        continue;
+      }
+      inbox_.offer_beacons(msg);
+    }
   }
 
   // Takes the robot's current match counts from its endpoints (matches made before the
@@ -125,11 +174,18 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     sensors->get_publication_matched_status(p);
     cmd->get_subscription_matched_status(s);
     inbox_.set_matches(robot, p.current_count, s.current_count);
+    dds::OfferedIncompatibleQosStatus q;
+    sensors->get_offered_incompatible_qos_status(q);
+    on_offered_incompatible_qos(sensors, q);
   }
 
  private:
   LockstepInbox& inbox_;
+  SeenParticipants& seen_;
   const int64_t dt_ns_;
+  const Notice notice_;
+  std::mutex noticed_mutex_;
+  std::set<std::pair<int, uint32_t>> noticed_;  // (robot, QoS policy id) already named
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
 };
@@ -235,10 +291,11 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
                                std::to_string(n) + " robots");
     simulated[static_cast<std::size_t>(id)] = true;
   }
-  LockstepInbox inbox(simulated);
-  InboxListener listener(inbox, dt_ns);
-  SeenParticipants seen;  // outlives the participant, whose threads call it
+  LockstepInbox inbox(simulated, period);
+  SeenParticipants seen(run_hash);  // outlives the participant, whose threads call it
+  InboxListener listener(inbox, seen, dt_ns, o.on_notice);
   bo.discovery_listener = &seen;
+  bo.run_hash = run_hash;
   bus::Participant participant(bo);
   std::vector<dds::DataWriter*> sensors(n);
   std::vector<dds::DataReader*> commands(n);
@@ -291,7 +348,7 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
   // Discovery barrier: every robot's two topics matched, and the beacon heard from.
   const auto barrier_start = Clock::now();
   if (!inbox.wait_discovery(std::chrono::duration_cast<Clock::duration>(seconds(o.discovery_timeout_s)),
-                            stop)) {
+                            stop, [&seen] { return seen.agent_processes(); })) {
     publish_status(bus::RunPhase::kFailed, 0);
     if (stop) throw std::runtime_error("stopped while waiting for discovery");
     std::string missing;
@@ -305,7 +362,10 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
     for (std::size_t i = 0; i < ids.size() && i < 3; ++i) {
       const int m = inbox.matched_topics(ids[i]);
       why += (why.empty() ? " (" : "; ") + std::string("robot ") + std::to_string(ids[i]) + ": ";
-      if (!seen.has_agent_of(ids[i])) why += "no agent process seen";
+      if (!seen.has_agent_of(ids[i]) && seen.has_agent_of(ids[i], true))
+        why += "an agent answered with another configuration (its run hash differs: started with "
+               "other flags or another --seed?)";
+      else if (!seen.has_agent_of(ids[i])) why += "no agent process seen";
       else why += std::string("agent seen, ") + (m & 1 ? "" : "its cmd_motion writer") +
                   (m == 0 ? " and " : "") + (m & 2 ? "" : "its sensors reader") + " unmatched";
     }
@@ -316,6 +376,12 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
                        " s without a new match) on domain " + std::to_string(bo.domain) + ", missing: ";
     if (!ids.empty()) what += "robots " + missing;
     if (!inbox.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
+    const int agents = seen.agent_processes();
+    if (const auto [writers, readers] = inbox.beacon_pairs_missing(agents); writers > 0 || readers > 0)
+      what += std::string(ids.empty() ? "" : "; ") + "the beacon service matched with " +
+              std::to_string(agents - writers) + " of " + std::to_string(agents) +
+              " agent processes' claim writers and " + std::to_string(agents - readers) + " of " +
+              std::to_string(agents) + " claim-ack readers";
     throw DiscoveryFailed(what);
   }
   // The run's own recorder or view: it subscribes to the arena after the ground truth.
@@ -384,6 +450,8 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
     }
     held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), seconds(o.resend_after_s),
                           resend, body_commands, stop);
+    for (const PeerChange& c : inbox.take_peer_changes())
+      if (o.on_notice) o.on_notice(peer_change_notice(c, kSilentAfterMisses, o.step_deadline_s));
     for (int i = 0; i < n; ++i) {
       if (!body_commands[i].held) continue;
       auto [it, first] = held_by_robot.try_emplace(i);
@@ -452,10 +520,15 @@ sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const World
   r.claims_rejected = claims_rejected;
   r.held_commands = held;
   r.rejected_commands = inbox.rejected();
+  RunLosses losses{held, {}, r.rejected_commands, inbox.foreign(), inbox.conflicting(), inbox.other_run(), inbox.other_run_beacons()};
+  losses.late_claims = inbox.latest_beacons().claims_late();
   for (auto& [id, h] : held_by_robot) {
     h.id = id;
     r.held_robots.push_back(h);
+    losses.held_ids.push_back(id);
   }
+  r.incomplete_reason = incomplete_reason(losses);
+  r.complete = r.incomplete_reason.empty();
   if (o.on_commands) {
     const auto by = inbox.rejected_by();
     o.on_commands({by[static_cast<std::size_t>(bus::CommandVerdict::kBadStamp)],

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "levyswarm/sim/embedded_run.h"
@@ -65,6 +66,9 @@ struct WorldNodeOptions {
   std::function<void(const world::WorldState&)> on_step;  ///< after every physics step, if set
   std::function<void(const StepTiming&)> on_timing;       ///< once at the end, if set
   std::function<void(const CommandCounts&)> on_commands;  ///< once at the end, if set
+  /// A peer that does not take part as it should (a robot silent while matched, a reader whose
+  /// QoS never matches), one line each time; may be called from the bus's threads.
+  std::function<void(const std::string&)> on_notice;
 };
 
 /// Runs one trial as the world process. Returns the same result as sim::run_embedded for the

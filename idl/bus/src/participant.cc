@@ -1,4 +1,5 @@
 #include "levyswarm/bus/participant.h"
+#include "levyswarm/bus/run_status.h"
 
 #include <arpa/inet.h>
 #include <netdb.h>
@@ -138,6 +139,7 @@ void Participant::create(const BusOptions& o, bool server, const std::string& ho
       ReturnCode_t::RETCODE_OK)
     throw BusError("participant profile '" + o.participant_profile + "' is not in " + file);
   qos.name(o.name);
+  if (o.run_hash != 0) qos.user_data().data_vec(run_user_data(o.run_hash));
   if (o.participant_id >= 0) qos.wire_protocol().participant_id = o.participant_id;
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   if (server) {

@@ -1,7 +1,8 @@
 // levyswarm-bus-probe: an intruder for the security tests (tests/system/security_tests.py). It
 // joins a domain (with or without an identity), tries to read robot R's sensors and to command
 // robot R, answering every sensor frame it sees with a forged command of the same step, and
-// prints one JSON line with what it achieved.
+// prints one JSON line with what it achieved. With --silent it is a peer that matches and never
+// answers; with --reliable-sensors, a reader whose QoS never matches.
 
 #include <atomic>
 #include <chrono>
@@ -44,7 +45,7 @@ class Probe : public dds::DataReaderListener, public dds::DataWriterListener {
     while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       ++frames;
-      if (!cmd) continue;
+      if (!cmd || silent) continue;
       geometry_msgs::msg::TwistStamped t;
       t.header().stamp(m.header().stamp());
       t.twist().linear().x(0.3);
@@ -76,6 +77,7 @@ class Probe : public dds::DataReaderListener, public dds::DataWriterListener {
     }
   }
   bool bad = false;
+  bool silent = false;  // a matched command writer that never writes
   builtin_interfaces::msg::Time previous_stamp;
   builtin_interfaces::msg::Time current_stamp;
   uint64_t current_step = UINT64_MAX;
@@ -106,8 +108,20 @@ int main(int argc, char** argv) {
   Probe probe;
   sim::add_bus_flags(app, bo);
   app.add_option("--enclave", bo.name, "participant name (the enclave used with --security)");
+  app.add_option("--participant-id", bo.participant_id,
+                 "RTPS participant id (default 3: between the launcher's and the first agent's)");
+  std::string run_hash;
+  app.add_option("--run-hash", run_hash,
+                 "announce this run hash (16 hex digits) in the participant's user data, as a "
+                 "process of another run does");
   app.add_option("--robot", robot, "the robot to read and command")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "how long to try, wall-clock")->check(CLI::PositiveNumber);
+  app.add_flag("--silent", probe.silent,
+               "match robot R's command reader and sensors writer, but never send a command "
+               "(a peer whose samples never arrive)");
+  bool reliable_sensors = false;
+  app.add_flag("--reliable-sensors", reliable_sensors,
+               "read the sensors as RELIABLE (what ROS 2 tools ask for by default): never matches");
   app.add_flag("--bad", probe.bad,
                "send only bad commands (NaN, Inf, huge, bad stamp, stale) and claims for an "
                "unknown robot");
@@ -116,7 +130,8 @@ int main(int argc, char** argv) {
   std::string participant = "created", writer = "created", reader = "created";
   std::unique_ptr<bus::Participant> p;
   try {
-    bo.participant_id = 3;  // between the launcher's (2) and the first agent's (4)
+    if (!run_hash.empty()) bo.run_hash = std::stoull(run_hash, nullptr, 16);
+    if (bo.participant_id < 0) bo.participant_id = 3;  // between the launcher's (2) and agent 0's (4)
     p = std::make_unique<bus::Participant>(bo);
   } catch (const std::exception& e) {
     participant = std::string("refused: ") + e.what();
@@ -130,7 +145,16 @@ int main(int argc, char** argv) {
     }
     if (probe.bad) probe.claims = p->writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
     try {
-      p->reader<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(robot), "lockstep", &probe);
+      if (reliable_sensors) {
+        eprosima::fastdds::dds::DataReaderQos qos;
+        p->subscriber()->get_datareader_qos_from_profile("lockstep", qos);
+        qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+        if (!p->subscriber()->create_datareader(
+                p->topic<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(robot)), qos, &probe))
+          reader = "refused: cannot create the reliable reader";
+      } else {
+        p->reader<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(robot), "lockstep", &probe);
+      }
     } catch (const std::exception& e) {
       reader = std::string("refused: ") + e.what();
     }

@@ -1,4 +1,6 @@
 #include "levyswarm/bus/sample_check.h"
+#include "levyswarm/bus/run_status.h"
+#include "levyswarm/bus/topics.h"
 
 #include <cmath>
 #include <limits>
@@ -77,6 +79,53 @@ TEST(SampleCheck, SensorFramesMustBeFiniteAndInRange) {
   m.beacons().resize(1);
   m.beacons()[0].bearing(std::numeric_limits<double>::infinity());
   EXPECT_FALSE(check_sensors(m));
+}
+
+TEST(RunUserData, ARunHashSurvivesTheParticipantsUserData) {
+  const auto data = run_user_data(0x0123456789abcdefull);
+  EXPECT_EQ(std::string(data.begin(), data.end()), "levyswarm-run 0123456789abcdef");
+  EXPECT_EQ(run_hash_of(data), 0x0123456789abcdefull);
+  EXPECT_EQ(run_hash_of(run_user_data(0)), 0u);
+}
+
+TEST(RunUserData, AnotherProgramsUserDataNamesNoRun) {
+  EXPECT_FALSE(run_hash_of({}));
+  const std::string ros = "enclave=/;";
+  EXPECT_FALSE(run_hash_of(std::vector<uint8_t>(ros.begin(), ros.end())));
+  auto bad = run_user_data(1);
+  bad.back() = 'g';
+  EXPECT_FALSE(run_hash_of(bad));
+  bad.pop_back();
+  EXPECT_FALSE(run_hash_of(bad));
+}
+
+levyswarm_msgs::msg::RunStatus status(uint64_t hash, RunPhase phase) {
+  levyswarm_msgs::msg::RunStatus s;
+  s.config_hash(hash);
+  s.phase(static_cast<uint8_t>(phase));
+  return s;
+}
+
+TEST(RunStatus, AnotherConfigurationBeforeOurWorldIsAnError) {
+  bool own = false;
+  const auto v = judge_statuses({status(2, RunPhase::kRunning)}, 1, own);
+  EXPECT_FALSE(v.error.empty());
+  EXPECT_TRUE(v.ends_run);
+  EXPECT_FALSE(own);
+}
+
+TEST(RunStatus, AnotherRunsWorldAfterOursIsIgnored) {
+  bool own = false;
+  // Arriving together, ours second: still ours first.
+  auto v = judge_statuses({status(2, RunPhase::kWaiting), status(1, RunPhase::kRunning)}, 1, own);
+  EXPECT_TRUE(own);
+  EXPECT_TRUE(v.error.empty());
+  EXPECT_FALSE(v.ends_run);
+  v = judge_statuses({status(2, RunPhase::kFinished)}, 1, own);
+  EXPECT_TRUE(v.error.empty());
+  EXPECT_FALSE(v.ends_run);  // another run finishing ends nothing here
+  v = judge_statuses({status(1, RunPhase::kFinished)}, 1, own);
+  EXPECT_TRUE(v.ends_run);
 }
 
 }  // namespace

@@ -16,3 +16,8 @@ add_test(NAME survival_statsmodels_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/survival_statsmodels_test.py
                  $<TARGET_FILE:survival_dump>)
 set_tests_properties(survival_statsmodels_test PROPERTIES LABELS unit TIMEOUT 120)
+# The figures' x axes: linear or log from the values, plain-number ticks (matplotlib).
+add_test(NAME plot_axes_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_axes_test.py
+                 ${PROJECT_SOURCE_DIR}/experiment/scripts)
+set_tests_properties(plot_axes_test PROPERTIES LABELS unit TIMEOUT 120)

@@ -64,6 +64,40 @@ TEST(Report, CensoredTrialsAreCountedAtTheirLimitAndShown) {
   fs::remove_all(dir);
 }
 
+TEST(Report, TheMeansIntervalIsCutAtZeroAndSaysSo) {
+  const fs::path dir = make_dir();
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  // fixed: 15, 100, 35, 100: mean 62.5 -+ 3.182 x 43.3 / 2, whose low end is below 0.
+  const auto& fixed = s["conditions"][0]["groups"]["fixed"];
+  EXPECT_EQ(fixed["ci95_low"].get<double>(), 0.0);
+  EXPECT_TRUE(fixed["ci95_low_cut"].get<bool>());
+  EXPECT_GT(fixed["ci95_high"].get<double>(), 125.0) << "the high end stays the t interval's";
+  // levy+apf: 10, 20, 30, 40: 25 -+ 20.5, inside [0, inf): as it is.
+  const auto& lp = s["conditions"][0]["groups"]["levy+apf"];
+  EXPECT_NEAR(lp["ci95_low"].get<double>(), 25 - 3.182446305284263 * 12.909944487358056 / 2, 1e-9);
+  EXPECT_FALSE(lp["ci95_low_cut"].get<bool>());
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("| [0.0*, "), std::string::npos) << md;
+  EXPECT_NE(md.find("its low end is cut at 0"), std::string::npos) << md;
+  EXPECT_NE(md.find("| [4.5, 45.5] |"), std::string::npos) << "levy+apf's, unmarked: " << md;
+  EXPECT_EQ(md.find("[-"), std::string::npos) << "no negative bound anywhere: " << md;
+  fs::remove_all(dir);
+}
+
+TEST(Report, NoCutNoNote) {
+  const fs::path dir = make_dir();
+  for (int i = 1; i <= 4; ++i) {  // fixed as levy+apf: 10, 20, 30, 40, nothing cut
+    nlohmann::json j = {{"experiment", "t"}, {"condition", "r2-t1"}, {"strategy", "fixed"},
+                        {"seed", i}, {"censored", false},
+                        {"run", {{"all_found", true}, {"search_time_s", 10.0 * i}}}};
+    write(dir / "trials" / ("r2-t1-fixed-s" + std::to_string(i) + ".json"), j.dump());
+  }
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_EQ(md.find("*, "), std::string::npos) << md;
+  EXPECT_EQ(md.find("its low end is cut at 0"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 TEST(Report, MissingTrialsShowAsIncomplete) {
   const fs::path dir = make_dir();
   fs::remove(dir / "trials" / "r2-t1-fixed-s4.json");

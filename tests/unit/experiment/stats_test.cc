@@ -36,8 +36,45 @@ TEST(Summarize, KnownSample) {
   EXPECT_EQ(one.ci_low, 3.0);
 }
 
+TEST(Summarize, TheLowEndIsCutWhereTheQuantityCannotGoLower) {
+  // Skewed times: mean 34, sd 59.83; the t interval's low end 34 - 2.776 x 59.83 / sqrt(5) < 0.
+  const std::vector<double> times = {1, 2, 3, 4, 160};
+  const Summary raw = summarize(times);
+  EXPECT_LT(raw.ci_low, 0);
+  EXPECT_FALSE(raw.ci_low_cut);
+  const Summary cut = summarize(times, 0.95, 0.0);
+  EXPECT_EQ(cut.ci_low, 0.0);
+  EXPECT_TRUE(cut.ci_low_cut);
+  EXPECT_EQ(cut.ci_high, raw.ci_high) << "only the low end is cut";
+  EXPECT_EQ(cut.mean, raw.mean);
+  // Above the floor: unchanged.
+  const Summary known = summarize({2, 4, 4, 4, 5, 5, 7, 9}, 0.95, 0.0);
+  EXPECT_NEAR(known.ci_low, 3.2125120822041073, 1e-9);
+  EXPECT_FALSE(known.ci_low_cut);
+}
+
 TEST(AverageRanks, TiesShareTheirMeanRank) {
   EXPECT_EQ(average_ranks({10, 20, 20, 5}), (std::vector<double>{2, 3.5, 3.5, 1}));
+}
+
+// Times on the step grid computed along two float paths: the same 46.208 s difference as
+// 46.20799999999997 and 46.20800000000001. They are one value, not two ranks.
+TEST(AverageRanks, FloatNoiseIsATie) {
+  EXPECT_EQ(average_ranks({46.20800000000001, 46.20799999999997, 5}), (std::vector<double>{2.5, 2.5, 1}));
+  EXPECT_EQ(average_ranks({46.208, 46.209, 5}), (std::vector<double>{2, 3, 1}));  // a real difference
+}
+
+TEST(Wilcoxon, TheSameDifferenceAlongTwoFloatPathsIsATie) {
+  // Pairs (a, b) with |a - b| = 46.208 s in the last-bit noise of one another, of opposite signs:
+  // tied, their ranks are 2.5 and 2.5, so W+ is the same whichever noise came out larger.
+  const double t1 = 601.824, t2 = 555.616;      // 601.824 - 555.616 = 46.208 (plus noise)
+  const double u1 = 100.0, u2 = 100.0 + 46.208;  // -46.208 (other noise)
+  const RankTest a = wilcoxon_signed_rank({t1, u1, 7, 9}, {t2, u2, 8, 9.0000000000001});
+  const RankTest b = wilcoxon_signed_rank({t1, u1 + 1e-12, 7, 9}, {t2, u2, 8, 9});
+  EXPECT_EQ(a.zeros, 1);  // 9 vs 9.0000000000001: the same time
+  EXPECT_EQ(a.statistic, b.statistic);
+  EXPECT_EQ(a.p, b.p);
+  EXPECT_TRUE(a.ties);
 }
 
 TEST(Wilcoxon, HollanderWolfeDepressionExample) {
@@ -71,14 +108,16 @@ TEST(Wilcoxon, ZerosAreDroppedAndAllEqualGivesOne) {
 
 TEST(Wilcoxon, NormalApproximationWithTiesMatchesScipy) {
   // 60 pairs with many ties and two zeros (> kWilcoxonExactMaxN non-zero differences):
-  // scipy.stats.wilcoxon(p, q, method='approx', correction=True) gives p = 0.10725344635829206.
+  // scipy.stats.wilcoxon(np.round(p - q, 9), method='approx', correction=True) gives
+  // p = 0.10636452026660437 (scipy 1.10). On p - q unrounded it gives 0.10725344635829206: it
+  // compares the differences exactly, so 0.4 - (-0.6) and 1.0 - 0.0 are two ranks there.
   const std::vector<double> p = {2.0, -2.6, 0.4, -0.6, -0.5, -0.2, -2.0, -0.2, -0.9, 3.3, 0.2, -0.4, -0.3, -0.7, -1.1, -0.4, 0.5, -0.2, 1.0, -0.2, 0.0, 1.5, 0.5, -0.5, -0.2, 0.5, 1.9, -0.3, -0.2, 1.0, -0.9, -0.3, 0.9, 0.6, 0.1, 0.7, -2.8, 1.0, -1.0, -1.7, 0.3, 0.7, -0.4, -1.1, 0.0, -0.1, 1.4, 0.7, 0.2, 1.1, -0.2, -0.9, 0.6, 0.6, -0.2, -0.8, 0.2, -2.5, 0.7, 0.5};
   const std::vector<double> q = {-1.2, 0.5, -0.6, 1.2, -1.6, -0.5, 1.1, 1.6, -1.8, -0.1, 0.7, -0.2, 2.0, -0.8, 0.8, -0.6, 1.8, 0.4, 0.0, -1.3, 2.1, 1.2, 1.2, 1.5, 0.7, -0.2, -0.4, -0.4, 1.8, -1.1, -0.2, 0.1, 0.6, 1.0, -0.8, -1.3, 0.4, 1.6, 1.2, 0.6, 0.1, 0.7, 0.2, 1.2, -0.4, 0.5, 0.3, 0.9, 0.6, 3.0, 1.9, 1.9, -1.6, 0.1, -0.2, 0.9, -1.9, 1.6, 1.5, -0.9};
   const RankTest t = wilcoxon_signed_rank(p, q);
   EXPECT_FALSE(t.exact);
   EXPECT_TRUE(t.ties);
   EXPECT_GT(t.n, kWilcoxonExactMaxN);
-  EXPECT_NEAR(t.p, 0.10725344635829206, 1e-9);
+  EXPECT_NEAR(t.p, 0.10636452026660437, 1e-9);
 }
 
 TEST(MannWhitney, HollanderWolfePermeabilityExample) {

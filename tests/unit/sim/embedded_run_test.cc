@@ -94,6 +94,18 @@ TEST(EmbeddedRun, JsonLineHasEveryField) {
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["finds"].size(), 3u);
   EXPECT_EQ(j["hash"].get<std::string>().size(), 16u);
+  // An embedded run loses nothing: complete, and no reason given.
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_FALSE(j.contains("incomplete_reason"));
+}
+
+TEST(EmbeddedRun, AnIncompleteResultSaysWhyInItsJson) {
+  RunResult r;
+  r.complete = false;
+  r.incomplete_reason = "2 commands missing";
+  const auto j = nlohmann::json::parse(to_json_line(r));
+  EXPECT_EQ(j["complete"], false);
+  EXPECT_EQ(j["incomplete_reason"], "2 commands missing");
 }
 
 TEST(AtomicFile, CommitReplacesAndAbandonLeavesNothing) {

@@ -7,6 +7,7 @@
 #include "levyswarm_msgs/msg/Arena.h"
 #include "levyswarm_msgs/msg/GroundTruth.h"
 #include "levyswarm_msgs/msg/RobotState.h"
+#include "levyswarm_msgs/msg/RunStatus.h"
 #include "levyswarm/view/view_model.h"
 
 namespace levyswarm::view {
@@ -83,6 +84,55 @@ TEST(ViewModel, APayloadThatDoesNotDecodeIsCountedAndChangesNothing) {
   EXPECT_EQ(dut.frame_version(), before);
   dut.feed("some_pkg/msg/Unknown", "whatever");  // ignored, not an error
   EXPECT_EQ(dut.rejected(), 2u);
+}
+
+// One robot (id 5) at x along y = 1.
+std::string truth_at(uint64_t step, double x) {
+  levyswarm_msgs::msg::GroundTruth gt;
+  gt.step(step);
+  gt.time(0.032 * static_cast<double>(step));
+  gt.bodies().resize(1);
+  gt.bodies()[0].id(5);
+  gt.bodies()[0].x(x);
+  gt.bodies()[0].y(1.0);
+  return encode(gt);
+}
+
+TEST(ViewModel, KeepsEveryRobotsTrailForAPageThatComesLate) {
+  ViewModel dut;
+  // 10 cm a step for 10 steps, then 1 mm steps that are too short for a new point.
+  for (uint64_t k = 0; k < 10; ++k) dut.feed("levyswarm_msgs/msg/GroundTruth", truth_at(k, 0.1 * static_cast<double>(k)));
+  for (uint64_t k = 10; k < 15; ++k)
+    dut.feed("levyswarm_msgs/msg/GroundTruth", truth_at(k, 0.9 + 0.001 * static_cast<double>(k - 9)));
+  const auto t = nlohmann::json::parse(dut.trails_json());
+  EXPECT_EQ(t["type"], "trails");
+  EXPECT_EQ(t["step"], 14);
+  ASSERT_EQ(t["robots"]["5"].size(), 10u);
+  EXPECT_DOUBLE_EQ(t["robots"]["5"][3][0].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(t["robots"]["5"][3][1].get<double>(), 1.0);
+  // Bounded: the oldest points go.
+  for (uint64_t k = 15; k < 15 + 2 * kTrailPoints; ++k)
+    dut.feed("levyswarm_msgs/msg/GroundTruth", truth_at(k, 0.1 * static_cast<double>(k)));
+  const auto full = nlohmann::json::parse(dut.trails_json());
+  ASSERT_EQ(full["robots"]["5"].size(), kTrailPoints);
+  EXPECT_NEAR(full["robots"]["5"].back()[0].get<double>(), 0.1 * static_cast<double>(14 + 2 * kTrailPoints), 1e-9);
+  dut.reset();  // a recording played again
+  EXPECT_TRUE(nlohmann::json::parse(dut.trails_json())["robots"].empty());
+}
+
+TEST(ViewModel, AFinishedRunHasNoRealTimeFactor) {
+  ViewModel dut;
+  dut.feed("levyswarm_msgs/msg/GroundTruth", truth_at(3, 1.0));
+  levyswarm_msgs::msg::RunStatus st;
+  st.phase(1);  // running
+  dut.feed("levyswarm_msgs/msg/RunStatus", encode(st));
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(dut.frame_json(0.0, true, "x"))["rtf"].get<double>(), 0.0);
+  for (const uint8_t ended : {uint8_t{2}, uint8_t{3}}) {  // finished, failed
+    st.phase(ended);
+    dut.feed("levyswarm_msgs/msg/RunStatus", encode(st));
+    const auto f = nlohmann::json::parse(dut.frame_json(0.0, true, "x"));
+    EXPECT_TRUE(f["rtf"].is_null()) << f.dump();
+  }
 }
 
 }  // namespace

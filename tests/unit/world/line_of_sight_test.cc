@@ -11,6 +11,7 @@
 #include <set>
 #include <vector>
 
+#include "crafted_scenario.h"
 #include "geometry.h"
 #include "levyswarm/agents/rng.h"
 #include "levyswarm/world/scenario.h"
@@ -205,17 +206,7 @@ TEST(LineOfSight, AFoundTargetsPheromoneIsHeardThroughObstacles) {
 
 // --- Crafted scenes ---------------------------------------------------------------------------
 
-ScenarioConfig crafted(std::vector<Pose2> robots, std::vector<Obstacle> obstacles,
-                       std::vector<Point3> targets = {}) {
-  ScenarioConfig c;
-  c.obstacles.count = 0;
-  c.robot_count = static_cast<int>(robots.size());
-  c.target_count = static_cast<int>(targets.size());
-  c.explicit_robots = std::move(robots);
-  c.explicit_obstacles = std::move(obstacles);
-  c.explicit_targets = std::move(targets);
-  return c;
-}
+using levyswarm::testing::crafted;
 
 Obstacle box(double x, double y, double hx, double hy) {
   Obstacle o;

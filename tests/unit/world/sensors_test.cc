@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "crafted_scenario.h"
 #include "levyswarm/agents/rng.h"
 
 namespace levyswarm::world {
@@ -16,17 +17,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTol = 1e-9;
 
-ScenarioConfig crafted(std::vector<Pose2> robots, std::vector<Obstacle> obstacles = {},
-                       std::vector<Point3> targets = {}) {
-  ScenarioConfig c;
-  c.obstacles.count = 0;
-  c.robot_count = static_cast<int>(robots.size());
-  c.target_count = static_cast<int>(targets.size());
-  c.explicit_robots = std::move(robots);
-  c.explicit_obstacles = std::move(obstacles);
-  c.explicit_targets = std::move(targets);
-  return c;
-}
+using levyswarm::testing::crafted;
 
 SensorReadings read(const Scenario& sc, const WorldState& state, int i,
                     const BeaconSet& beacons = BeaconSet()) {

@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 
 #include "beacon_node.h"
+#include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/trial.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 
 int main(int argc, char** argv) {
@@ -24,7 +27,7 @@ int main(int argc, char** argv) {
                  "persist judged claims to this file; a beacon restarted with it mid-run "
                  "restores every target (removed when the run ends)");
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-beacon")) return *code;
   const auto& stop = sim::install_stop_signals();
   try {
     const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
@@ -34,15 +37,24 @@ int main(int argc, char** argv) {
     if (stats.restored)
       std::fprintf(stderr, "levyswarm-beacon: restored %d found target(s) from %s\n",
                    stats.restored_found, options.state_file.c_str());
+    if (stats.other_run)
+      std::fprintf(stderr, "levyswarm-beacon: %llu claims, truths and clocks of another run on this domain ignored\n",
+                   static_cast<unsigned long long>(stats.other_run));
     if (!quiet)
       std::fprintf(stderr, "levyswarm-beacon: %llu claims, %llu accepted, %llu rejected (%llu late)\n",
                    static_cast<unsigned long long>(stats.claims),
                    static_cast<unsigned long long>(stats.accepted),
                    static_cast<unsigned long long>(stats.rejected),
                    static_cast<unsigned long long>(stats.late));
-    return EXIT_SUCCESS;
+    return bus::kExitOk;
+  } catch (const bus::Refused& e) {
+    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
+    return bus::kExitRefused;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
+    return bus::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
-    return EXIT_FAILURE;
+    return bus::kExitFailure;
   }
 }

@@ -5,11 +5,13 @@
 #include <condition_variable>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <map>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -52,7 +54,9 @@ class Service {
   Service(const world::Scenario& sc, uint64_t run_hash, int period, int64_t dt_ns,
           std::string state_file)
       : sc_(sc), run_hash_(run_hash), period_(period), dt_ns_(dt_ns),
-        beacons_(world::make_beacons(sc)), state_file_(std::move(state_file)) {}
+        beacons_(world::make_beacons(sc)), state_file_(std::move(state_file)), others_(run_hash) {}
+
+  bus::OtherRuns& others() { return others_; }
 
   // Loads the state file of this trial, if there is one; throws on a file of another trial.
   void restore() {
@@ -123,12 +127,18 @@ class Service {
 
   void publish_state() {
     levyswarm_msgs::msg::BeaconStates m;
+    // Stamped with the simulated time of the last judged step (0 before any), so that a
+    // recording logs it at that time (docs/recording-and-view.md).
+    m.header().stamp(bus::step_stamp(closed_step_, sc_.config.dt_s));
     // Restored from a file, the beacon says nothing is closed until it closes a step itself:
     // the world waits for that rather than trusting a step from the file.
     m.closed(closed_any_ && !awaiting_first_close_);
     m.closed_step(closed_step_);
     m.claims_accepted(stats_.accepted);
     m.claims_rejected(stats_.rejected);
+    m.claims_late(stats_.late);
+    m.claim_writers(claim_writers_);
+    m.ack_readers(ack_readers_);
     for (const auto& t : beacons_.targets()) {
       levyswarm_msgs::msg::BeaconState s;
       s.id(t.id);
@@ -145,11 +155,30 @@ class Service {
     states_->write(&m);
   }
 
-  bool wait_done(const std::atomic<bool>& stop) {
+  // Waits at most idle for the run's end; whether it ended (or stop was asked).
+  bool wait_done(const std::atomic<bool>& stop, std::chrono::milliseconds idle) {
     std::unique_lock lock(mutex_);
-    while (!done_ && !stop) cv_.wait_for(lock, std::chrono::milliseconds(100));
-    if (!error_.empty()) throw std::runtime_error(error_);
+    cv_.wait_for(lock, idle, [&] { return done_ || stop.load(); });
+    if (!error_.empty()) {
+      if (refused_) throw bus::Refused(error_);
+      throw std::runtime_error(error_);
+    }
+    return done_ || stop;
+  }
+  bool done() {
+    std::lock_guard lock(mutex_);
     return done_;
+  }
+
+  // The claim writers and ack readers matched with this beacon, published when they change:
+  // the world's discovery barrier waits until every agent is matched both ways, so that no
+  // claim of step 0 can go unheard (or its ack, which releases the agent's command, unsent).
+  void set_matches(uint32_t claim_writers, uint32_t ack_readers) {
+    std::lock_guard lock(mutex_);
+    if (claim_writers == claim_writers_ && ack_readers == ack_readers_) return;
+    claim_writers_ = claim_writers;
+    ack_readers_ = ack_readers;
+    publish_state();
   }
 
   BeaconStats stats() {
@@ -163,6 +192,10 @@ class Service {
     dds::SampleInfo info;
     while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
+        ++stats_.other_run;
+        continue;
+      }
       levyswarm_msgs::msg::ClaimAck ack;
       ack.robot_id(c.robot_id());
       ack.target_id(c.target_id());
@@ -170,6 +203,9 @@ class Service {
       acks_->write(&ack);
       // A brain's claim history is replayed to a restarted beacon: those were judged already.
       if (restored_ && c.step() <= restored_step_) continue;
+      // So is it when a link comes back after the participants lost each other (transient
+      // local): a claim heard before is a copy, not a late claim.
+      if (!heard_.insert({c.robot_id(), c.target_id(), c.step()}).second) continue;
       ++stats_.claims;
       if (closed_any_ && c.step() <= closed_step_) {
         ++stats_.late;  // its step is judged already; accepting it now would change history
@@ -185,6 +221,10 @@ class Service {
     dds::SampleInfo info;
     while (r->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
+        ++stats_.other_run;
+        continue;
+      }
       StepTruth t;
       t.time_s = g.time();
       for (const auto& b : g.bodies()) {
@@ -201,6 +241,10 @@ class Service {
     dds::SampleInfo info;
     while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
+        ++stats_.other_run;
+        continue;
+      }
       const int64_t ns = bus::stamp_ns(c.clock());
       if (ns > 0) clock_step_ = std::max<uint64_t>(clock_step_, static_cast<uint64_t>(ns / dt_ns_));
       // A file whose last judged step the world has not reached is from an earlier run.
@@ -215,8 +259,11 @@ class Service {
   }
 
   void take_status(dds::DataReader* r) {
-    const bus::StatusVerdict v = bus::take_status(*r, run_hash_);
-    if (!v.error.empty()) error_ = v.error;
+    const bus::StatusVerdict v = bus::take_status(*r, run_hash_, own_run_seen_);
+    if (!v.error.empty()) {
+      error_ = v.error;
+      refused_ = true;
+    }
     if (v.ends_run) done_ = true;
     cv_.notify_all();
   }
@@ -306,9 +353,15 @@ class Service {
   uint64_t restored_step_ = 0;
   bool awaiting_first_close_ = false;
   const std::string state_file_;
+  bus::OtherRuns others_;  // the participant's discovery listener
+  bool own_run_seen_ = false;  // our world's status arrived: another's is another run's
   bool done_ = false;
   std::string error_;
+  bool refused_ = false;  // error_ is the world's: another configuration
   BeaconStats stats_;
+  std::set<std::tuple<int32_t, int32_t, uint64_t>> heard_;  // (robot, target, step) of each claim
+  uint32_t claim_writers_ = 0;
+  uint32_t ack_readers_ = 0;
 };
 
 }  // namespace
@@ -318,10 +371,12 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
   bus::BusOptions bo = o.bus;
   bo.name = "beacon";
   bo.participant_id = bus::kBeaconParticipantId;
+  bo.run_hash = run_hash;
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
   // The service outlives the participant: DDS threads may call it until then.
   Service service(sc, run_hash, o.control_period_steps, dt_ns, o.state_file);
   service.restore();
+  if (!bo.discovery_listener) bo.discovery_listener = &service.others();
   bus::Participant participant(bo);
 
   auto* states = participant.writer<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
@@ -342,7 +397,17 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
                                                                  heard(Input::kClock)),
       participant.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state",
                                                                       heard(Input::kStatus))};
-  const bool done = service.wait_done(stop);
+  // Matches are read here, outside the service's lock (a DDS call under it could wait on a
+  // reader's lock that a listener holds while it waits for the service: a deadlock).
+  while (!service.wait_done(stop, std::chrono::milliseconds(50))) {
+    dds::SubscriptionMatchedStatus claims;
+    dds::PublicationMatchedStatus acked;
+    readers[0]->get_subscription_matched_status(claims);
+    acks->get_publication_matched_status(acked);
+    service.set_matches(static_cast<uint32_t>(std::max(0, claims.current_count)),
+                        static_cast<uint32_t>(std::max(0, acked.current_count)));
+  }
+  const bool done = service.done();
   for (auto* r : readers) r->set_listener(nullptr);
   // The run is over: nothing to restore, and a next run must not start from it.
   if (done) service.remove_state_file();

@@ -35,6 +35,7 @@ struct BeaconStats {
   uint64_t accepted = 0;
   uint64_t rejected = 0;  ///< too far, unknown target, or unknown robot
   uint64_t late = 0;      ///< arrived after their step was closed
+  uint64_t other_run = 0; ///< claims, truth and clock samples of another run, ignored
   bool restored = false;  ///< started from a state file of the running trial
   int restored_found = 0; ///< targets found in that file
 };

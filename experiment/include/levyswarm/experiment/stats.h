@@ -4,6 +4,7 @@
 // times (Kaplan-Meier, its median, the restricted mean, the log-rank test) (docs/experiments.md,
 // "Statistics"). Pure functions of their inputs; no I/O.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,14 +16,18 @@ struct Summary {
   double mean = 0;
   double median = 0;
   double sd = 0;        ///< sample standard deviation (n - 1 in the denominator); 0 if n < 2
-  double ci_low = 0;    ///< confidence interval of the mean, Student t with n - 1 dof
-  double ci_high = 0;   ///< (equal to the mean when n < 2)
+  double ci_low = 0;    ///< confidence interval of the mean, Student t with n - 1 dof, its
+  double ci_high = 0;   ///< low end cut at summarize's `lowest` (equal to the mean when n < 2)
+  bool ci_low_cut = false;  ///< the t interval reached below `lowest`: ci_low is `lowest`
   double min = 0;
   double max = 0;
 };
 
-/// Summary of values; confidence in (0, 1), e.g. 0.95.
-Summary summarize(std::vector<double> values, double confidence = 0.95);
+/// Summary of values; confidence in (0, 1), e.g. 0.95. `lowest`: the least value the quantity
+/// can take (0 for a time or a count); the symmetric t interval's low end is cut there, as a
+/// mean of values >= lowest cannot lie below it.
+Summary summarize(std::vector<double> values, double confidence = 0.95,
+                  double lowest = -std::numeric_limits<double>::infinity());
 
 /// Standard normal CDF.
 double normal_cdf(double z);
@@ -63,7 +68,10 @@ RankTest wilcoxon_signed_rank(const std::vector<double>& a, const std::vector<do
 /// normal with tie and continuity correction. statistic = U of x = R_x - n_x (n_x + 1) / 2.
 RankTest mann_whitney_u(const std::vector<double>& x, const std::vector<double>& y);
 
-/// Average ranks (1-based) of values; ties share the mean of their ranks.
+/// Average ranks (1-based) of values; ties share the mean of their ranks. Values within a
+/// relative 1e-9 of each other are tied (in the rank tests too, and a paired difference that
+/// small is a zero): the same time computed along two floating-point paths differs in its last
+/// bits, and p must not depend on that.
 std::vector<double> average_ranks(const std::vector<double>& values);
 
 /// Quantile of the standard normal: the z with normal_cdf(z) = p, p in (0, 1).

@@ -6,11 +6,18 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace levyswarm::record {
+
+/// A file that is not a readable, complete MCAP recording: bad input, not a runtime failure.
+class BadRecording : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct McapSchema {
   uint16_t id = 0;
@@ -45,8 +52,9 @@ struct McapStatistics {
 
 class McapReader {
  public:
-  /// Reads and checks the whole file. allow_partial: a file without footer (a recorder killed
-  /// before close(), "<file>.part") gives every record up to the last complete chunk.
+  /// Reads and checks the whole file; throws BadRecording. allow_partial: a file without footer
+  /// (a recorder killed before close(), "<file>.part", a copy cut short) gives every record up to
+  /// the last complete chunk.
   explicit McapReader(const std::filesystem::path& path, bool allow_partial = false);
 
   const std::map<uint16_t, McapSchema>& schemas() const { return schemas_; }
@@ -56,6 +64,9 @@ class McapReader {
   /// From the summary; computed from the messages for a partial file.
   const McapStatistics& statistics() const { return statistics_; }
   bool complete() const { return complete_; }
+  /// Bytes of the file that held complete records (all of it for a complete file).
+  std::size_t read_bytes() const { return read_bytes_; }
+  std::size_t file_bytes() const { return bytes_.size(); }
 
  private:
   void parse_records(std::string_view records, bool in_chunk);
@@ -66,6 +77,7 @@ class McapReader {
   std::vector<McapMessage> messages_;
   McapStatistics statistics_;
   bool complete_ = false;
+  std::size_t read_bytes_ = 0;
 };
 
 }  // namespace levyswarm::record

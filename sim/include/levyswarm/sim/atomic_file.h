@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -32,5 +33,8 @@ class AtomicFile {
 
 /// Writes the whole text atomically.
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
+
+/// The whole file, byte for byte; none where it cannot be opened (the caller says what it was).
+std::optional<std::string> read_file(const std::filesystem::path& path);
 
 }  // namespace levyswarm::sim

@@ -42,6 +42,7 @@ struct RunResult {
   int targets = 0;
   std::string strategy;
   std::string mode;          ///< "embedded" or "distributed"
+  bool interrupted = false;  ///< stopped by SIGINT/SIGTERM before its end: not a result
   bool all_found = false;
   double search_time_s = 0;  ///< time of the last find, or the time limit if not all found
   double sim_time_s = 0;     ///< simulated time at the end, in seconds
@@ -53,6 +54,10 @@ struct RunResult {
   uint64_t claims_accepted = 0;
   uint64_t claims_rejected = 0;
   uint64_t state_hash = 0;   ///< hash of the final world and beacon state
+  /// False when a sample the result depends on was lost or came from outside the run (a held or
+  /// refused command, a command for a step never opened); an embedded run is always complete.
+  bool complete = true;
+  std::string incomplete_reason;  ///< why not complete, one line; empty when complete
   /// The swarm's controller counters and time in each mode, summed over robots in id order;
   /// absent when the launcher did not host every brain (agents started by hand elsewhere).
   std::optional<agents::ControllerCounters> controller;
@@ -98,8 +103,9 @@ void fill_outcome(const world::BeaconSet& beacons, RunResult& result);
 std::string to_json_line(const RunResult& r);
 
 /// Counters as a JSON object (the run's "controller" field): integers, and time_in_mode_s by
-/// mode name.
-nlohmann::ordered_json counters_json(const agents::ControllerCounters& c);
+/// mode name. Exact (an agent's counters file, summed by the launcher), or with the times as
+/// the run line writes them (time_as_written).
+nlohmann::ordered_json counters_json(const agents::ControllerCounters& c, bool times_as_written = false);
 
 /// Inverse of counters_json; throws std::runtime_error naming a missing or mistyped field.
 agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j);

@@ -4,6 +4,7 @@
 // no DDS and no web server; turns its state into the JSON the page draws.
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <string>
@@ -38,6 +39,11 @@ struct BodyView {
   double x_m = 0, y_m = 0, z_m = 0, yaw_rad = 0;
 };
 
+/// A robot's trail: a point whenever it has moved this far since the last one, m ...
+inline constexpr double kTrailSpacingM = 0.02;
+/// ... and at most this many points per robot (the page keeps as many).
+inline constexpr std::size_t kTrailPoints = 400;
+
 /// Thread-safe: a tap feeds it from DDS threads while the publisher reads it.
 class ViewModel {
  public:
@@ -50,8 +56,12 @@ class ViewModel {
 
   /// Scene JSON ({"type":"scene", ...}); its version grows whenever the scene changes.
   std::string scene_json(uint64_t& version) const;
-  /// Frame JSON ({"type":"frame", ...}). rtf: simulated seconds per wall second.
+  /// Frame JSON ({"type":"frame", ...}). rtf: simulated seconds per wall second; a run that
+  /// has finished or failed gets "rtf": null (nothing runs any more, so no factor is true).
   std::string frame_json(double rtf, bool live, const std::string& source) const;
+  /// Every robot's trail so far ({"type":"trails","step":k,"robots":{"3":[[x,y],...]}}, m), for
+  /// a page that connects late: it draws the trails from before it was opened.
+  std::string trails_json() const;
   /// Grows with every message that changed what is drawn.
   uint64_t frame_version() const;
   double sim_time_s() const;
@@ -65,6 +75,7 @@ class ViewModel {
   std::vector<TargetView> targets_;
   std::vector<BodyView> bodies_;
   std::map<int32_t, uint8_t> modes_;
+  std::map<int32_t, std::deque<std::pair<double, double>>> trails_;
   uint64_t step_ = 0;
   double time_s_ = 0;
   int phase_ = -1;

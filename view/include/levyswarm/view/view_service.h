@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "bus_tap.h"
+#include "levyswarm/record/mcap_reader.h"
 #include "levyswarm/view/view_model.h"
 #include "levyswarm/view/web_server.h"
 
@@ -39,6 +40,8 @@ class ViewPublisher {
   ~ViewPublisher();
   int port() const { return server_.port(); }
   std::string url() const;
+  /// Pages that have connected so far.
+  std::size_t connections() const { return server_.connections(); }
 
  private:
   void loop();
@@ -56,9 +59,9 @@ struct PlaybackOptions {
   bool loop = false;  ///< start again at the end
 };
 
-/// Plays a recording into the model, paced by its log times, until the end (or stop).
-/// Throws std::runtime_error for a file that is not a readable MCAP recording.
-void play_recording(const std::filesystem::path& file, ViewModel& model, const PlaybackOptions& o,
+/// Plays a recording (record::open_recording) into the model, paced by its log times, until the
+/// end (or stop).
+void play_recording(const record::McapReader& reader, ViewModel& model, const PlaybackOptions& o,
                     const std::atomic<bool>& stop);
 
 }  // namespace levyswarm::view

@@ -3,6 +3,7 @@
 // WebSocket on the same port (websocketpp on standalone asio). This header names neither.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -27,7 +28,12 @@ class WebServer {
   /// Sent to every page (a page that lags behind skips frames); the newest is kept for pages
   /// that connect later.
   void publish_frame(std::string json);
+  /// Text sent to a page when it connects, after the scene and before the newest frame (the
+  /// trails so far); called on the server's thread.
+  void set_greeting(std::function<std::string()> greeting);
   std::size_t clients() const;
+  /// Pages that have connected since the server started (also those that left again).
+  std::size_t connections() const;
 
  private:
   struct Impl;

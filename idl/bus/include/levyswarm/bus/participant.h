@@ -49,6 +49,9 @@ struct BusOptions {
   /// DDS-Security keystore (levyswarm keys init); the enclave used is DIR/enclaves/<name>.
   /// Empty: $LEVYSWARM_SECURITY if set, else no security.
   std::string security_dir;
+  /// The run this participant takes part in (config::run_hash), announced in its user data
+  /// (bus::run_user_data) so that peers can tell another run's participant; 0: none.
+  uint64_t run_hash = 0;
 };
 
 /// A reader's listener that hands each arrival to one function. Fast DDS calls it holding the
@@ -108,6 +111,14 @@ class Participant {
     return make_reader(topic_for<PubSubType>(topic), qos_profile, listeners_.back().get(),
                        eprosima::fastdds::dds::StatusMask::data_available());
   }
+
+  /// The topic of that name and type, made on first use (for a reader or writer whose QoS is
+  /// made by hand, as a test's peer with a QoS the profiles never give).
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    return topic_for<PubSubType>(name);
+  }
+  eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
   const std::string& name() const { return name_; }

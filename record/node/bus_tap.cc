@@ -92,6 +92,30 @@ void BusTap::on_publisher_discovery(dds::DomainParticipant*,
   pending_.push_back(std::move(d));
 }
 
+// A reader is matched by a remote writer only when the writer's participant has processed the
+// reader's announcement, some time after the reader is made; a world that waits for its
+// observers starts when they read the arena. So the arena is subscribed last: after the ground
+// truth, the clock and the claims' topics, and after the beacon's first state has arrived, which
+// proves that the beacon has matched this tap. The beacons' reader is made after the claims' and
+// the acks' readers: the beacon processes the tap's announcements in order, so its acks writer
+// has matched too by then (under load, or with a short run, the beacon's topics were recorded
+// empty: the run ended before its writers found this tap). A bus without some of these (a replay
+// of part of a run) waits 5 s at most for each.
+bool BusTap::ready_to_subscribe(const std::string& topic) {
+  const auto now = std::chrono::steady_clock::now();
+  const auto waited = [&](std::chrono::steady_clock::time_point since) {
+    return now - since >= std::chrono::seconds(5);
+  };
+  const auto known = [&](const char* t) { return known_topics_.count(t) > 0; };
+  if (topic == bus::kBeaconsTopic)
+    return (known(bus::kClaimsTopic) && known(bus::kClaimAcksTopic)) || waited(start_);
+  if (topic != bus::kArenaTopic) return true;
+  const bool rest_known = known(bus::kGroundTruthTopic) && known(bus::kClockTopic) && known(bus::kBeaconsTopic) &&
+                          known(bus::kClaimsTopic) && known(bus::kClaimAcksTopic);
+  if (!rest_known) return waited(start_);
+  return beacons_heard_ || waited(beacons_subscribed_);
+}
+
 void BusTap::subscribe_pending() {
   std::vector<Discovered> todo;
   {
@@ -102,19 +126,12 @@ void BusTap::subscribe_pending() {
   for (const auto& d : todo) {
     if (stop_) return;
     if (known_topics_.count(d.topic)) continue;  // one reader per topic: the first writer decides
-    // The arena last: a world that waits for its observers waits for a reader of the arena,
-    // and by then the ground truth, the clock and the claims' topics are subscribed too
-    // (complete from step 0; under load the beacon's writers were found after a short run's
-    // end). A bus without some of them (a replay of part of a run) waits 5 s at most.
-    const bool rest_known = known_topics_.count(bus::kGroundTruthTopic) && known_topics_.count(bus::kClockTopic) &&
-                            known_topics_.count(bus::kBeaconsTopic) && known_topics_.count(bus::kClaimsTopic) &&
-                            known_topics_.count(bus::kClaimAcksTopic);
-    if (d.topic == bus::kArenaTopic && !rest_known &&
-        std::chrono::steady_clock::now() - start_ < std::chrono::seconds(5)) {
+    if (!ready_to_subscribe(d.topic)) {
       later.push_back(d);
       continue;
     }
     known_topics_[d.topic] = true;
+    if (d.topic == bus::kBeaconsTopic) beacons_subscribed_ = std::chrono::steady_clock::now();
     // Fast DDS calls on_publisher_discovery with its discovery lock held, and creating a reader
     // takes that lock: nothing here holds mutex_ while it talks to Fast DDS.
     auto* dp = participant_->get();
@@ -145,6 +162,7 @@ void BusTap::subscribe_pending() {
       const auto schema = ros2idl_schema(sub->channel.ros_name);
       sub->stamped = schema && schema->starts_with_stamp;
       sub->status = d.topic == bus::kStatusTopic;
+      sub->beacons = d.topic == bus::kBeaconsTopic;
       sub->channel.index = static_cast<int>(stats_.topics);
       if (!schema) ++stats_.without_schema;
       ++stats_.topics;
@@ -181,6 +199,7 @@ void BusTap::take(const Subscription& sub, dds::DataReader* reader) {
     for (auto* s : sinks_) s->on_message(sub.channel, t, sample.bytes);
     ++stats_.messages;
     if (sub.status) note_status(sample.bytes);
+    if (sub.beacons) beacons_heard_ = true;
   }
 }
 

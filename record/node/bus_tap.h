@@ -97,10 +97,12 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
     TapChannel channel;
     bool stamped = false;  ///< timed by its leading stamp
     bool status = false;   ///< rt/swarm/status
+    bool beacons = false;  ///< rt/swarm/beacons
     std::unique_ptr<bus::OnData> listener;
     eprosima::fastdds::dds::DataReader* reader = nullptr;  ///< null until made
   };
   void subscribe_pending();
+  bool ready_to_subscribe(const std::string& topic);
   void take(const Subscription& sub, eprosima::fastdds::dds::DataReader* reader);
   void note_status(const std::string& bytes);
 
@@ -108,6 +110,7 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   std::vector<Discovered> pending_;
   std::map<std::string, bool> known_topics_;  // the subscribing thread's own
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point beacons_subscribed_;  // when the beacons' reader was made
   std::mutex mutex_;  // subscriptions, sinks, stats
   std::map<std::string, Subscription> subscriptions_;  // by topic; a node never moves
   std::vector<TapSink*> sinks_;
@@ -119,6 +122,7 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::atomic<bool> stop_{false};
   std::atomic<bool> swarm_finished_{false};
+  std::atomic<bool> beacons_heard_{false};  // a beacon state has arrived
   std::thread thread_;
 };
 

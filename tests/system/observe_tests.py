@@ -78,6 +78,14 @@ def test_run_records_the_bus(r):
             want += [f"rt/robot_{i}/sensors", f"rt/robot_{i}/cmd_motion", f"rt/robot_{i}/state"]
         missing = [t for t in want if t not in ch]
         check(not missing, f"topics not recorded: {missing}; have {sorted(ch)}")
+        # The beacon's topics from step 0 too (they were once subscribed but empty: the run
+        # ended before the beacon's writers matched the recorder): a state per control step,
+        # and an ack per claim.
+        check(ch["rt/swarm/beacons"]["count"] >= res["steps"],
+              f"{ch['rt/swarm/beacons']['count']} beacon states recorded for {res['steps']} steps")
+        check(ch["rt/swarm/claims"]["count"] >= 1 and
+              ch["rt/swarm/claim_acks"]["count"] == ch["rt/swarm/claims"]["count"],
+              f"{ch['rt/swarm/claims']['count']} claims and {ch['rt/swarm/claim_acks']['count']} acks recorded")
         check(ch["rt/swarm/ground_truth"]["schema"] == "levyswarm_msgs/msg/GroundTruth", "schema name")
         check(ch["rt/swarm/ground_truth"]["metadata"]["dds_type"] == "levyswarm_msgs::msg::dds_::GroundTruth_",
               "dds_type metadata")
@@ -112,7 +120,11 @@ def test_run_records_the_bus(r):
         bstamp = bc["last"]["header"]["stamp"]
         bstamp_ns = bstamp["sec"] * 1_000_000_000 + bstamp.get("nanosec", bstamp.get("nsec", -1))
         check(bc["count"] > 10, f"only {bc['count']} beacon states recorded")
-        check(bc["zero_log_times"] <= 2, f"{bc['zero_log_times']} of {bc['count']} beacon states logged at time 0")
+        # At time 0: the states from before the first step (the beacon's first, and one per
+        # change of its matches) and the close of step 0; every later one at its step's time.
+        pre_run = bc["count"] - res["steps"]
+        check(bc["zero_log_times"] <= pre_run + 1,
+              f"{bc['zero_log_times']} of {bc['count']} beacon states logged at time 0 ({res['steps']} steps)")
         check(bc["last_log_time_ns"] == bc["last"]["closed_step"] * 32_000_000 == bstamp_ns and bstamp_ns > 0,
               f"beacons: log time {bc['last_log_time_ns']}, stamp {bstamp}, closed step {bc['last']['closed_step']}")
         check(ch["rt/swarm/status"]["last"]["phase"] == 2, "the last status is not 'finished'")

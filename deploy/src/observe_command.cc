@@ -16,6 +16,7 @@
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/record/mcap_reader.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
 #include "levyswarm/view/view_service.h"
 #include "recording_file.h"
@@ -39,6 +40,7 @@ CLI::App* add_view(CLI::App& app, ViewOptions& o) {
   sub->get_option("--domain")->description(
       "DDS domain id (0-232); default: the one that a levyswarm run on this host holds");
   sub->add_option("--open", o.recording, "play this MCAP recording instead of joining the bus")
+      ->check(sim::file_extension({".mcap"}))
       ->check(CLI::ExistingFile);
   sub->add_flag("--allow-partial", o.allow_partial,
                 "recording: play what a truncated file (no summary or footer) holds instead of refusing it");
@@ -128,7 +130,10 @@ int run_view_command(const ViewOptions& o, const std::atomic<bool>& stop) try {
 CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "replay", "Republish an MCAP recording on the bus, topic by topic, paced by its simulated time.");
-  sub->add_option("file", o.file, "the recording (.mcap)")->required()->check(CLI::ExistingFile);
+  sub->add_option("file", o.file, "the recording (.mcap)")
+      ->required()
+      ->check(CLI::ExistingFile)
+      ->check(sim::file_extension({".mcap"}));
   o.bus.domain = -1;
   sim::add_bus_flags(*sub, o.bus);
   sub->get_option("--domain")->description(

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/security.h"
 #include "levyswarm/bus/run_status.h"
@@ -35,7 +36,8 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
   sub->add_option("--trajectory", o.trajectory_file,
                   "write every body's pose per step to this CSV file");
   sub->add_option("--picture", o.picture_file,
-                  "draw the arena, obstacles, targets and paths to this .png or .svg file");
+                  "draw the arena, obstacles, targets and paths to this .png or .svg file")
+      ->check(sim::file_extension({".png", ".svg"}));
   sub->add_flag("-q,--quiet", l.quiet, "no progress on stderr");
   l.bus.domain = -1;
   sim::add_bus_flags(*sub, l.bus);
@@ -59,7 +61,8 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->capture_default_str();
   sub->add_flag("--verbose-agents", l.verbose_agents, "distributed: every agent logs its summary");
   sub->add_option("--record", o.observe.record_file,
-                  "distributed: record every topic of the bus to this MCAP file (simulated time)");
+                  "distributed: record every topic of the bus to this MCAP file (simulated time)")
+      ->check(sim::file_extension({".mcap"}));
   sub->add_flag("--view", o.observe.view,
                 "distributed: serve a live view of the run on a web page (see --view-port)");
   sub->add_option("--view-port", o.observe.view_port, "port of the live view (0: any free port)")

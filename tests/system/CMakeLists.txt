@@ -1,5 +1,9 @@
-# System tests: the executables as a user runs them. DDS tests hold the "dds" lock so that their
-# checks of /dev/shm and of leftover processes see only their own.
+# System tests: the executables as a user runs them. DDS tests on this host's network hold the
+# "dds" lock: they reuse domains and ports, and their checks of /dev/shm and of leftover
+# processes are by domain. The two tests whose swarms live in their own network namespaces (the
+# netns hosts, the compose rigs) hold only "quiet", on unique domains, and run beside the others;
+# the tests whose checks are of wall-clock time (real robots' failsafes, deadlines, retries,
+# browsers) hold "quiet" too, so that those two never load the machine under them.
 set(levyswarm_system_tests
   embedded_determinism
   distributed_equals_embedded
@@ -18,7 +22,7 @@ set(levyswarm_system_tests
   barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+40 are used.
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+48 are used.
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})
@@ -28,6 +32,9 @@ foreach(t ${levyswarm_system_tests})
   set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
   math(EXPR domain "${domain} + 2")
 endforeach()
+set_tests_properties(system.interrupt_stops_everything system.missed_deadline_holds_the_robot
+                     system.discovery_barrier_waits_while_robots_join system.silent_peer_is_not_waited_for
+                     PROPERTIES RESOURCE_LOCK "dds;quiet")
 include(netns.cmake)
 include(experiment.cmake)
 include(observe.cmake)
@@ -43,7 +50,7 @@ foreach(t thymio_playground mavlink_emulator mixed_swarm killed_world_stops_brid
   add_test(NAME system.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hw_bridge_tests.py ${t}
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
-  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 300)
+  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK "dds;quiet" TIMEOUT 300)
 endforeach()
 # What stops a real robot (issue 16): the playground's calibration by its true poses, agent and
 # bridge deaths and SIGTERMs behind a shared asebaswitch, and the vehicle's own failsafes. They
@@ -55,14 +62,14 @@ foreach(t thymio_calibration thymio_stops mavlink_failsafe)
   add_test(NAME system.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/hw_bridge_tests.py ${t}
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
-  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
+  set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK "dds;quiet" TIMEOUT 600)
 endforeach()
 # The agent and the beacon started against peers that never stop sending, in one process
 # (domain base + 28).
 math(EXPR node_start_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 28")
 levyswarm_add_test(NAME node_start_test SOURCES node_start_test.cc
                    LIBS levyswarm::agent_node levyswarm::beacon_node
-                   LABELS system PROPERTIES RESOURCE_LOCK dds TIMEOUT 300)
+                   LABELS system PROPERTIES RESOURCE_LOCK "dds;quiet" TIMEOUT 300)
 target_compile_definitions(node_start_test PRIVATE LEVYSWARM_TEST_DOMAIN=${node_start_domain})
 # A second DDS vendor (issue 18): Cyclone DDS programs read every topic of a run, and drive
 # robot 0 as its brain (tests/system/cyclone/), and read a `levyswarm run --observers 1`.
@@ -82,12 +89,13 @@ foreach(t reader_decodes_every_topic controller_drives_robot_0 reader_joins_levy
 endforeach()
 # The compose rigs as containers (issue 18): deploy/docker-compose.yml and the Discovery Server
 # variant run on a Docker engine (started here if none runs) and equal the embedded run; a
-# killed agent container and a beacon off the network. Domain base+30, the netns test's: the dds
-# lock keeps them apart, and keeps the other DDS tests' CPU off the paced runs' timing. Without
-# a Docker engine it skips (exit 77) with one line. A missing base image takes minutes more once.
-math(EXPR docker_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 30")
+# killed agent container and a beacon off the network. The containers have their own network and
+# /dev/shm: domain base+48, which no other test uses, so only "quiet" is held, and it starts first
+# (COST) beside the others. Without a Docker engine it skips (exit 77) with one line. A missing
+# base image takes minutes more once.
+math(EXPR docker_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 48")
 add_test(NAME system.docker_compose_rigs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_rig_test.py
                  --bin ${PROJECT_BINARY_DIR}/bin --domain ${docker_domain})
 set_tests_properties(system.docker_compose_rigs PROPERTIES
-  LABELS system RESOURCE_LOCK dds TIMEOUT 1200 SKIP_RETURN_CODE 77)
+  LABELS system RESOURCE_LOCK quiet COST 1000 TIMEOUT 1200 SKIP_RETURN_CODE 77)

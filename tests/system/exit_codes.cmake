@@ -8,3 +8,4 @@ foreach(t usage_errors_exit_2 explicit_domain_is_locked interrupt_says_interrupt
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${exit_codes_domain})
   set_tests_properties(system.exit_codes.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
 endforeach()
+set_tests_properties(system.exit_codes.interrupt_says_interrupted PROPERTIES RESOURCE_LOCK "dds;quiet")

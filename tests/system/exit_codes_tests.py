@@ -56,6 +56,15 @@ def test_usage_errors_exit_2(r):
     expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--id", "99", "--domain", d], "agent --id 99",
                  "robot 99")
     expect_usage(r, [r.exe("levyswarm"), "frobnicate"], "unknown subcommand", "frobnicate")
+    # Output files named with the wrong kind: refused as the flags are read, before anything runs.
+    for args, what in ((["run", PAPER, "--embedded", "--picture", "x.jpg"], "x.jpg"),
+                       (["run", PAPER, "--domain", d, "--record", "x.txt"], "x.txt"),
+                       (["view", "--open", PAPER], PAPER)):
+        expect_usage(r, [r.exe("levyswarm")] + args, " ".join(args[:1] + args[-2:]), what)
+        n += 1
+    expect_usage(r, [r.exe("levyswarm-world"), PAPER, "--domain", d, "--picture", "x.jpg"],
+                 "levyswarm-world --picture x.jpg", "x.jpg")
+    n += 1
     # A bad scenario file: a key that does not exist, named with its file and line.
     with tempfile.TemporaryDirectory() as tmp:
         bad = os.path.join(tmp, "bad.yaml")

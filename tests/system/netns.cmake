@@ -1,12 +1,12 @@
 # The swarm across three hosts (network namespaces): needs root and iproute2; without them the
 # script prints why and exits 77, which ctest reports as skipped.
-math(EXPR netns_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 30")
+math(EXPR netns_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 41")
 add_test(NAME system.netns_multi_host
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_test.sh
                  --bin ${PROJECT_BINARY_DIR}/bin
                  --scenario ${PROJECT_SOURCE_DIR}/config/paper.yaml --domain ${netns_domain})
 set_tests_properties(system.netns_multi_host PROPERTIES
-  LABELS system RESOURCE_LOCK dds TIMEOUT 900 SKIP_RETURN_CODE 77)
+  LABELS system RESOURCE_LOCK quiet COST 900 TIMEOUT 900 SKIP_RETURN_CODE 77)
 
 # The compose files are valid (docker-compose config; needs no Docker engine).
 add_test(NAME system.compose_files_are_valid

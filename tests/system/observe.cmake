@@ -18,3 +18,5 @@ foreach(t ${levyswarm_observe_tests})
   set_tests_properties(system.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 900)
   math(EXPR observe_domain "${observe_domain} + 2")
 endforeach()
+# Chromium's CPU and the pages' waits: beside nothing but unit tests.
+set_tests_properties(system.view_in_a_browser system.view_says_a_run_finished PROPERTIES RESOURCE_LOCK "dds;quiet")

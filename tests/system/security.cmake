@@ -1,6 +1,7 @@
 # Security, faults and bad input (issue 9; tests/system/security_tests.py), and the intruder
-# those tests use. Domains base+16 .. base+23: past the system tests (base..base+15), before the
-# netns test (base+30).
+# those tests use. Domains base+16 .. base+23, which some system and observe tests use too: the
+# dds lock keeps them apart. Their secure discovery retries and kill-and-rejoin timings are
+# wall-clock: they hold "quiet" too.
 add_executable(levyswarm-bus-probe probe/bus_probe.cc)
 target_link_libraries(levyswarm-bus-probe PRIVATE levyswarm::cli)
 levyswarm_warnings(levyswarm-bus-probe)
@@ -20,6 +21,6 @@ foreach(t ${levyswarm_security_tests})
   add_test(NAME system.security.${t}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/security_tests.py ${t}
                    --bin ${PROJECT_BINARY_DIR}/bin --domain ${domain})
-  set_tests_properties(system.security.${t} PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
+  set_tests_properties(system.security.${t} PROPERTIES LABELS system RESOURCE_LOCK "dds;quiet" TIMEOUT 600)
   math(EXPR domain "${domain} + 1")
 endforeach()

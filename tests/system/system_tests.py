@@ -326,7 +326,7 @@ def test_cli_errors_are_one_line(r):
         check(err.strip().count("\n") == 0 and "bad.yaml:2" in err and "robtos" in err, err)
         rc, _, err = r.run([r.exe("levyswarm"), "run", PAPER, "--embedded", "--picture", "x.gif"],
                            check_rc=False)
-        check(rc == 1 and ".png or .svg" in err and err.strip().count("\n") == 0, err)
+        check(rc == 2 and ".png or .svg" in err and err.strip().count("\n") == 0, err)
         rc, _, err = r.run([r.exe("levyswarm-agent"), PAPER, "--id", "99", "--domain", str(r.domain)],
                            check_rc=False)
         check(rc == 2 and "robot 99" in err and err.strip().count("\n") == 0, err)

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   std::string trajectory_file, picture_file;
   app.add_option("--trajectory", trajectory_file, "write every body's pose per step to this CSV");
-  app.add_option("--picture", picture_file, "draw the arena and paths to this .png or .svg");
+  app.add_option("--picture", picture_file, "draw the arena and paths to this .png or .svg")
+      ->check(sim::file_extension({".png", ".svg"}));
   std::string simulate;
   app.add_option("--simulate", simulate,
                  "mixed swarms: the robot ids this world simulates, e.g. 0-7 (default: all); the "

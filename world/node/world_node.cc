@@ -105,17 +105,31 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
   void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
 
+  // A robot's endpoints matched with a participant of another run (an agent started with other
+  // flags: its user data announces another run hash) do not count, or the discovery barrier
+  // could pass on an agent that is about to refuse the run (seen under load: exit 4, not 3).
   void on_subscription_matched(dds::DataReader* r,
                                const dds::SubscriptionMatchedStatus& s) override {
     if (auto it = reader_robot_.find(r); it != reader_robot_.end())
-      inbox_.set_cmd_matched(it->second, s.current_count);
+      inbox_.set_cmd_matched(it->second, own_run(foreign_writers_, it->second, s.last_publication_handle,
+                                                 s.current_count_change, s.current_count));
   }
   void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
     if (auto it = writer_robot_.find(w); it != writer_robot_.end())
-      inbox_.set_sensors_matched(it->second, s.current_count);
+      inbox_.set_sensors_matched(it->second, own_run(foreign_readers_, it->second, s.last_subscription_handle,
+                                                     s.current_count_change, s.current_count));
   }
   // A reader that can never match a robot's sensors (a ROS 2 tool asking for reliable, say):
   // named once per robot and policy, with what it asked for.
+  // count less the matches of robot's endpoint with another run's endpoints (kept in foreign).
+  int own_run(std::map<int, int>& foreign, int robot, const dds::InstanceHandle_t& remote, int change,
+              int count) {
+    std::lock_guard lock(foreign_mutex_);
+    int& f = foreign[robot];
+    if (change != 0 && seen_.of_other_run(eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix))
+      f = std::max(0, f + change);
+    return std::max(0, count - f);
+  }
   void on_offered_incompatible_qos(dds::DataWriter* w, const dds::OfferedIncompatibleQosStatus& s) override {
     auto it = writer_robot_.find(w);
     if (it == writer_robot_.end() || !notice_ || s.total_count == 0) return;
@@ -173,7 +187,8 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     dds::SubscriptionMatchedStatus s;
     sensors->get_publication_matched_status(p);
     cmd->get_subscription_matched_status(s);
-    inbox_.set_matches(robot, p.current_count, s.current_count);
+    inbox_.set_matches(robot, own_run(foreign_readers_, robot, p.last_subscription_handle, 0, p.current_count),
+                       own_run(foreign_writers_, robot, s.last_publication_handle, 0, s.current_count));
     dds::OfferedIncompatibleQosStatus q;
     sensors->get_offered_incompatible_qos_status(q);
     on_offered_incompatible_qos(sensors, q);
@@ -186,6 +201,9 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   const Notice notice_;
   std::mutex noticed_mutex_;
   std::set<std::pair<int, uint32_t>> noticed_;  // (robot, QoS policy id) already named
+  std::mutex foreign_mutex_;
+  std::map<int, int> foreign_writers_;  // by robot: its cmd reader's matches with another run
+  std::map<int, int> foreign_readers_;  // by robot: its sensors writer's matches with another run
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
 };

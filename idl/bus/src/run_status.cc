@@ -79,8 +79,12 @@ void OtherRuns::on_participant_discovery(eprosima::fastdds::dds::DomainParticipa
 }
 
 bool OtherRuns::from_other_run(const eprosima::fastdds::dds::SampleInfo& info) {
+  return of_other_run(info.sample_identity.writer_guid().guidPrefix);
+}
+
+bool OtherRuns::of_other_run(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
   std::lock_guard lock(mutex_);
-  return !prefixes_.empty() && prefixes_.count(info.sample_identity.writer_guid().guidPrefix) > 0;
+  return !prefixes_.empty() && prefixes_.count(prefix) > 0;
 }
 
 }  // namespace levyswarm::bus

@@ -4,14 +4,32 @@
 // not CLI11's own codes (105 for a missing file, 109 for an unknown flag) and two lines.
 
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/App.hpp>
+#include <CLI/Validators.hpp>
 
 #include "levyswarm/bus/exit_codes.h"
 
 namespace levyswarm::sim {
+
+/// A file flag whose name must end in one of extensions (".png", ".svg"): a wrong name is then
+/// a parse error (exit 2, one line) before anything has started, not a runtime failure.
+inline CLI::Validator file_extension(std::vector<std::string> extensions) {
+  std::string names;
+  for (const auto& e : extensions) names += (names.empty() ? "" : " or ") + e;
+  return CLI::Validator(
+      [extensions, names](std::string& file) -> std::string {
+        const auto ext = std::filesystem::path(file).extension().string();
+        for (const auto& e : extensions)
+          if (ext == e) return {};
+        return "expected a " + names + " file: " + file;
+      },
+      "FILE(" + names + ")");
+}
 
 /// Parses argv into app. Returns nothing when the program should go on; else the exit code to
 /// return: 0 after --help (printed as CLI11 does), kExitUsage after a parse or validation error,

@@ -61,6 +61,8 @@ class OtherRuns : public eprosima::fastdds::dds::DomainParticipantListener {
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   /// Whether this sample's writer belongs to a participant of another run.
   bool from_other_run(const eprosima::fastdds::dds::SampleInfo& info);
+  /// Whether this participant (a remote endpoint's GUID prefix) announced another run.
+  bool of_other_run(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
   uint64_t run_hash() const { return run_hash_; }
 
  private:

@@ -119,9 +119,7 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
       inbox_.set_sensors_matched(it->second, own_run(foreign_readers_, it->second, s.last_subscription_handle,
                                                      s.current_count_change, s.current_count));
   }
-  // A reader that can never match a robot's sensors (a ROS 2 tool asking for reliable, say):
-  // named once per robot and policy, with what it asked for.
-  // count less the matches of robot's endpoint with another run's endpoints (kept in foreign).
+  // A match count less the matches of robot's endpoint with another run's (counted in foreign).
   int own_run(std::map<int, int>& foreign, int robot, const dds::InstanceHandle_t& remote, int change,
               int count) {
     std::lock_guard lock(foreign_mutex_);
@@ -130,6 +128,8 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
       f = std::max(0, f + change);
     return std::max(0, count - f);
   }
+  // A reader that can never match a robot's sensors (a ROS 2 tool asking for reliable, say):
+  // named once per robot and policy, with what it asked for.
   void on_offered_incompatible_qos(dds::DataWriter* w, const dds::OfferedIncompatibleQosStatus& s) override {
     auto it = writer_robot_.find(w);
     if (it == writer_robot_.end() || !notice_ || s.total_count == 0) return;

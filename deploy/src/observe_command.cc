@@ -25,11 +25,6 @@ namespace levyswarm::cli {
 
 using Clock = std::chrono::steady_clock;
 
-void check_recording_name(const std::string& file) {
-  if (std::filesystem::path(file).extension() != ".mcap")
-    throw std::runtime_error("recording '" + file + "': expected a .mcap file");
-}
-
 CLI::App* add_view(CLI::App& app, ViewOptions& o) {
   CLI::App* sub = app.add_subcommand(
       "view",
@@ -71,7 +66,6 @@ bool wait_or_stop(const std::atomic<bool>& stop, double duration_s, Clock::time_
 // Opens a recording for view or replay, printing what a partial one holds; a bad or refused file
 // is a bad input file: exit code 2, as for a bad scenario (docs/exit-codes.md).
 std::unique_ptr<record::McapReader> open_for(const std::string& file, bool allow_partial, const char* who) {
-  check_recording_name(file);
   auto opened = record::open_recording(file, allow_partial);
   if (!opened.partial_note.empty()) std::fprintf(stderr, "%s: %s\n", who, opened.partial_note.c_str());
   return std::move(opened.reader);
@@ -184,7 +178,6 @@ RunObserver::RunObserver(const ObserverOptions& o, bus::BusOptions bo, bool quie
     : impl_(std::make_unique<Impl>()) {
   std::vector<record::TapSink*> sinks;
   if (!o.record_file.empty()) {
-    check_recording_name(o.record_file);
     impl_->mcap = std::make_unique<record::McapSink>(o.record_file);
     sinks.push_back(impl_->mcap.get());
   }

@@ -60,7 +60,4 @@ class RunObserver {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Checks a --record file name; throws std::runtime_error unless it ends in .mcap.
-void check_recording_name(const std::string& file);
-
 }  // namespace levyswarm::cli

@@ -142,9 +142,8 @@ int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
 }  // namespace
 
 int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
-  if (!o.picture_file.empty()) sim::check_picture_name(o.picture_file);
+  // File names (--picture, --record) were checked as the flags were read (sim::file_extension).
   const bool observe = !o.observe.record_file.empty() || o.observe.view;
-  if (!o.observe.record_file.empty()) check_recording_name(o.observe.record_file);
   if (o.embedded && (observe || o.launch.pace > 0 || o.observers > 0))
     throw std::runtime_error("--record, --view, --observers and --pace watch the bus: they need the distributed mode (no --embedded)");
   if (o.embedded) return run_embedded_command(o, stop);

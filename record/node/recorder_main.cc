@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   double duration_s = 0;
   bool until_finished = false, quiet = false;
   app.add_option("file", file, "the recording, e.g. run.mcap (written as FILE.part, renamed when done)")
-      ->required();
+      ->required()
+      ->check(sim::file_extension({".mcap"}));
   bo.domain = -1;
   sim::add_bus_flags(app, bo);
   app.get_option("--domain")->description(
@@ -37,7 +38,6 @@ int main(int argc, char** argv) {
   if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-recorder")) return *code;
   const auto& stop = sim::install_stop_signals();
   try {
-    if (!file.ends_with(".mcap")) throw std::invalid_argument("recording '" + file + "': expected a .mcap file");
     std::string domain_line;
     try {
       domain_line = record::settle_observed_bus(bo, "levyswarm-recorder");

@@ -38,6 +38,7 @@ add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(config)
 add_subdirectory(sim)
+add_subdirectory(process)
 add_subdirectory(experiment)
 add_subdirectory(deploy)
 # The processes on the bus, each beside the pure library it hosts.

@@ -84,7 +84,7 @@ struct Walker {
   double omega = 0.0;
 };
 
-BodyCommand drive(const ScenarioConfig& c, const SensorReadings& r, Walker& w) {
+BodyCommand drive(const ScenarioConfig& c, const SensorFrame& r, Walker& w) {
   const double front = std::min({r.ir_ranges_m[0], r.ir_ranges_m[1], r.ir_ranges_m.back()});
   if (front < 0.1) {
     // Turn away from the nearer side.
@@ -118,7 +118,7 @@ void run(const Options& o, int n) {
   const BeaconSet beacons = make_beacons(sc);
   std::vector<Walker> walkers;
   for (int i = 0; i < n; ++i) walkers.push_back({Rng::for_robot(o.seed, static_cast<uint32_t>(i))});
-  std::vector<SensorReadings> readings;
+  std::vector<SensorFrame> readings;
   std::vector<BodyCommand> commands(n);
 
   double sense_s = 0.0;

@@ -4,6 +4,7 @@ add_library(levyswarm_cli STATIC
   src/keys_command.cc
   src/launcher.cc
   src/observe_command.cc
+  src/picture.cc
   src/run_command.cc
   src/sample_steps.cc
 )
@@ -12,7 +13,8 @@ target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_cli
   PUBLIC levyswarm::sim levyswarm::process levyswarm::bus CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json levyswarm::view)
-target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                              LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 levyswarm_warnings(levyswarm_cli)
 
 # The one front door: `levyswarm <subcommand>`.
@@ -22,15 +24,15 @@ levyswarm_warnings(levyswarm)
 
 # The experiment runner and `reproduce` drive the launcher (distributed trials), so they stay with
 # the front door; the experiment files, statistics, theory and report are experiment/'s.
-add_library(levyswarm_experiment STATIC
+add_library(levyswarm_experiment_runner STATIC
   src/experiment.cc
   src/reproduce_command.cc
 )
-add_library(levyswarm::experiment ALIAS levyswarm_experiment)
-target_include_directories(levyswarm_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(levyswarm_experiment
+add_library(levyswarm::experiment_runner ALIAS levyswarm_experiment_runner)
+target_include_directories(levyswarm_experiment_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(levyswarm_experiment_runner
   PUBLIC levyswarm::cli levyswarm::experiment_files
   PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(levyswarm_experiment PRIVATE LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-levyswarm_warnings(levyswarm_experiment)
-target_link_libraries(levyswarm PRIVATE levyswarm::experiment)
+target_compile_definitions(levyswarm_experiment_runner PRIVATE LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+levyswarm_warnings(levyswarm_experiment_runner)
+target_link_libraries(levyswarm PRIVATE levyswarm::experiment_runner)

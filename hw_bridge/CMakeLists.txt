@@ -11,13 +11,14 @@ add_library(levyswarm_hw_bridge STATIC
 )
 add_library(levyswarm::hw_bridge ALIAS levyswarm_hw_bridge)
 target_include_directories(levyswarm_hw_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(levyswarm_hw_bridge PUBLIC levyswarm::sensor_frame)
 levyswarm_warnings(levyswarm_hw_bridge)
 
 add_library(levyswarm_bridge_node STATIC node/bridge_config.cc node/bridge_node.cc)
 add_library(levyswarm::bridge_node ALIAS levyswarm_bridge_node)
 target_include_directories(levyswarm_bridge_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
 # config: its ConfigError is what load_bridge_config throws, its checked YAML sections read the file.
-target_link_libraries(levyswarm_bridge_node PUBLIC levyswarm::hw_bridge levyswarm::bus levyswarm::config
+target_link_libraries(levyswarm_bridge_node PUBLIC levyswarm::hw_bridge levyswarm::bus levyswarm::config levyswarm::codec
                                             PRIVATE yaml-cpp)
 levyswarm_warnings(levyswarm_bridge_node)
 

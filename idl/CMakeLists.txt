@@ -61,6 +61,7 @@ target_link_libraries(levyswarm_msgs PUBLIC fastrtps fastcdr)
 # The DDS layer every process shares: participant, profiles, discovery, topic names.
 add_library(levyswarm_bus STATIC
   bus/src/participant.cc
+  bus/src/peer_events.cc
   bus/src/run_status.cc
   bus/src/sample_check.cc
   bus/src/security.cc
@@ -72,3 +73,11 @@ target_link_libraries(levyswarm_bus PUBLIC levyswarm::msgs fastrtps PRIVATE Open
 target_compile_definitions(levyswarm_bus PRIVATE
   LEVYSWARM_DEFAULT_DDS_PROFILES="${PROJECT_SOURCE_DIR}/config/dds_profiles.xml")
 levyswarm_warnings(levyswarm_bus)
+
+# The one codec between the robot's frame and command and their messages (above the messages and
+# the brain's plain structs; no DDS entity in it).
+add_library(levyswarm_codec STATIC codec/src/codec.cc)
+add_library(levyswarm::codec ALIAS levyswarm_codec)
+target_include_directories(levyswarm_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/codec/include)
+target_link_libraries(levyswarm_codec PUBLIC levyswarm::msgs levyswarm::sensor_frame)
+levyswarm_warnings(levyswarm_codec)

@@ -23,9 +23,11 @@ target_include_directories(levyswarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_
 levyswarm_warnings(levyswarm_test_support)
 
 add_subdirectory(unit/agents)
+add_subdirectory(unit/codec)
 add_subdirectory(unit/config)
 add_subdirectory(unit/world)
 add_subdirectory(unit/sim)
+add_subdirectory(unit/process)
 add_subdirectory(unit/deploy)
 add_subdirectory(unit/experiment)
 add_subdirectory(unit/record)
@@ -38,3 +40,8 @@ add_subdirectory(docs)
 add_test(NAME layering_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_check PROPERTIES LABELS unit)
+# A brain carries no physics engine (DESIGN.md): the built levyswarm-agent loads no Bullet library
+# (layering_check follows the CMake links; this checks the binary).
+add_test(NAME agent_links_no_bullet
+         COMMAND /bin/sh -c "ldd \"$1\" > /dev/null && ! ldd \"$1\" | grep -i bullet" sh $<TARGET_FILE:levyswarm-agent>)
+set_tests_properties(agent_links_no_bullet PROPERTIES LABELS unit)

@@ -4,7 +4,11 @@
 Reads every #include "..." of the project's C++ files and every target_link_libraries and
 target_include_directories of its CMakeLists.txt, and fails (exit 1, one line per edge) on
   - an upward edge: a file or target of a lower layer using one of a higher layer;
-  - a reach into another folder's src/ (its private headers), by include or include path.
+  - a reach into another folder's src/ (its private headers), by include or include path;
+  - a heavy header out of its room: Fast DDS only in the bus (idl/bus) and the process adapters
+    (*/node), Bullet only in the world's sources (world/src);
+  - a light process linking, even through others, what it must not carry: the brain
+    (levyswarm-agent) no physics engine and no world.
 Usage: layering_check.py [ROOT]   (ROOT: the source tree, default: this file's parent's parent)
 """
 import os
@@ -13,6 +17,7 @@ import sys
 
 # Longest prefix wins. Same rank: allowed both ways (agents' rng is used by world).
 LAYERS = [
+    ("idl/codec/", 1, "the frame and command codec"),
     ("idl/", 0, "bus and messages"),
     ("agents/node/", 4, "process"),
     ("agents/", 1, "pure core"),
@@ -23,6 +28,7 @@ LAYERS = [
     ("hw_bridge/tools/", 4, "process"),
     ("hw_bridge/", 1, "pure core"),
     ("config/", 2, "config"),
+    ("process/", 3, "process flags and command line"),
     ("sim/", 3, "trial and lockstep core"),
     ("experiment/", 4, "experiments"),
     ("record/node/", 4, "process"),
@@ -31,6 +37,20 @@ LAYERS = [
     ("deploy/", 5, "front door"),
 ]
 SKIP = ("build", ".git", "tests", "bench")
+# Headers confined to their rooms (path prefixes, or a "/node/" folder: the process adapters).
+FAST_DDS_ROOMS = ("idl/bus/", "/node/")
+CONFINED = [
+    (re.compile(r'^\s*#\s*include\s+[<"](?:fastdds|fastrtps)/[^>"]+[>"]', re.M), FAST_DDS_ROOMS, "a Fast DDS header"),
+    (re.compile(r'^\s*#\s*include\s+"[^"]*PubSubTypes\.h"', re.M), FAST_DDS_ROOMS, "Fast DDS type support"),
+    (re.compile(r'^\s*#\s*include\s+[<"](?:btBullet\w*\.h|BulletCollision/|BulletDynamics/|LinearMath/)[^>"]*[>"]', re.M),
+     ("world/src/",), "a Bullet header"),
+]
+# What a process must not link, directly or through the libraries it links.
+MUST_NOT_LINK = {"levyswarm-agent": ("PkgConfig::BULLET", "levyswarm::world", "levyswarm_world", "levyswarm::sim")}
+
+
+def in_room(rel, rooms):
+    return any(rel.startswith(r) if not r.startswith("/") else r in "/" + rel for r in rooms)
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
@@ -73,6 +93,13 @@ def check(root):
             continue
         with open(os.path.join(root, f), encoding="utf-8", errors="replace") as fh:
             text = fh.read()
+        for pattern, rooms, what in CONFINED:
+            if in_room(f, rooms):
+                continue
+            for m in pattern.finditer(text):
+                n = text.count("\n", 0, m.start()) + 1
+                rooms_text = " and ".join(r if not r.startswith("/") else "*" + r for r in rooms)
+                errors.append(f"{f}:{n}: includes {what} ({m.group(0).split(None, 1)[-1].strip()}) outside {rooms_text}")
         for n, inc in ((text.count("\n", 0, m.start()) + 1, m.group(1)) for m in INCLUDE.finditer(text)):
             local = os.path.normpath(os.path.join(os.path.dirname(f), inc)).replace(os.sep, "/")
             targets = [local] if local in files else by_suffix.get(inc.lstrip("./"), [])
@@ -99,6 +126,27 @@ def check(root):
             src = re.match(r"[^)]*?\s([\w/.-]+\.cc)", " " + texts[f][m.end():m.end() + 400])
             where = d + "/" + (src.group(1) if src and not m.group(2) else "")
             owner[name] = where
+    links = {}
+    for text in texts.values():
+        for m in re.finditer(r"target_link_libraries\(\s*([\w:.-]+)([^)]*)\)", text):
+            deps = [d for d in re.findall(r"[\w:.-]+", m.group(2)) if d not in ("PUBLIC", "PRIVATE", "INTERFACE")]
+            links.setdefault(m.group(1), []).extend(deps)
+    aliases = {}
+    for text in texts.values():
+        for m in re.finditer(r"add_library\(\s*([\w:.-]+)\s+ALIAS\s+([\w:.-]+)", text):
+            aliases[m.group(1)] = m.group(2)
+    for target, banned in MUST_NOT_LINK.items():
+        seen, todo = set(), [target]
+        while todo:
+            t = todo.pop()
+            for d in links.get(aliases.get(t, t), []):
+                if d in seen:
+                    continue
+                seen.add(d)
+                todo.append(d)
+        for b in banned:
+            if b in seen:
+                errors.append(f"CMakeLists.txt: {target} links {b} (through its libraries): a light process must not")
     for f, text in texts.items():
         for m in re.finditer(r"target_link_libraries\(\s*([\w:.-]+)([^)]*)\)", text):
             user = m.group(1)

@@ -15,16 +15,17 @@
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/sim/json_text.h"
-#include "levyswarm/sim/trial.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/sim/result.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-agent: a robot's controller; subscribes its sensors, publishes its "
                "commands and claims; cannot tell a simulated body from a real one"};
   std::string scenario;
-  sim::RunOverrides overrides;
+  config::RunOverrides overrides;
   agent_node::AgentNodeOptions options;
   int id = -1;
   std::string ids;
@@ -36,20 +37,20 @@ int main(int argc, char** argv) {
                      ->check(CLI::NonNegativeNumber);
   app.add_option("--ids", ids, "several robots in this one process, e.g. 0-49 or 0-4,7")
       ->excludes(id_opt);
-  sim::add_override_flags(app, overrides);
-  sim::add_bus_flags(app, options.bus);
+  process::add_override_flags(app, overrides);
+  process::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
   std::string counters_file;
   app.add_option("--counters", counters_file,
                  "at the end, write each hosted robot's controller counters and time in each "
                  "mode to this JSON file (atomically; levyswarm run merges them into its result)");
-  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-agent")) return *code;
-  const auto& stop = sim::install_stop_signals();
+  if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-agent")) return *code;
+  const auto& stop = process::install_stop_signals();
   std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
-  try {
+  return process::run_main("levyswarm-agent[" + who + "]", [&]() -> int {
     if (id < 0 && ids.empty()) throw std::invalid_argument("give --id I or --ids LIST");
-    options.robot_ids = id >= 0 ? std::vector<int32_t>{id} : sim::parse_id_list(ids);
-    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
+    options.robot_ids = id >= 0 ? std::vector<int32_t>{id} : process::parse_id_list(ids);
+    const config::RunConfig run = config::resolve_run_config(scenario, overrides);
     for (int32_t r : options.robot_ids)
       if (r >= run.scenario.robot_count)
         throw std::invalid_argument("robot " + std::to_string(r) + " does not exist: the run has " +
@@ -75,17 +76,5 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed sensor frames refused\n", who.c_str(),
                    static_cast<unsigned long long>(stats.rejected_frames));
     return bus::kExitOk;
-  } catch (const bus::Refused& e) {
-    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
-    return bus::kExitRefused;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
-    return bus::kExitUsage;
-  } catch (const std::invalid_argument& e) {  // no --id/--ids, a bad list, a robot not in the run
-    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
-    return bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "levyswarm-agent[%s]: %s\n", who.c_str(), e.what());
-    return bus::kExitFailure;
-  }
+  });
 }

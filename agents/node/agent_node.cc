@@ -17,6 +17,7 @@
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/sample_check.h"
 #include "levyswarm/bus/topics.h"
+#include "levyswarm/codec/codec.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
 #include "levyswarm_msgs/msg/RobotStatePubSubTypes.h"
@@ -29,23 +30,6 @@ namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-agents::SensorFrame to_frame(const levyswarm_msgs::msg::Sensors& m) {
-  agents::SensorFrame f;
-  f.step = m.step();
-  f.time_s = static_cast<double>(m.header().stamp().sec()) + m.header().stamp().nanosec() * 1e-9;
-  f.ir_ranges_m = m.ir_ranges();
-  f.ir_max_range_m = m.ir_max_range();
-  f.neighbours.reserve(m.neighbours().size());
-  for (const auto& n : m.neighbours())
-    f.neighbours.push_back({n.id(), n.range(), n.bearing(), n.elevation()});
-  f.beacons.reserve(m.beacons().size());
-  for (const auto& b : m.beacons())
-    f.beacons.push_back({b.target_id(), b.range(), b.bearing(), b.elevation(), b.repelling()});
-  f.clearance_below_m = m.clearance_below();
-  f.clearance_above_m = m.clearance_above();
-  return f;
-}
 
 struct Brain {
   int32_t id = -1;
@@ -194,14 +178,10 @@ class Node {
       b.pending.reset();
     }
     ++stats_.frames;
-    const agents::MotionCommand c =
-        agents::step(params_, b.state, to_frame(m), m.dt(), b.rng);
+    codec::from_msg(m, frame_);
+    const agents::MotionCommand c = agents::step(params_, b.state, frame_, frame_.dt_s, b.rng);
     geometry_msgs::msg::TwistStamped t;
-    t.header().stamp(m.header().stamp());
-    t.header().frame_id(b.frame_id);
-    t.twist().linear().x(c.linear_mps);
-    t.twist().linear().z(c.vertical_mps);
-    t.twist().angular().z(c.angular_radps);
+    codec::to_msg(c, m.header().stamp(), b.frame_id, t);
     if (c.claim_target) {
       levyswarm_msgs::msg::Claim claim;
       claim.header().stamp(m.header().stamp());
@@ -253,6 +233,7 @@ class Node {
   std::string error_;
   AgentStats stats_;
   levyswarm_msgs::msg::Sensors sensors_msg_;
+  agents::SensorFrame frame_;  // the decoded sample, under mutex_ (keeps its capacity)
   levyswarm_msgs::msg::RobotState state_msg_;
 };
 
@@ -262,10 +243,9 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
                       const AgentNodeOptions& o, const std::atomic<bool>& stop) {
   if (o.robot_ids.empty()) throw std::runtime_error("no robot ids to host");
   bus::BusOptions bo = o.bus;
-  if (bo.name.empty())
-    bo.name = "agent_" + std::to_string(o.robot_ids.front()) +
-              (o.robot_ids.size() > 1 ? "-" + std::to_string(o.robot_ids.back()) : "");
-  if (bo.participant_id < 0) bo.participant_id = bus::kFirstAgentParticipantId + o.robot_ids.front();
+  const auto me = bus::identity_of(bus::Role::kAgent, o.robot_ids.front(), o.robot_ids.back());
+  if (bo.name.empty()) bo.name = me.name;
+  if (bo.participant_id < 0) bo.participant_id = me.participant_id;
   bo.run_hash = run_hash;  // the world tells this run's brains from another's by it
   // The node outlives the participant: DDS threads may call its listener until then.
   Node node(params, run_hash);

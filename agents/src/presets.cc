@@ -19,8 +19,15 @@ Strategy strategy_from_string(std::string_view name) {
   if (name == "levy+apf" || name == "L+P") return Strategy::kLevyApf;
   if (name == "levy" || name == "L") return Strategy::kLevy;
   if (name == "fixed" || name == "FL") return Strategy::kFixed;
-  throw std::invalid_argument("unknown strategy '" + std::string(name) +
-                              "' (allowed: levy+apf, levy, fixed)");
+  std::string allowed;
+  for (auto n : strategy_names()) allowed += (allowed.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("unknown strategy '" + std::string(name) + "' (allowed: " + allowed + ")");
+}
+
+std::vector<std::string_view> strategy_names() {
+  std::vector<std::string_view> names;
+  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed}) names.push_back(to_string(s));
+  return names;
 }
 
 ControllerParams preset(Strategy s) { return apply_strategy(ControllerParams{}, s); }

@@ -356,7 +356,7 @@ RunConfig read_run(const YAML::Node& doc, const std::shared_ptr<const std::strin
   Section root(doc, file, "");
   root.read("seed", run.seed);
   std::string strategy(agents::to_string(run.strategy));
-  root.read("strategy", strategy, {"levy+apf", "levy", "fixed"});
+  root.read("strategy", strategy, agents::strategy_names());
   run.strategy = agents::strategy_from_string(strategy);
   read_scenario(root, run.scenario);
   root.read("control_period_steps", run.control_period_steps, closed(1, 1000));

@@ -183,6 +183,10 @@ void Section::read(std::string_view key, bool& out) {
 
 void Section::read(std::string_view key, std::string& out,
                    std::initializer_list<std::string_view> allowed) {
+  read(key, out, std::vector<std::string_view>(allowed));
+}
+
+void Section::read(std::string_view key, std::string& out, const std::vector<std::string_view>& allowed) {
   std::string list;
   for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
   const std::optional<YAML::Node> n = scalar(key, ("one of: " + list).c_str());

@@ -7,36 +7,13 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/bus/peer_events.h"
 #include "levyswarm/bus/topics.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 namespace levyswarm::cli {
-
-namespace {
-
-namespace dds = eprosima::fastdds::dds;
-using eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-
-// Logs every participant that joins or leaves, for an operator watching a swarm come up.
-class JoinLog : public dds::DomainParticipantListener {
- public:
-  void on_participant_discovery(dds::DomainParticipant*, ParticipantDiscoveryInfo&& info) override {
-    const char* what = nullptr;
-    switch (info.status) {
-      case ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT: what = "joined"; break;
-      case ParticipantDiscoveryInfo::REMOVED_PARTICIPANT: what = "left"; break;
-      case ParticipantDiscoveryInfo::DROPPED_PARTICIPANT: what = "dropped (lease expired)"; break;
-      default: return;
-    }
-    std::fprintf(stderr, "levyswarm discovery-server: %s %s\n", info.info.m_participantName.c_str(),
-                 what);
-  }
-};
-
-}  // namespace
 
 CLI::App* add_discovery_server(CLI::App& app, DiscoveryServerOptions& o) {
   CLI::App* sub = app.add_subcommand(
@@ -47,7 +24,7 @@ CLI::App* add_discovery_server(CLI::App& app, DiscoveryServerOptions& o) {
   sub->add_option("--listen", o.listen,
                   "IP:PORT to listen on (UDP); 0.0.0.0 listens on every interface")
       ->capture_default_str();
-  sim::add_bus_flags(*sub, o.bus);
+  process::add_bus_flags(*sub, o.bus);
   sub->remove_option(sub->get_option("--discovery-server"));
   sub->add_flag("-v,--verbose", o.verbose, "log every participant that joins or leaves");
   return sub;
@@ -61,7 +38,11 @@ int run_discovery_server(const DiscoveryServerOptions& o, const std::atomic<bool
   bo.discovery_server.clear();
   bo.name = "discovery_server";
   if (bo.participant_id < 0) bo.participant_id = bus::kLauncherParticipantId;
-  JoinLog log;  // outlives the participant, which may call it while it is deleted
+  // Logs every participant that joins or leaves, for an operator watching a swarm come up; it
+  // outlives the participant, which may call it while it is deleted.
+  bus::PeerEvents log([](const std::string& name, bus::PeerEvent e) {
+    std::fprintf(stderr, "levyswarm discovery-server: %s %s\n", name.c_str(), bus::to_string(e));
+  });
   std::unique_ptr<bus::Participant> server;
   try {
     server = bus::Participant::discovery_server(bo, host, port);
@@ -69,7 +50,7 @@ int run_discovery_server(const DiscoveryServerOptions& o, const std::atomic<bool
     throw bus::BusError(std::string(e.what()) + "; is " + host + ":" + std::to_string(port) +
                         " an address of this host, and is the port free?");
   }
-  if (o.verbose) server->get()->set_listener(&log);
+  if (o.verbose) log.listen_to(*server);
   const std::string reach = (host == "0.0.0.0" ? std::string("ADDRESS_OF_THIS_HOST") : host) + ":" +
                             std::to_string(port);
   std::fprintf(stderr,

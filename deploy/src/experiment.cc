@@ -409,7 +409,7 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
           fs::remove(err_file);
         } else {
           const config::RunConfig run =
-              sim::resolve_run_config(scenario_for(spec, c, out).string(), trial_overrides(spec, t));
+              config::resolve_run_config(scenario_for(spec, c, out).string(), trial_overrides(spec, t));
           sim::EmbeddedRunOptions eo;
           eo.stop_requested = &stop;
           const sim::RunResult r = sim::run_embedded(sim::make_trial(run), eo);

@@ -16,7 +16,7 @@
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/bus/topics.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 extern char** environ;
 
@@ -32,7 +32,7 @@ std::vector<int32_t> robots_of(const std::string& name, const std::string& ids) 
     if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-'))
       throw std::invalid_argument("bad name '" + name + "'");
   try {
-    auto v = sim::parse_id_list(ids);
+    auto v = process::parse_id_list(ids);
     if (v.empty() || v.size() > 10000) throw std::invalid_argument("");
     return v;
   } catch (const std::invalid_argument&) {

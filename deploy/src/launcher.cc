@@ -25,10 +25,9 @@
 #include <condition_variable>
 #include <mutex>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include "levyswarm/bus/exit_codes.h"
+#include "levyswarm/bus/peer_events.h"
 #include "levyswarm/bus/security.h"
 #include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/topics.h"
@@ -168,15 +167,13 @@ struct Child {
 
 // How many participants the Discovery Server in this process knows: the launcher starts the
 // next wave of agents when the last one has joined.
-class JoinCounter : public eprosima::fastdds::dds::DomainParticipantListener {
+class JoinCounter {
  public:
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  // Listens to server's discovery; this outlives the server, which may call it while deleted.
+  void listen_to(bus::Participant& server) { events_.listen_to(server); }
+  void on_event(bus::PeerEvent e) {
     std::lock_guard lock(mutex_);
-    if (info.status == Status::DISCOVERED_PARTICIPANT) ++count_;
-    else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
-      --count_;
+    count_ += e == bus::PeerEvent::kJoined ? 1 : -1;
     last_change_ = std::chrono::steady_clock::now();
     cv_.notify_all();
   }
@@ -204,6 +201,7 @@ class JoinCounter : public eprosima::fastdds::dds::DomainParticipantListener {
   std::condition_variable cv_;
   int count_ = 0;
   std::chrono::steady_clock::time_point last_change_ = std::chrono::steady_clock::now();
+  bus::PeerEvents events_{[this](const std::string&, bus::PeerEvent e) { on_event(e); }};
 };
 
 // Bytes waiting in the receive queue of this host's UDP socket bound to port (Linux
@@ -322,10 +320,134 @@ std::string with_swarm_counters(const std::string& json_line, const std::vector<
   return sim::with_controller(json_line, total);
 }
 
+// The argument lists of the run's processes: each its program, then the scenario, the overrides
+// and the bus every process shares, then its own flags.
+class Commands {
+ public:
+  Commands(const LaunchOptions& o, const bus::BusOptions& bo) : dir_(bin_dir()), common_{o.scenario_file} {
+    for (const auto& a : o.overrides.as_args()) common_.push_back(a);
+    for (const auto& a : process::bus_args(bo)) common_.push_back(a);
+  }
+  std::vector<std::string> of(const std::string& program, const std::vector<std::string>& own) const {
+    std::vector<std::string> args = {dir_ + "/" + program};
+    args.insert(args.end(), common_.begin(), common_.end());
+    args.insert(args.end(), own.begin(), own.end());
+    return args;
+  }
+
+ private:
+  std::string dir_;
+  std::vector<std::string> common_;
+};
+
+std::string number_arg(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::vector<std::string> world_flags(const LaunchOptions& o) {
+  std::vector<std::string> f = {"--discovery-timeout", number_arg(o.discovery_timeout_s), "--step-deadline",
+                                number_arg(o.step_deadline_s)};
+  if (o.quiet) f.push_back("-q");
+  if (!o.trajectory_file.empty()) f.insert(f.end(), {"--trajectory", o.trajectory_file});
+  if (!o.scene_file.empty()) f.insert(f.end(), {"--scene", o.scene_file});
+  if (o.observers > 0) f.insert(f.end(), {"--observers", std::to_string(o.observers)});
+  if (o.pace > 0) f.insert(f.end(), {"--pace", number_arg(o.pace)});
+  return f;
+}
+
+// A Discovery Server in this process (multicast discovery of 100+ processes takes a minute or
+// never ends, FASTDDS-NOTES; clients of one server find each other in seconds), on offset 2 of
+// the domain's RTPS port block, which nothing else uses (discovery multicast is +0, user
+// multicast +1, participants' unicast ports start at +10), even when a large run spills its
+// participants into the next domain's block. bo then names it.
+std::unique_ptr<bus::Participant> start_discovery_server(bus::BusOptions& bo, JoinCounter& joined, int& port) {
+  port = 7400 + 250 * bo.domain + 2;
+  bus::BusOptions so = bo;
+  so.name = "discovery_server";
+  so.participant_id = bus::kLauncherParticipantId;
+  auto server = bus::Participant::discovery_server(so, "127.0.0.1", port);
+  joined.listen_to(*server);
+  bo.discovery_server = "127.0.0.1:" + std::to_string(port);
+  return server;
+}
+
+// Waits until the Discovery Server knows every participant started so far (the world, the
+// beacon and started_agents agents) and its backlog has drained (joining is only a
+// participant's first message), the wave's timeout, a stop, or the world's exit. A participant
+// the server dropped (its lease ran out on a starved host) may never be counted again: a count a
+// few short that stood still for kWaveQuiet is as complete as it gets, rather than making this
+// and every later wave wait its full timeout.
+void await_wave(const LaunchOptions& o, JoinCounter& joined, int server_port, int started_agents, int wave,
+                Child& world, const std::atomic<bool>& stop) {
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.start_wave_timeout_s));
+  const int expected = 2 + started_agents;
+  const int nearly = expected - std::max(1, wave / 5);
+  auto settled = [&] {
+    const bool all = joined.wait_for(expected, std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop);
+    return (all || joined.steady_at(nearly, kWaveQuiet)) && udp_receive_queue(server_port) < kSettledBacklogBytes;
+  };
+  while (!settled() && !stop && Clock::now() < until && !reap(world)) {
+  }
+}
+
+// The world's stdout (its JSON line), collected while every child is watched: a child that
+// fails stops the run (failure says who), a stop is passed on as SIGINT. Returns when the world
+// has exited.
+std::string watch(std::vector<Child>& children, int world_out, const std::atomic<bool>& stop, std::string& failure) {
+  std::string out;
+  bool stopping = false;
+  for (;;) {
+    pollfd p{world_out, POLLIN, 0};
+    if (::poll(&p, 1, 50) > 0) {
+      char chunk[4096];
+      const ssize_t got = ::read(world_out, chunk, sizeof chunk);
+      if (got > 0) out.append(chunk, static_cast<std::size_t>(got));
+    }
+    if (stop && !stopping) {
+      stopping = true;
+      for (auto& c : children)
+        if (!reap(c)) ::kill(c.pid, SIGINT);
+    }
+    if (reap(children[0])) break;
+    for (std::size_t i = 1; i < children.size() && failure.empty(); ++i) {
+      if (reap(children[i]) && !(WIFEXITED(children[i].status) && WEXITSTATUS(children[i].status) == 0))
+        failure = describe_exit(children[i]);
+    }
+    if (!failure.empty() && !stopping) {
+      stopping = true;
+      ::kill(children[0].pid, SIGTERM);
+    }
+  }
+  // Drain what the world wrote last.
+  for (;;) {
+    char chunk[4096];
+    const ssize_t got = ::read(world_out, chunk, sizeof chunk);
+    if (got <= 0) break;
+    out.append(chunk, static_cast<std::size_t>(got));
+  }
+  return out;
+}
+
+// The others stop by themselves on the world's "finished"; whoever has not within 5 s is
+// stopped. A participant that is killed leaves its segments in /dev/shm, and leaving 200 peers
+// takes seconds on a loaded host: each child has time to close before the SIGKILL.
+void wind_down(std::vector<Child>& children) {
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  for (bool all = false; !all && Clock::now() < until;) {
+    all = true;
+    for (auto& c : children) all = reap(c) && all;
+    if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop_all(children, SIGTERM, std::chrono::milliseconds(3000 + 25 * static_cast<int>(children.size())));
+}
+
 }  // namespace
 
 int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& json_line) {
-  const config::RunConfig run = sim::resolve_run_config(o.scenario_file, o.overrides);
+  const config::RunConfig run = config::resolve_run_config(o.scenario_file, o.overrides);
   const int robots = run.scenario.robot_count;
   bus::BusOptions bo = o.bus;
   const int group = std::max(1, o.robots_per_agent_process);
@@ -354,36 +476,12 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     }
   }
 
-  // A Discovery Server in this process: multicast discovery of 100+ processes takes a minute
-  // or never ends (FASTDDS-NOTES); clients of one server find each other in seconds.
   JoinCounter joined;  // outlives the server, whose threads call it
   int server_port = -1;
   std::unique_ptr<bus::Participant> server;
-  if (o.discovery_server && bo.discovery_server.empty()) {
-    // Offset 2 of the domain's RTPS port block is used by nothing else (discovery multicast is
-    // +0, user multicast +1, participants' unicast ports start at +10), even when a large run
-    // spills its participants into the next domain's block.
-    const int port = 7400 + 250 * bo.domain + 2;
-    bus::BusOptions so = bo;
-    so.name = "discovery_server";
-    so.participant_id = bus::kLauncherParticipantId;
-    server = bus::Participant::discovery_server(so, "127.0.0.1", port);
-    server->get()->set_listener(&joined, eprosima::fastdds::dds::StatusMask::none());
-    server_port = port;
-    bo.discovery_server = "127.0.0.1:" + std::to_string(port);
-  }
-
+  if (o.discovery_server && bo.discovery_server.empty()) server = start_discovery_server(bo, joined, server_port);
   if (o.on_bus_ready) o.on_bus_ready(bo);
-
-  const std::string dir = bin_dir();
-  std::vector<std::string> common = {o.scenario_file};
-  for (const auto& a : o.overrides.as_args()) common.push_back(a);
-  for (const auto& a : sim::bus_args(bo)) common.push_back(a);
-  auto with = [&](std::vector<std::string> head, std::vector<std::string> tail) {
-    head.insert(head.end(), common.begin(), common.end());
-    head.insert(head.end(), tail.begin(), tail.end());
-    return head;
-  };
+  const Commands commands(o, bo);
 
   // Each agent writes its brains' controller counters here at its end; the result sums them.
   char counters_template[] = "/tmp/levyswarm-counters-XXXXXX";
@@ -404,57 +502,28 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     children.push_back({name, spawn(args, out_fd)});
   };
   try {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", o.discovery_timeout_s);
-    std::vector<std::string> world_tail = {"--discovery-timeout", buf};
-    std::snprintf(buf, sizeof buf, "%.17g", o.step_deadline_s);
-    world_tail.insert(world_tail.end(), {"--step-deadline", buf});
-    if (o.quiet) world_tail.push_back("-q");
-    if (!o.trajectory_file.empty()) world_tail.insert(world_tail.end(), {"--trajectory", o.trajectory_file});
-    if (!o.picture_file.empty()) world_tail.insert(world_tail.end(), {"--picture", o.picture_file});
-    if (o.observers > 0) world_tail.insert(world_tail.end(), {"--observers", std::to_string(o.observers)});
-    if (o.pace > 0) {
-      std::snprintf(buf, sizeof buf, "%.17g", o.pace);
-      world_tail.insert(world_tail.end(), {"--pace", buf});
-    }
-    start("the world", with({dir + "/levyswarm-world"}, world_tail), pipe_fds[1]);
+    start("the world", commands.of("levyswarm-world", world_flags(o)), pipe_fds[1]);
     ::close(pipe_fds[1]);
-    start("the beacon", with({dir + "/levyswarm-beacon"}, {"-q"}), -1);
+    start("the beacon", commands.of("levyswarm-beacon", {"-q"}), -1);
     const int wave = std::max(1, o.start_wave);
     int started_agents = 0;
     for (int first = 0; first < robots; first += group) {
       if (server && started_agents > 0 && started_agents % wave == 0) {
-        // Every participant so far: the world, the beacon and the agents started. A world that
-        // has already exited (bad input) ends the waiting: the loop below reports it.
-        const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                              std::chrono::duration<double>(o.start_wave_timeout_s));
-        // A participant the server dropped (its lease ran out on a starved host) may never be
-        // counted again: a count a few short that stood still for kWaveQuiet is as complete as
-        // it gets, rather than making this and every later wave wait its full timeout.
-        // Then the server's backlog must have drained: joining is only its first message.
-        const int expected = 2 + started_agents;
-        const int nearly = expected - std::max(1, wave / 5);
-        auto settled = [&] {
-          const bool all = joined.wait_for(
-              expected, std::min(until, Clock::now() + std::chrono::milliseconds(100)), stop);
-          return (all || joined.steady_at(nearly, kWaveQuiet)) &&
-                 udp_receive_queue(server_port) < kSettledBacklogBytes;
-        };
-        while (!settled() && !stop && Clock::now() < until && !reap(children[0])) {
-        }
+        // A world that has already exited (bad input) ends the waiting: watch() reports it.
+        await_wave(o, joined, server_port, started_agents, wave, children[0], stop);
         if (stop || children[0].exited) break;
       }
       ++started_agents;
       const int last = std::min(robots, first + group) - 1;
-      std::vector<std::string> tail;
-      if (first == last) tail = {"--id", std::to_string(first)};
-      else tail = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
-      if (!o.verbose_agents) tail.push_back("-q");
+      std::vector<std::string> flags;
+      if (first == last) flags = {"--id", std::to_string(first)};
+      else flags = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
+      if (!o.verbose_agents) flags.push_back("-q");
       if (counters_dir) {
         counter_files.push_back(std::string(counters_dir) + "/agent-" + std::to_string(first) + ".json");
-        tail.insert(tail.end(), {"--counters", counter_files.back()});
+        flags.insert(flags.end(), {"--counters", counter_files.back()});
       }
-      start("agent " + tail[1], with({dir + "/levyswarm-agent"}, tail), -1);
+      start("agent " + flags[1], commands.of("levyswarm-agent", flags), -1);
     }
   } catch (...) {
     stop_all(children, SIGTERM, std::chrono::milliseconds(2000));
@@ -462,53 +531,10 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
     throw;
   }
 
-  // Collect the world's stdout (its JSON line) while watching every child.
-  std::string out;
-  int code = bus::kExitOk;
   std::string failure;
-  bool stopping = false;
-  for (;;) {
-    pollfd p{pipe_fds[0], POLLIN, 0};
-    if (::poll(&p, 1, 50) > 0) {
-      char chunk[4096];
-      const ssize_t got = ::read(pipe_fds[0], chunk, sizeof chunk);
-      if (got > 0) out.append(chunk, static_cast<std::size_t>(got));
-    }
-    if (stop && !stopping) {
-      stopping = true;
-      for (auto& c : children)
-        if (!reap(c)) ::kill(c.pid, SIGINT);
-    }
-    if (reap(children[0])) break;
-    for (std::size_t i = 1; i < children.size() && failure.empty(); ++i) {
-      if (reap(children[i]) && !(WIFEXITED(children[i].status) && WEXITSTATUS(children[i].status) == 0))
-        failure = describe_exit(children[i]);
-    }
-    if (!failure.empty() && !stopping) {
-      stopping = true;
-      ::kill(children[0].pid, SIGTERM);
-    }
-  }
-  // Drain what the world wrote last.
-  for (;;) {
-    char chunk[4096];
-    const ssize_t got = ::read(pipe_fds[0], chunk, sizeof chunk);
-    if (got <= 0) break;
-    out.append(chunk, static_cast<std::size_t>(got));
-  }
+  const std::string out = watch(children, pipe_fds[0], stop, failure);
   ::close(pipe_fds[0]);
-  // The others stop by themselves on the world's "finished"; whoever has not within 5 s is
-  // stopped.
-  const auto until = Clock::now() + std::chrono::seconds(5);
-  for (bool all = false; !all && Clock::now() < until;) {
-    all = true;
-    for (auto& c : children) all = reap(c) && all;
-    if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  // A participant that is killed leaves its segments in /dev/shm, and leaving 200 peers takes
-  // seconds on a loaded host: give each child time to close before the SIGKILL.
-  stop_all(children, SIGTERM,
-           std::chrono::milliseconds(3000 + 25 * static_cast<int>(children.size())));
+  wind_down(children);
   server.reset();
 
   const auto nl = out.find('\n');
@@ -517,6 +543,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   if (!json_line.empty() && failure.empty() && !stop)
     json_line = with_swarm_counters(json_line, counter_files, robots);
   if (!failure.empty()) throw std::runtime_error(failure + "; the run was stopped");
+  int code = bus::kExitOk;
   if (!(WIFEXITED(world.status) && WEXITSTATUS(world.status) == 0)) {
     if (stop) return bus::kExitInterrupted;
     code = WIFEXITED(world.status) ? WEXITSTATUS(world.status) : bus::kExitFailure;

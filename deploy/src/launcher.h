@@ -9,13 +9,13 @@
 #include <vector>
 
 #include "levyswarm/bus/participant.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 namespace levyswarm::cli {
 
 struct LaunchOptions {
   std::string scenario_file;
-  sim::RunOverrides overrides;
+  config::RunOverrides overrides;
   bus::BusOptions bus;             ///< domain < 0: choose a free one on this host
   int robots_per_agent_process = 1;  ///< 1 = one process per robot (the default)
   double discovery_timeout_s = 60.0;
@@ -30,7 +30,7 @@ struct LaunchOptions {
   int start_wave = 25;
   double start_wave_timeout_s = 10.0;  ///< the longest wait for one wave, in seconds
   std::string trajectory_file;     ///< handed to the world process
-  std::string picture_file;        ///< handed to the world process
+  std::string scene_file;          ///< handed to the world process (--scene): the picture's scene
   int observers = 0;               ///< world: recorders/views to wait for before the first step
   double pace = 0;                 ///< world: at most this many simulated s per wall s (0: no limit)
   /// Called once the run's domain and discovery are settled, before any process starts (the

@@ -17,8 +17,9 @@
 #include "keys_command.h"
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/config/loader.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 #include "levyswarm/experiment/report.h"
 #include "reproduce_command.h"
 #include "run_command.h"
@@ -60,9 +61,9 @@ int main(int argc, char** argv) {
       return levyswarm::bus::kExitUsage;
     }
   }
-  if (const auto code = levyswarm::sim::parse_command_line(app, argc, argv, "levyswarm")) return *code;
-  const auto& stop = levyswarm::sim::install_stop_signals();
-  try {
+  if (const auto code = levyswarm::process::parse_command_line(app, argc, argv, "levyswarm")) return *code;
+  const auto& stop = levyswarm::process::install_stop_signals();
+  return levyswarm::process::run_main("levyswarm", [&]() -> int {
     if (*sample_steps_cmd) levyswarm::cli::run_sample_steps(sample_steps, std::cout);
     if (*run_cmd) return levyswarm::cli::run_command(run, stop);
     if (*experiment_cmd) return levyswarm::experiment::run_experiment_command(experiment, stop);
@@ -72,12 +73,6 @@ int main(int argc, char** argv) {
     if (*view_cmd) return levyswarm::cli::run_view_command(view, stop);
     if (*replay_cmd) return levyswarm::cli::run_replay_command(replay, stop);
     if (*keys_cmd) return levyswarm::cli::run_keys_command(*keys_cmd, keys);
-  } catch (const levyswarm::config::ConfigError& e) {  // a bad scenario, experiment or --set
-    std::fprintf(stderr, "levyswarm: %s\n", e.what());
-    return levyswarm::bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "levyswarm: %s\n", e.what());
-    return levyswarm::bus::kExitFailure;
-  }
-  return levyswarm::bus::kExitOk;
+    return levyswarm::bus::kExitOk;
+  });
 }

@@ -16,8 +16,8 @@
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/record/mcap_reader.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
 #include "levyswarm/view/view_service.h"
 #include "recording_file.h"
 
@@ -31,11 +31,11 @@ CLI::App* add_view(CLI::App& app, ViewOptions& o) {
       "Serve a live view of a running swarm (or of a recording, --open) on a web page on "
       "localhost: arena, obstacles, targets, robots with heading, controller state and trails.");
   o.bus.domain = -1;
-  sim::add_bus_flags(*sub, o.bus);
+  process::add_bus_flags(*sub, o.bus);
   sub->get_option("--domain")->description(
       "DDS domain id (0-232); default: the one that a levyswarm run on this host holds");
   sub->add_option("--open", o.recording, "play this MCAP recording instead of joining the bus")
-      ->check(sim::file_extension({".mcap"}))
+      ->check(process::file_extension({".mcap"}))
       ->check(CLI::ExistingFile);
   sub->add_flag("--allow-partial", o.allow_partial,
                 "recording: play what a truncated file (no summary or footer) holds instead of refusing it");
@@ -127,9 +127,9 @@ CLI::App* add_replay(CLI::App& app, ReplayCommandOptions& o) {
   sub->add_option("file", o.file, "the recording (.mcap)")
       ->required()
       ->check(CLI::ExistingFile)
-      ->check(sim::file_extension({".mcap"}));
+      ->check(process::file_extension({".mcap"}));
   o.bus.domain = -1;
-  sim::add_bus_flags(*sub, o.bus);
+  process::add_bus_flags(*sub, o.bus);
   sub->get_option("--domain")->description(
       "DDS domain id (0-232); default: a free one on this host (printed, with the view command to watch it)");
   sub->add_flag("--allow-partial", o.allow_partial,

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -13,11 +14,12 @@
 #include <CLI/CLI.hpp>
 
 #include "levyswarm/bus/exit_codes.h"
-#include "levyswarm/sim/command_line.h"
+#include "levyswarm/process/command_line.h"
 #include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/security.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/recording.h"
+#include "picture.h"
 
 namespace levyswarm::cli {
 
@@ -32,15 +34,15 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_flag("--embedded", o.embedded, "world, beacons and every controller in this process");
-  sim::add_override_flags(*sub, l.overrides);
+  process::add_override_flags(*sub, l.overrides);
   sub->add_option("--trajectory", o.trajectory_file,
                   "write every body's pose per step to this CSV file");
   sub->add_option("--picture", o.picture_file,
                   "draw the arena, obstacles, targets and paths to this .png or .svg file")
-      ->check(sim::file_extension({".png", ".svg"}));
+      ->check(process::file_extension({".png", ".svg"}));
   sub->add_flag("-q,--quiet", l.quiet, "no progress on stderr");
   l.bus.domain = -1;
-  sim::add_bus_flags(*sub, l.bus);
+  process::add_bus_flags(*sub, l.bus);
   sub->get_option("--domain")->description(
       "DDS domain id (0-232); default: a free one on this host");
   sub->add_flag("--multicast", o.multicast,
@@ -62,7 +64,7 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
   sub->add_flag("--verbose-agents", l.verbose_agents, "distributed: every agent logs its summary");
   sub->add_option("--record", o.observe.record_file,
                   "distributed: record every topic of the bus to this MCAP file (simulated time)")
-      ->check(sim::file_extension({".mcap"}));
+      ->check(process::file_extension({".mcap"}));
   sub->add_flag("--view", o.observe.view,
                 "distributed: serve a live view of the run on a web page (see --view-port)");
   sub->add_option("--view-port", o.observe.view_port, "port of the live view (0: any free port)")
@@ -118,9 +120,10 @@ class ProgressLine {
 };
 
 int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
-  const config::RunConfig run = sim::resolve_run_config(o.launch.scenario_file, o.launch.overrides);
+  const config::RunConfig run = config::resolve_run_config(o.launch.scenario_file, o.launch.overrides);
   const sim::Trial trial = sim::make_trial(run);
-  sim::RunRecorder recorder(o.trajectory_file, o.picture_file, world::init_state(trial.scenario));
+  const std::filesystem::path scene = o.picture_file.empty() ? "" : scene_file_for(o.picture_file);
+  sim::RunTrace recorder(o.trajectory_file, scene.string(), world::init_state(trial.scenario));
 
   ProgressLine progress(!o.launch.quiet);
   sim::EmbeddedRunOptions opts;
@@ -136,13 +139,14 @@ int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
   progress.done();
   recorder.finish(trial, result);
   std::cout << sim::to_json_line(result) << std::endl;
+  if (!scene.empty()) draw_picture(scene, o.picture_file);  // after the result: never lost to it
   return stop ? bus::kExitInterrupted : bus::kExitOk;
 }
 
 }  // namespace
 
 int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
-  // File names (--picture, --record) were checked as the flags were read (sim::file_extension).
+  // File names (--picture, --record) were checked as the flags were read (process::file_extension).
   const bool observe = !o.observe.record_file.empty() || o.observe.view;
   if (o.embedded && (observe || o.launch.pace > 0 || o.observers > 0))
     throw std::runtime_error("--record, --view, --observers and --pace watch the bus: they need the distributed mode (no --embedded)");
@@ -157,7 +161,8 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
     std::cerr << "levyswarm run: security on: discovery by multicast (Fast DDS 2.9 cannot secure a "
                  "Discovery Server)\n";
   l.trajectory_file = o.trajectory_file;
-  l.picture_file = o.picture_file;
+  // The world writes the picture's scene; the picture is drawn here once the run is over.
+  if (!o.picture_file.empty()) l.scene_file = scene_file_for(o.picture_file).string();
   // The recorder and the view join the run's bus before its processes start.
   std::unique_ptr<RunObserver> observer;
   l.observers = (observe ? 1 : 0) + o.observers;
@@ -207,6 +212,7 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
       std::fprintf(stderr, "levyswarm: recording written to %s\n", o.observe.record_file.c_str());
   }
   if (!json.empty()) std::cout << json << std::endl;
+  if (!l.scene_file.empty() && std::filesystem::exists(l.scene_file)) draw_picture(l.scene_file, o.picture_file);
   if (observer && o.observe.view && !stop && o.view_linger_s != 0) {
     if (!o.launch.quiet)
       std::fprintf(stderr, "levyswarm: the run is over; the view stays on %s %s\n",

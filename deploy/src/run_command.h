@@ -8,7 +8,7 @@
 
 #include "launcher.h"
 #include "observe_command.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 namespace levyswarm::cli {
 

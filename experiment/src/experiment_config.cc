@@ -526,9 +526,9 @@ std::string condition_scenario_text(const ExperimentSpec& spec, const Condition&
          spec.name + ")\n" + out.c_str() + "\n";
 }
 
-sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {
+config::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {
   const Condition& c = spec.conditions[t.condition];
-  sim::RunOverrides o;
+  config::RunOverrides o;
   o.seed = t.seed;
   o.robots = c.robots;
   o.targets = c.targets;

@@ -19,7 +19,7 @@
 #include "levyswarm/sim/json_text.h"
 #include "levyswarm/experiment/experiment_theory.h"
 #include "levyswarm/agents/auto_exponent.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 #include "levyswarm/experiment/stats.h"
 
 #ifndef LEVYSWARM_SCRIPTS_DIR
@@ -259,10 +259,10 @@ std::optional<config::RunConfig> condition_config(const fs::path& dir, const std
   fs::path scenario = dir / "scenarios" / (condition_id + ".yaml");
   if (!fs::exists(scenario)) scenario = manifest.value("scenario_file", "");
   if (!fs::exists(scenario)) return std::nullopt;
-  sim::RunOverrides o;
+  config::RunOverrides o;
   o.robots = factors.value("robots", 1);
   o.targets = factors.value("targets", 1);
-  return sim::resolve_run_config(scenario.string(), o);
+  return config::resolve_run_config(scenario.string(), o);
 }
 
 // The alpha a condition's scenario resolves to (auto: eqs. 3-5 for its targets and arena).

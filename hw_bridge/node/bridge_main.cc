@@ -13,8 +13,9 @@
 #include "bridge_node.h"
 #include "levyswarm/hw_bridge/mavlink_driver.h"
 #include "levyswarm/hw_bridge/thymio.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
@@ -35,16 +36,16 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "sensor frames per second (overrides loop.rate_hz)")->check(CLI::Range(0.5, 1000.0));
   app.add_option("--command-timeout", timeout, "seconds without a command before the motors stop")
       ->check(CLI::Range(0.01, 60.0));
-  sim::add_bus_flags(app, options.bus);
+  process::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
   bool allow_no_failsafe = false;
   app.add_flag("--allow-no-vehicle-failsafe", allow_no_failsafe,
                "mavlink: drive a vehicle even if none of its own failsafes would stop it when this "
                "bridge, its host or the link dies (DANGEROUS; warned about at every connect)");
-  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-bridge")) return *code;
-  const auto& stop = sim::install_stop_signals();
+  if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-bridge")) return *code;
+  const auto& stop = process::install_stop_signals();
   const std::string who = "levyswarm-bridge[robot " + std::to_string(id) + "]";
-  try {
+  return process::run_main(who, [&]() -> int {
     bridge_node::BridgeConfig cfg = bridge_node::load_bridge_config(file);
     if (rate) cfg.loop.rate_hz = *rate;
     if (timeout) cfg.loop.command_timeout_s = *timeout;
@@ -75,14 +76,5 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s.loop.stale), static_cast<unsigned long long>(s.loop.watchdog_stops),
                    static_cast<unsigned long long>(s.robot_lost));
     return bus::kExitOk;
-  } catch (const config::ConfigError& e) {  // a bad bridge file
-    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-    return bus::kExitUsage;
-  } catch (const std::invalid_argument& e) {  // a bad --address
-    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-    return bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", who.c_str(), e.what());
-    return bus::kExitFailure;
-  }
+  });
 }

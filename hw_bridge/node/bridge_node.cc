@@ -12,6 +12,7 @@
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
+#include "levyswarm/codec/codec.h"
 #include "levyswarm/hw_bridge/bridge_loop.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
@@ -41,10 +42,7 @@ class Inbox {
     dds::SampleInfo info;
     while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      hw_bridge::BodyCommand c;
-      c.linear_mps = msg.twist().linear().x();
-      c.angular_radps = msg.twist().angular().z();
-      c.vertical_mps = msg.twist().linear().z();
+      const agents::BodyCommand c = codec::from_msg(msg);
       std::lock_guard lock(mutex_);
       if (loop_.offer(c, bus::stamp_ns(msg.header().stamp()), wall_ns())) {
         ++arrivals_;
@@ -81,6 +79,8 @@ class Inbox {
 
 }  // namespace
 
+// One function on purpose (~140 lines): the tick, the link's state and the motors' deadline are
+// one thread's locals that lose() and apply() share; the decisions are BridgeLoop's (tested).
 BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const BridgeNodeOptions& o,
                        const std::atomic<bool>& stop) {
   auto log = [&](const std::string& line) {
@@ -89,10 +89,9 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
   hw_bridge::BridgeLoop loop(cfg.loop);
   Inbox inbox(loop);  // outlives the participant: DDS threads may call it until then
   bus::BusOptions bo = o.bus;
-  if (bo.name.empty()) bo.name = "bridge_" + std::to_string(o.robot_id);
-  // An automatic id could take the world's or an agent's explicit one (FASTDDS-NOTES trap 2).
-  if (bo.participant_id < 0)
-    bo.participant_id = std::max(bus::kFirstAgentParticipantId - 1, bus::kLastBridgeParticipantId - o.robot_id);
+  const auto me = bus::identity_of(bus::Role::kBridge, o.robot_id);
+  if (bo.name.empty()) bo.name = me.name;
+  if (bo.participant_id < 0) bo.participant_id = me.participant_id;
   bus::Participant participant(bo);
   auto* sensors = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(o.robot_id),
                                                                             "lockstep");
@@ -108,7 +107,7 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
   Steady::time_point next_attempt = Steady::now();
   hw_bridge::MotorState last_state = loop.state();
   levyswarm_msgs::msg::Sensors msg;
-  hw_bridge::BodyReading reading;
+  hw_bridge::SensorFrame reading;
   int64_t last_frame_ns = 0;
   uint64_t seen_commands = 0;
   Steady::time_point last_good_read = Steady::now();
@@ -126,7 +125,7 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
   };
   // Applies what the loop decides now; logs each change of the motors' state.
   auto apply = [&] {
-    hw_bridge::BodyCommand c;
+    agents::BodyCommand c;
     hw_bridge::MotorState state;
     {
       dds::SubscriptionMatchedStatus st;
@@ -168,19 +167,17 @@ BridgeStats run_bridge(const BridgeConfig& cfg, hw_bridge::Driver& driver, const
       }
       if (driver.read(reading, read_timeout)) {
         const auto id = loop.next_frame(wall_ns());
-        // Exact nanoseconds: the command echoes the stamp of the frame it answers.
-        msg.header().stamp().sec(static_cast<int32_t>(id.stamp_ns / 1000000000));
-        msg.header().stamp().nanosec(static_cast<uint32_t>(id.stamp_ns % 1000000000));
-        msg.header().frame_id(frame_id);
-        msg.step(id.step);
+        reading.step = id.step;
+        reading.time_s = static_cast<double>(id.stamp_ns) * 1e-9;
         // Real time: the controller advances by the time that really passed.
         const double dt = last_frame_ns ? static_cast<double>(id.stamp_ns - last_frame_ns) * 1e-9 : cfg.loop.period_s();
-        msg.dt(std::clamp(dt, 0.0, 2.0 * cfg.loop.period_s()));
+        reading.dt_s = std::clamp(dt, 0.0, 2.0 * cfg.loop.period_s());
         last_frame_ns = id.stamp_ns;
-        msg.ir_ranges(reading.ir_ranges_m);
-        msg.ir_max_range(reading.ir_max_range_m);
-        msg.clearance_below(reading.clearance_below_m);
-        msg.clearance_above(reading.clearance_above_m);
+        // Exact nanoseconds: the command echoes the stamp of the frame it answers.
+        builtin_interfaces::msg::Time stamp;
+        stamp.sec(static_cast<int32_t>(id.stamp_ns / 1000000000));
+        stamp.nanosec(static_cast<uint32_t>(id.stamp_ns % 1000000000));
+        codec::to_msg(reading, stamp, frame_id, msg);
         sensors->write(&msg);
         last_good_read = Steady::now();
       } else if (Steady::now() - last_good_read > robot_timeout) {

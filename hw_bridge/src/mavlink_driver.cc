@@ -219,7 +219,7 @@ void MavlinkDriver::drain(double timeout_s) {
   }
 }
 
-bool MavlinkDriver::read(BodyReading& out, double timeout_s) {
+bool MavlinkDriver::read(SensorFrame& out, double timeout_s) {
   error_.clear();
   drain(std::min(timeout_s, 0.005));
   const auto now = Clock::now();

@@ -197,7 +197,7 @@ bool ThymioDriver::get(uint16_t start, uint16_t count, std::vector<int16_t>& val
   }, timeout_s);
 }
 
-bool ThymioDriver::read(BodyReading& out, double timeout_s) {
+bool ThymioDriver::read(SensorFrame& out, double timeout_s) {
   error_.clear();
   // Drop what is queued: late answers to earlier requests, and behind an asebaswitch the
   // answers to other clients' requests, would otherwise be taken for this one and lag more

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.loop.period_s()));
     auto next = t0;
-    hw_bridge::BodyReading reading;
+    hw_bridge::SensorFrame reading;
     std::printf("{\"started_s\":%.6f}\n", std::chrono::duration<double>(t0.time_since_epoch()).count());
     std::fflush(stdout);
     while (!g_stop && Clock::now() - t0 < std::chrono::duration<double>(seconds)) {

@@ -13,8 +13,9 @@
 #include "bus_tap.h"
 #include "host_domains.h"
 #include "levyswarm/bus/exit_codes.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
@@ -26,18 +27,18 @@ int main(int argc, char** argv) {
   bool until_finished = false, quiet = false;
   app.add_option("file", file, "the recording, e.g. run.mcap (written as FILE.part, renamed when done)")
       ->required()
-      ->check(sim::file_extension({".mcap"}));
+      ->check(process::file_extension({".mcap"}));
   bo.domain = -1;
-  sim::add_bus_flags(app, bo);
+  process::add_bus_flags(app, bo);
   app.get_option("--domain")->description(
       "DDS domain id (0-232); default: the one that a levyswarm run on this host holds");
   app.add_option("--duration", duration_s, "stop after this many wall-clock seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--until-finished", until_finished, "stop when the world says the run finished or failed");
   app.add_flag("-q,--quiet", quiet, "no summary on stderr");
-  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-recorder")) return *code;
-  const auto& stop = sim::install_stop_signals();
-  try {
+  if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-recorder")) return *code;
+  const auto& stop = process::install_stop_signals();
+  return process::run_main("levyswarm-recorder", [&]() -> int {
     std::string domain_line;
     try {
       domain_line = record::settle_observed_bus(bo, "levyswarm-recorder");
@@ -66,11 +67,5 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.topics),
                    file.c_str());
     return bus::kExitOk;  // Ctrl-C is how a recording is ended: the file is complete
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "levyswarm-recorder: %s\n", e.what());
-    return bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "levyswarm-recorder: %s\n", e.what());
-    return bus::kExitFailure;
-  }
+  });
 }

@@ -10,7 +10,6 @@ namespace levyswarm::sim {
 RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   Lockstep core(trial);
   const int n = core.robots();
-  const double ir_max_range_m = trial.scenario.config.ir.max_range_m;
   const double control_dt_s = core.control_dt_s();
 
   std::vector<agents::ControllerState> brains(n);
@@ -21,13 +20,12 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
 
   // Every brain answers in this process, in id order; a claim is judged at once, against the
   // ground truth of the step it was made at.
-  const Lockstep::Decide think = [&](const std::vector<world::SensorReadings>& readings,
-                                     std::vector<world::BodyCommand>& commands) {
+  const Lockstep::Decide think = [&](const std::vector<agents::SensorFrame>& frames,
+                                     std::vector<agents::BodyCommand>& commands) {
     for (int i = 0; i < n; ++i) {
-      const agents::SensorFrame frame = to_frame(readings[i], ir_max_range_m);
       const agents::MotionCommand cmd =
-          agents::step(trial.controller, brains[i], frame, control_dt_s, rngs[i]);
-      commands[i] = to_body_command(cmd);
+          agents::step(trial.controller, brains[i], frames[i], control_dt_s, rngs[i]);
+      commands[i] = cmd;  // the body command, without the claim
       modes[i] = brains[i].mode;
       if (cmd.claim_target) core.claim(i, *cmd.claim_target);
     }

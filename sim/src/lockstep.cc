@@ -16,8 +16,9 @@ Lockstep::Lockstep(const Trial& trial)
 void Lockstep::step(const Decide& decide) {
   const world::Scenario& sc = trial_.scenario;
   if (at_control_step()) {
-    world::sense_all(sc, state_, beacons_, readings_);
-    decide(readings_, commands_);
+    world::sense_all(sc, state_, beacons_, frames_);
+    for (auto& f : frames_) f.dt_s = control_dt_s();
+    decide(frames_, commands_);
   }
   world::step(sc, state_, commands_);
 }

@@ -1,18 +1,8 @@
 #include "levyswarm/sim/recording.h"
 
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <stdexcept>
-
-#include <nlohmann/json.hpp>
+#include <cstdio>
 
 #include "levyswarm/sim/json_text.h"
-
-#ifndef LEVYSWARM_SCRIPTS_DIR
-#define LEVYSWARM_SCRIPTS_DIR "deploy/scripts"
-#endif
 
 namespace levyswarm::sim {
 
@@ -31,16 +21,9 @@ nlohmann::json obstacle_json(const world::Obstacle& o) {
 
 }  // namespace
 
-void check_picture_name(const std::string& file) {
-  const auto ext = std::filesystem::path(file).extension();
-  if (ext != ".png" && ext != ".svg")
-    throw std::runtime_error("--picture " + file + ": expected a .png or .svg file");
-}
-
-RunRecorder::RunRecorder(const std::string& trajectory_file, const std::string& picture_file,
-                         const world::WorldState& initial)
-    : picture_file_(picture_file), underwater_(initial.underwater()) {
-  if (!picture_file.empty()) check_picture_name(picture_file);
+RunTrace::RunTrace(const std::string& trajectory_file, const std::string& scene_file,
+                   const world::WorldState& initial)
+    : scene_file_(scene_file), underwater_(initial.underwater()) {
   if (!trajectory_file.empty()) {
     trajectory_.emplace(trajectory_file);
     trajectory_->write(underwater_ ? "step,time_s,robot,x_m,y_m,z_m,yaw_rad,mode\n"
@@ -54,7 +37,7 @@ RunRecorder::RunRecorder(const std::string& trajectory_file, const std::string& 
   }
 }
 
-void RunRecorder::add(const world::WorldState& s, const std::vector<agents::Mode>& modes) {
+void RunTrace::add(const world::WorldState& s, const std::vector<agents::Mode>& modes) {
   if (trajectory_) {
     std::FILE* f = trajectory_->stream();
     for (std::size_t i = 0; i < s.bodies.size(); ++i) {
@@ -68,7 +51,7 @@ void RunRecorder::add(const world::WorldState& s, const std::vector<agents::Mode
                      s.time_s, i, s.bodies[i].x_m, s.bodies[i].y_m, s.bodies[i].yaw_rad, mode);
     }
   }
-  if (picture_file_.empty()) return;
+  if (scene_file_.empty()) return;
   // A point of the path whenever a robot has moved 5 cm.
   for (std::size_t i = 0; i < s.bodies.size(); ++i) {
     last_[i] = {s.bodies[i].x_m, s.bodies[i].y_m};
@@ -83,9 +66,7 @@ void RunRecorder::add(const world::WorldState& s, const std::vector<agents::Mode
   }
 }
 
-void RunRecorder::finish(const Trial& trial, const RunResult& result) {
-  if (trajectory_) trajectory_->commit();
-  if (picture_file_.empty()) return;
+nlohmann::json RunTrace::scene(const Trial& trial, const RunResult& result) {
   for (std::size_t i = 0; i < paths_.size(); ++i) {
     paths_[i].push_back(last_[i]);
     depths_[i].push_back(last_z_[i]);
@@ -118,17 +99,12 @@ void RunRecorder::finish(const Trial& trial, const RunResult& result) {
   }
   scene["search_time_s"] = result.search_time_s;
   scene["all_found"] = result.all_found;
+  return scene;
+}
 
-  const auto scene_file = std::filesystem::temp_directory_path() /
-                          ("levyswarm-scene-" + std::to_string(::getpid()) + ".json");
-  write_file_atomically(scene_file, json_text(scene));
-  const char* dir = std::getenv("LEVYSWARM_SCRIPTS_DIR");
-  const std::string script = std::string(dir ? dir : LEVYSWARM_SCRIPTS_DIR) + "/draw_run.py";
-  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + scene_file.string() + "' '" +
-                          picture_file_ + "'";
-  const int rc = std::system(cmd.c_str());
-  std::filesystem::remove(scene_file);
-  if (rc != 0) throw std::runtime_error("drawing " + picture_file_ + " failed (" + script + ")");
+void RunTrace::finish(const Trial& trial, const RunResult& result) {
+  if (trajectory_) trajectory_->commit();
+  if (!scene_file_.empty()) write_file_atomically(scene_file_, json_text(scene(trial, result)));
 }
 
 }  // namespace levyswarm::sim

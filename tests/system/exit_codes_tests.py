@@ -62,8 +62,8 @@ def test_usage_errors_exit_2(r):
                        (["view", "--open", PAPER], PAPER)):
         expect_usage(r, [r.exe("levyswarm")] + args, " ".join(args[:1] + args[-2:]), what)
         n += 1
-    expect_usage(r, [r.exe("levyswarm-world"), PAPER, "--domain", d, "--picture", "x.jpg"],
-                 "levyswarm-world --picture x.jpg", "x.jpg")
+    expect_usage(r, [r.exe("levyswarm-world"), PAPER, "--domain", d, "--scene", "x.png"],
+                 "levyswarm-world --scene x.png", "x.png")
     n += 1
     # A bad scenario file: a key that does not exist, named with its file and line.
     with tempfile.TemporaryDirectory() as tmp:

@@ -53,7 +53,7 @@ void LockstepInbox::set_matches(int robot, int sensors, int cmd) {
 }
 
 void LockstepInbox::offer(int robot, bus::CommandVerdict verdict, uint64_t k,
-                          const world::BodyCommand& c) {
+                          const agents::BodyCommand& c) {
   const auto i = static_cast<std::size_t>(robot);
   std::lock_guard lock(mutex_);
   // A bad command never reaches the physics; the robot is held for the step instead.
@@ -61,7 +61,7 @@ void LockstepInbox::offer(int robot, bus::CommandVerdict verdict, uint64_t k,
     ++rejected_by_[static_cast<std::size_t>(verdict)];
     // A bad answer to the open step is still its answer: held, and not waited for.
     if (verdict != bus::CommandVerdict::kBadStamp && waiting_ && k == waiting_step_ && !have_[i]) {
-      commands_[i] = world::BodyCommand{};
+      commands_[i] = agents::BodyCommand{};
       commands_[i].held = true;
       arrived(i);
     }
@@ -76,7 +76,7 @@ void LockstepInbox::offer(int robot, bus::CommandVerdict verdict, uint64_t k,
   if (k != waiting_step_ || !waiting_ || have_[i]) {
     ++stale_;
     // The step just closed or still open keeps its answers: another one is another brain's.
-    const world::BodyCommand& kept = commands_[i];
+    const agents::BodyCommand& kept = commands_[i];
     if (k == waiting_step_ && have_[i] && !kept.held &&
         (kept.linear_mps != c.linear_mps || kept.angular_radps != c.angular_radps ||
          kept.vertical_mps != c.vertical_mps))
@@ -185,7 +185,7 @@ void LockstepInbox::expect(uint64_t k) {
 
 uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanoseconds resend_after,
                                 const std::function<void(const std::vector<int>&)>& resend,
-                                std::vector<world::BodyCommand>& out, const std::atomic<bool>& stop) {
+                                std::vector<agents::BodyCommand>& out, const std::atomic<bool>& stop) {
   std::unique_lock lock(mutex_);
   auto complete = [this] {
     for (std::size_t i = 0; i < have_.size(); ++i)
@@ -218,7 +218,7 @@ uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanosec
     if (have_[i]) {
       out[i] = commands_[i];
     } else {
-      out[i] = world::BodyCommand{};
+      out[i] = agents::BodyCommand{};
       out[i].held = true;
     }
     // A real robot's stand-in (not simulated here) is still by design, not held.

@@ -56,7 +56,7 @@ class LockstepInbox {
   /// kBadStamp). Only an accepted command for the open step, the robot's first, is kept; a
   /// rejected one for the open step holds the robot still for it. Everything else is counted:
   /// stale (a step over, or a second answer) or foreign (a step this run never opened).
-  void offer(int robot, bus::CommandVerdict verdict, uint64_t k, const world::BodyCommand& c);
+  void offer(int robot, bus::CommandVerdict verdict, uint64_t k, const agents::BodyCommand& c);
   /// A command from a participant of another run: dropped, counted (other_run).
   void offer_other_run();
   /// A beacon state from a participant of another run: dropped, counted.
@@ -93,7 +93,7 @@ class LockstepInbox {
   /// are handed to resend (outside the lock). Returns how many robots were held.
   uint64_t collect(Clock::time_point deadline, std::chrono::nanoseconds resend_after,
                    const std::function<void(const std::vector<int>&)>& resend,
-                   std::vector<world::BodyCommand>& out, const std::atomic<bool>& stop);
+                   std::vector<agents::BodyCommand>& out, const std::atomic<bool>& stop);
 
   /// Waits until the beacon has judged every claim of step k; its state into out.
   bool wait_closed(uint64_t k, Clock::time_point deadline, levyswarm_msgs::msg::BeaconStates& out,
@@ -137,7 +137,7 @@ class LockstepInbox {
   std::vector<bool> silent_;   // not waited for until it answers again
   std::vector<PeerChange> changes_;
   std::size_t outstanding_ = 0;  // commands of the open step not yet here
-  std::vector<world::BodyCommand> commands_;
+  std::vector<agents::BodyCommand> commands_;
   uint64_t waiting_step_ = 0;
   bool waiting_ = false;
   uint64_t stale_ = 0;

@@ -12,8 +12,9 @@
 
 #include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/run_status.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 #include "levyswarm/sim/recording.h"
 #include "world_node.h"
 
@@ -21,12 +22,12 @@ int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-world: the Bullet world of a distributed swarm search (lockstep on DDS)"};
   std::string scenario;
-  sim::RunOverrides overrides;
+  config::RunOverrides overrides;
   world_node::WorldNodeOptions options;
   bool quiet = false;
   app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
-  sim::add_override_flags(app, overrides);
-  sim::add_bus_flags(app, options.bus);
+  process::add_override_flags(app, overrides);
+  process::add_bus_flags(app, options.bus);
   std::optional<double> discovery_timeout, step_deadline;
   app.add_option("--discovery-timeout", discovery_timeout,
                  "seconds the discovery barrier waits without any robot or the beacon newly matched (default: lockstep in the file)")
@@ -41,21 +42,23 @@ int main(int argc, char** argv) {
   app.add_option("--observers", options.observers,
                  "recorders and viewers (readers of rt/swarm/arena) to wait for before the first step")
       ->check(CLI::Range(0, 1000));
-  std::string trajectory_file, picture_file;
+  std::string trajectory_file, scene_file;
   app.add_option("--trajectory", trajectory_file, "write every body's pose per step to this CSV");
-  app.add_option("--picture", picture_file, "draw the arena and paths to this .png or .svg")
-      ->check(sim::file_extension({".png", ".svg"}));
+  app.add_option("--scene", scene_file,
+                 "write the run's picture scene (arena, targets, every path) to this JSON file, for "
+                 "`levyswarm run --picture` to draw")
+      ->check(process::file_extension({".json"}));
   std::string simulate;
   app.add_option("--simulate", simulate,
                  "mixed swarms: the robot ids this world simulates, e.g. 0-7 (default: all); the "
                  "others are real robots on levyswarm-bridge");
   app.add_flag("-q,--quiet", quiet, "no progress on stderr");
-  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-world")) return *code;
-  const auto& stop = sim::install_stop_signals();
-  try {
-    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
+  if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-world")) return *code;
+  const auto& stop = process::install_stop_signals();
+  return process::run_main("levyswarm-world", [&]() -> int {
+    const config::RunConfig run = config::resolve_run_config(scenario, overrides);
     const sim::Trial trial = sim::make_trial(run);
-    if (!simulate.empty()) options.simulated_ids = sim::parse_id_list(simulate);
+    if (!simulate.empty()) options.simulated_ids = process::parse_id_list(simulate);
     options.discovery_timeout_s = discovery_timeout.value_or(run.lockstep.discovery_timeout_s);
     options.step_deadline_s = step_deadline.value_or(run.lockstep.step_deadline_s);
     options.beacon_timeout_s = run.lockstep.beacon_timeout_s;
@@ -98,7 +101,7 @@ int main(int argc, char** argv) {
     options.on_notice = [](const std::string& line) {
       std::fprintf(stderr, "levyswarm-world: %s\n", line.c_str());
     };
-    sim::RunRecorder recorder(trajectory_file, picture_file, world::init_state(trial.scenario));
+    sim::RunTrace recorder(trajectory_file, scene_file, world::init_state(trial.scenario));
     if (recorder.wanted())
       options.on_step = [&recorder](const world::WorldState& s) { recorder.add(s, {}); };
     sim::RunResult r = world_node::run_world(trial, config::run_hash(run), options, stop);
@@ -111,17 +114,5 @@ int main(int argc, char** argv) {
       return bus::kExitIncomplete;
     }
     return bus::kExitOk;
-  } catch (const world_node::DiscoveryFailed& e) {
-    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
-    return bus::kExitDiscoveryFailed;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
-    return bus::kExitUsage;
-  } catch (const std::invalid_argument& e) {  // a bad --simulate list
-    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
-    return bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "levyswarm-world: %s\n", e.what());
-    return bus::kExitFailure;
-  }
+  });
 }

@@ -4,10 +4,10 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <condition_variable>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -24,6 +24,7 @@
 #include "levyswarm/bus/sample_check.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
+#include "levyswarm/codec/codec.h"
 #include "levyswarm/sim/lockstep.h"
 #include "lockstep_inbox.h"
 #include "peer_notice.h"
@@ -72,11 +73,9 @@ class SeenParticipants : public bus::OtherRuns {
   bool has_agent_of(int robot, bool other_run = false) {
     std::lock_guard lock(mutex_);
     for (const auto& [name, count] : seen_) {
-      int first = -1, last = -1;
       if (other_run ? other_run_names_.count(name) == 0 : count <= 0) continue;
-      const int fields = std::sscanf(name.c_str(), "agent_%d-%d", &first, &last);
-      if (fields == 1 && first == robot) return true;
-      if (fields == 2 && first <= robot && robot <= last) return true;
+      if (const auto range = bus::agent_robots_of(name); range && range->first <= robot && robot <= range->second)
+        return true;
     }
     return false;
   }
@@ -86,7 +85,7 @@ class SeenParticipants : public bus::OtherRuns {
     std::lock_guard lock(mutex_);
     int n = 0;
     for (const auto& [name, count] : seen_)
-      if (count > 0 && name.rfind("agent_", 0) == 0 && other_run_names_.count(name) == 0) ++n;
+      if (count > 0 && bus::agent_robots_of(name) && other_run_names_.count(name) == 0) ++n;
     return n;
   }
  private:
@@ -157,12 +156,7 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
       }
       uint64_t k = 0;
       const bus::CommandVerdict verdict = bus::check_command(msg, dt_ns_, k);
-      const auto& tw = msg.twist();
-      world::BodyCommand c;
-      c.linear_mps = tw.linear().x();
-      c.angular_radps = tw.angular().z();
-      c.vertical_mps = tw.linear().z();
-      inbox_.offer(it->second, verdict, k, c);
+      inbox_.offer(it->second, verdict, k, codec::from_msg(msg));
     }
   }
 
@@ -207,35 +201,6 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
 };
-
-void fill_sensors(const world::SensorReadings& r, uint64_t k, double dt_s, double control_dt_s,
-                  double ir_max_range_m, const std::string& frame_id, levyswarm_msgs::msg::Sensors& m) {
-  m.header().stamp(bus::step_stamp(k, dt_s));
-  m.header().frame_id(frame_id);
-  m.step(k);
-  m.dt(control_dt_s);
-  m.ir_ranges(r.ir_ranges_m);
-  m.ir_max_range(ir_max_range_m);
-  auto& ns = m.neighbours();
-  ns.resize(r.neighbours.size());
-  for (std::size_t i = 0; i < r.neighbours.size(); ++i) {
-    ns[i].id(r.neighbours[i].id);
-    ns[i].range(r.neighbours[i].range_m);
-    ns[i].bearing(r.neighbours[i].bearing_rad);
-    ns[i].elevation(r.neighbours[i].elevation_rad);
-  }
-  auto& bs = m.beacons();
-  bs.resize(r.beacons.size());
-  for (std::size_t i = 0; i < r.beacons.size(); ++i) {
-    bs[i].target_id(r.beacons[i].target_id);
-    bs[i].range(r.beacons[i].range_m);
-    bs[i].bearing(r.beacons[i].bearing_rad);
-    bs[i].elevation(r.beacons[i].elevation_rad);
-    bs[i].repelling(r.beacons[i].repelling);
-  }
-  m.clearance_below(r.clearance_below_m);
-  m.clearance_above(r.clearance_above_m);
-}
 
 // The beacon set as the beacon service reports it; ids and positions are the scenario's.
 world::BeaconSet beacons_from(const world::Scenario& sc, const levyswarm_msgs::msg::BeaconStates& m,
@@ -286,274 +251,354 @@ levyswarm_msgs::msg::Arena arena_msg(const world::Scenario& sc) {
 
 }  // namespace
 
-sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
-                         const std::atomic<bool>& stop) {
-  const auto node_start = Clock::now();
-  const world::Scenario& sc = trial.scenario;
-  const auto& cfg = sc.config;
-  const int n = static_cast<int>(sc.robot_starts.size());
-  const int period = trial.control_period_steps;
-  const int64_t dt_ns = std::llround(cfg.dt_s * 1e9);
-  if (dt_ns <= 0 || std::abs(static_cast<double>(dt_ns) - cfg.dt_s * 1e9) > 1e-3)
-    throw std::runtime_error("dt_s must be a whole number of nanoseconds on the bus");
+namespace {
 
-  bus::BusOptions bo = o.bus;
-  bo.name = "world";
-  bo.participant_id = bus::kWorldParticipantId;
-  // The inbox outlives the participant: DDS threads may call its listener until the
-  // participant's entities are deleted.
-  std::vector<bool> simulated(static_cast<std::size_t>(n), o.simulated_ids.empty());
-  for (int32_t id : o.simulated_ids) {
+// One run of the world process, in the order it happens: the endpoints (construction), the
+// discovery barrier (await_swarm), the step driver (drive) and the result (finish). Members are
+// declared so that whatever the bus's threads call (inbox, seen, listener) outlives the
+// participant.
+class WorldRun {
+ public:
+  WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o, const std::atomic<bool>& stop);
+  /// Returns once every simulated robot's two topics and the beacon are matched, and the
+  /// observers have joined; throws DiscoveryFailed naming who is missing.
+  void await_swarm();
+  /// Steps until every target is found, the time limit, or a stop.
+  void drive();
+  /// The run's result, with the bus's losses; publishes "finished" first.
+  sim::RunResult finish();
+
+ private:
+  void open_robot_endpoints();
+  void publish_status(bus::RunPhase phase, uint64_t step);
+  [[noreturn]] void fail_discovery(Clock::time_point barrier_start);
+  // One control step on the bus: ground truth and frames out, commands back (or held).
+  void ask(const std::vector<agents::SensorFrame>& frames, std::vector<agents::BodyCommand>& commands);
+  // The beacon's verdict on the last control step's claims; false on a stop.
+  bool take_verdict(uint64_t k);
+
+  const sim::Trial& trial_;
+  const world::Scenario& sc_;
+  const WorldNodeOptions& o_;
+  const std::atomic<bool>& stop_;
+  const uint64_t run_hash_;
+  const int n_;
+  const int period_;
+  const Clock::time_point node_start_ = Clock::now();
+  std::vector<bool> simulated_;
+  LockstepInbox inbox_;
+  SeenParticipants seen_;
+  InboxListener listener_;
+  bus::BusOptions bus_options_;
+  std::unique_ptr<bus::Participant> participant_;
+  std::vector<dds::DataWriter*> sensors_;
+  std::vector<dds::DataReader*> commands_;
+  std::vector<std::string> frame_ids_;
+  dds::DataWriter* clock_ = nullptr;
+  dds::DataWriter* truth_ = nullptr;
+  dds::DataWriter* status_ = nullptr;
+  dds::DataWriter* arena_ = nullptr;
+
+  sim::Lockstep core_;
+  StepTiming timing_;
+  std::vector<double> cycle_ms_;  // wall time of each control cycle, per physics step
+  Clock::time_point cycle_start_;
+  Clock::time_point wall_start_, wall_end_;
+  uint64_t claims_accepted_ = 0, claims_rejected_ = 0;
+  // One message per robot, kept for the step: a silent robot gets the very same frame again.
+  // Their sequences keep their capacity from step to step.
+  std::vector<levyswarm_msgs::msg::Sensors> sensors_msgs_;
+  levyswarm_msgs::msg::GroundTruth truth_msg_;
+  levyswarm_msgs::msg::BeaconStates beacon_msg_;
+  rosgraph_msgs::msg::Clock clock_msg_;
+  uint64_t held_ = 0;
+  std::map<int, sim::HeldRobot> held_by_robot_;
+  uint64_t last_control_ = 0;
+  bool any_control_ = false;
+};
+
+int64_t whole_dt_ns(double dt_s) {
+  const int64_t dt_ns = std::llround(dt_s * 1e9);
+  if (dt_ns <= 0 || std::abs(static_cast<double>(dt_ns) - dt_s * 1e9) > 1e-3)
+    throw std::runtime_error("dt_s must be a whole number of nanoseconds on the bus");
+  return dt_ns;
+}
+
+std::vector<bool> simulated_robots(const std::vector<int32_t>& ids, int n) {
+  std::vector<bool> simulated(static_cast<std::size_t>(n), ids.empty());
+  for (int32_t id : ids) {
     if (id < 0 || id >= n)
       throw std::runtime_error("cannot simulate robot " + std::to_string(id) + ": the run has " +
                                std::to_string(n) + " robots");
     simulated[static_cast<std::size_t>(id)] = true;
   }
-  LockstepInbox inbox(simulated, period);
-  SeenParticipants seen(run_hash);  // outlives the participant, whose threads call it
-  InboxListener listener(inbox, seen, dt_ns, o.on_notice);
-  bo.discovery_listener = &seen;
-  bo.run_hash = run_hash;
-  bus::Participant participant(bo);
-  std::vector<dds::DataWriter*> sensors(n);
-  std::vector<dds::DataReader*> commands(n);
-  std::vector<std::string> frame_ids(n);
-  for (int i = 0; i < n; ++i) {
-    frame_ids[i] = "robot_" + std::to_string(i);
-    if (!simulated[static_cast<std::size_t>(i)]) continue;  // its body is a bridge's
+  return simulated;
+}
+
+WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
+                   const std::atomic<bool>& stop)
+    : trial_(trial),
+      sc_(trial.scenario),
+      o_(o),
+      stop_(stop),
+      run_hash_(run_hash),
+      n_(static_cast<int>(trial.scenario.robot_starts.size())),
+      period_(trial.control_period_steps),
+      simulated_(simulated_robots(o.simulated_ids, n_)),
+      inbox_(simulated_, period_),
+      seen_(run_hash),
+      listener_(inbox_, seen_, whole_dt_ns(trial.scenario.config.dt_s), o.on_notice),
+      bus_options_(o.bus),
+      core_(trial),
+      sensors_msgs_(static_cast<std::size_t>(n_)) {
+  const auto me = bus::identity_of(bus::Role::kWorld);
+  bus_options_.name = me.name;
+  bus_options_.participant_id = me.participant_id;
+  bus_options_.discovery_listener = &seen_;
+  bus_options_.run_hash = run_hash;
+  participant_ = std::make_unique<bus::Participant>(bus_options_);
+  open_robot_endpoints();
+  // Heard from the reader's first moment: the beacon's first state may be waiting for it.
+  participant_->subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
+      bus::kBeaconsTopic, "state", [this](dds::DataReader* r) { listener_.take_beacons(r); });
+  clock_ = participant_->writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
+  truth_ = participant_->writer<levyswarm_msgs::msg::GroundTruthPubSubType>(bus::kGroundTruthTopic, "events");
+  status_ = participant_->writer<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  publish_status(bus::RunPhase::kWaiting, 0);
+  arena_ = participant_->writer<levyswarm_msgs::msg::ArenaPubSubType>(bus::kArenaTopic, "state");
+  levyswarm_msgs::msg::Arena a = arena_msg(sc_);
+  arena_->write(&a);
+}
+
+void WorldRun::open_robot_endpoints() {
+  sensors_.assign(static_cast<std::size_t>(n_), nullptr);
+  commands_.assign(static_cast<std::size_t>(n_), nullptr);
+  frame_ids_.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) {
+    frame_ids_[i] = "robot_" + std::to_string(i);
+    if (!simulated_[static_cast<std::size_t>(i)]) continue;  // its body is a bridge's
     // No listener yet: a robot matched while the inbox's maps are still filling would be
     // looked up in a map being written to, not found, and its match never counted (one robot
     // in three runs was then "missing" for good when the agents started with the world).
-    sensors[i] = participant.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i),
-                                                                           "lockstep");
-    listener.index_writer(sensors[i], i);
-    commands[i] = participant.reader<geometry_msgs::msg::TwistStampedPubSubType>(
-        bus::cmd_motion_topic(i), "lockstep");
-    listener.index_reader(commands[i], i);
+    sensors_[i] = participant_->writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i), "lockstep");
+    listener_.index_writer(sensors_[i], i);
+    commands_[i] = participant_->reader<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(i),
+                                                                                  "lockstep");
+    listener_.index_reader(commands_[i], i);
   }
-  for (int i = 0; i < n; ++i) {
-    if (!simulated[static_cast<std::size_t>(i)]) continue;
-    sensors[i]->set_listener(&listener);
-    commands[i]->set_listener(&listener);
-    listener.sync_matches(sensors[i], commands[i], i);  // what matched before the listener
+  for (int i = 0; i < n_; ++i) {
+    if (!simulated_[static_cast<std::size_t>(i)]) continue;
+    sensors_[i]->set_listener(&listener_);
+    commands_[i]->set_listener(&listener_);
+    listener_.sync_matches(sensors_[i], commands_[i], i);  // what matched before the listener
   }
-  // Heard from the reader's first moment: the beacon's first state may be waiting for it.
-  participant.subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
-      bus::kBeaconsTopic, "state", [&listener](dds::DataReader* r) { listener.take_beacons(r); });
-  dds::DataWriter* clock = participant.writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
-  dds::DataWriter* truth = participant.writer<levyswarm_msgs::msg::GroundTruthPubSubType>(
-      bus::kGroundTruthTopic, "events");
-  dds::DataWriter* status = participant.writer<levyswarm_msgs::msg::RunStatusPubSubType>(
-      bus::kStatusTopic, "state");
+}
 
-  auto publish_status = [&](bus::RunPhase phase, uint64_t step) {
-    levyswarm_msgs::msg::RunStatus s;
-    s.seed(sc.seed);
-    s.config_hash(run_hash);
-    s.robots(static_cast<uint32_t>(n));
-    s.phase(static_cast<uint8_t>(phase));
-    s.step(step);
-    status->write(&s);
-  };
-  publish_status(bus::RunPhase::kWaiting, 0);
-  dds::DataWriter* arena = participant.writer<levyswarm_msgs::msg::ArenaPubSubType>(
-      bus::kArenaTopic, "state");
-  {
-    levyswarm_msgs::msg::Arena a = arena_msg(sc);
-    arena->write(&a);
-  }
+void WorldRun::publish_status(bus::RunPhase phase, uint64_t step) {
+  levyswarm_msgs::msg::RunStatus s;
+  s.seed(sc_.seed);
+  s.config_hash(run_hash_);
+  s.robots(static_cast<uint32_t>(n_));
+  s.phase(static_cast<uint8_t>(phase));
+  s.step(step);
+  status_->write(&s);
+}
 
+void WorldRun::await_swarm() {
   // Discovery barrier: every robot's two topics matched, and the beacon heard from.
   const auto barrier_start = Clock::now();
-  if (!inbox.wait_discovery(std::chrono::duration_cast<Clock::duration>(seconds(o.discovery_timeout_s)),
-                            stop, [&seen] { return seen.agent_processes(); })) {
-    publish_status(bus::RunPhase::kFailed, 0);
-    if (stop) throw std::runtime_error("stopped while waiting for discovery");
-    std::string missing;
-    const auto ids = inbox.missing_robots();
-    for (std::size_t i = 0; i < ids.size() && i < 40; ++i)
-      missing += (missing.empty() ? "" : ", ") + std::to_string(ids[i]);
-    if (ids.size() > 40) missing += ", ... (" + std::to_string(ids.size()) + " in all)";
-    // Why, for the first few: never seen, or seen with a topic unmatched (a discovery bug,
-    // or a permissions file that does not grant the topic).
-    std::string why;
-    for (std::size_t i = 0; i < ids.size() && i < 3; ++i) {
-      const int m = inbox.matched_topics(ids[i]);
-      why += (why.empty() ? " (" : "; ") + std::string("robot ") + std::to_string(ids[i]) + ": ";
-      if (!seen.has_agent_of(ids[i]) && seen.has_agent_of(ids[i], true))
-        why += "an agent answered with another configuration (its run hash differs: started with "
-               "other flags or another --seed?)";
-      else if (!seen.has_agent_of(ids[i])) why += "no agent process seen";
-      else why += std::string("agent seen, ") + (m & 1 ? "" : "its cmd_motion writer") +
-                  (m == 0 ? " and " : "") + (m & 2 ? "" : "its sensors reader") + " unmatched";
-    }
-    if (!why.empty()) missing += why + ")";
-    const auto waited = std::chrono::duration<double>(Clock::now() - barrier_start).count();
-    std::string what = "after " + std::to_string(static_cast<int>(waited)) + " s of discovery (the last " +
-                       std::to_string(static_cast<int>(o.discovery_timeout_s)) +
-                       " s without a new match) on domain " + std::to_string(bo.domain) + ", missing: ";
-    if (!ids.empty()) what += "robots " + missing;
-    if (!inbox.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
-    const int agents = seen.agent_processes();
-    if (const auto [writers, readers] = inbox.beacon_pairs_missing(agents); writers > 0 || readers > 0)
-      what += std::string(ids.empty() ? "" : "; ") + "the beacon service matched with " +
-              std::to_string(agents - writers) + " of " + std::to_string(agents) +
-              " agent processes' claim writers and " + std::to_string(agents - readers) + " of " +
-              std::to_string(agents) + " claim-ack readers";
-    throw DiscoveryFailed(what);
-  }
+  if (!inbox_.wait_discovery(std::chrono::duration_cast<Clock::duration>(seconds(o_.discovery_timeout_s)), stop_,
+                             [this] { return seen_.agent_processes(); }))
+    fail_discovery(barrier_start);
   // The run's own recorder or view: it subscribes to the arena after the ground truth.
-  for (const auto deadline = Clock::now() + seconds(o.discovery_timeout_s);;) {
+  for (const auto deadline = Clock::now() + seconds(o_.discovery_timeout_s);;) {
     dds::PublicationMatchedStatus matched;
-    arena->get_publication_matched_status(matched);
-    if (matched.current_count >= o.observers) break;
-    if (stop || Clock::now() >= deadline) {
+    arena_->get_publication_matched_status(matched);
+    if (matched.current_count >= o_.observers) break;
+    if (stop_ || Clock::now() >= deadline) {
       publish_status(bus::RunPhase::kFailed, 0);
-      throw std::runtime_error(stop ? "stopped while waiting for the recorder or view"
-                                    : "the run's recorder or view did not join within the discovery timeout");
+      throw std::runtime_error(stop_ ? "stopped while waiting for the recorder or view"
+                                     : "the run's recorder or view did not join within the discovery timeout");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   publish_status(bus::RunPhase::kRunning, 0);
-  StepTiming timing;
-  timing.discovery_s = std::chrono::duration<double>(Clock::now() - node_start).count();
-  std::vector<double> cycle_ms;  // wall time of each control cycle, per physics step
-  Clock::time_point cycle_start;
+  timing_.discovery_s = std::chrono::duration<double>(Clock::now() - node_start_).count();
+}
 
-  sim::Lockstep core(trial);
-  uint64_t claims_accepted = 0, claims_rejected = 0;
-  // One message per robot, kept for the step: a silent robot gets the very same frame again.
-  // Their sequences keep their capacity from step to step.
-  std::vector<levyswarm_msgs::msg::Sensors> sensors_msgs(n);
-  levyswarm_msgs::msg::GroundTruth truth_msg;
-  levyswarm_msgs::msg::BeaconStates beacon_msg;
-  rosgraph_msgs::msg::Clock clock_msg;
-  const double control_dt_s = core.control_dt_s();
-  uint64_t held = 0;
-  std::map<int, sim::HeldRobot> held_by_robot;
-  uint64_t last_control = 0;
-  bool any_control = false;
+void WorldRun::fail_discovery(Clock::time_point barrier_start) {
+  publish_status(bus::RunPhase::kFailed, 0);
+  if (stop_) throw std::runtime_error("stopped while waiting for discovery");
+  std::string missing;
+  const auto ids = inbox_.missing_robots();
+  for (std::size_t i = 0; i < ids.size() && i < 40; ++i)
+    missing += (missing.empty() ? "" : ", ") + std::to_string(ids[i]);
+  if (ids.size() > 40) missing += ", ... (" + std::to_string(ids.size()) + " in all)";
+  // Why, for the first few: never seen, or seen with a topic unmatched (a discovery bug,
+  // or a permissions file that does not grant the topic).
+  std::string why;
+  for (std::size_t i = 0; i < ids.size() && i < 3; ++i) {
+    const int m = inbox_.matched_topics(ids[i]);
+    why += (why.empty() ? " (" : "; ") + std::string("robot ") + std::to_string(ids[i]) + ": ";
+    if (!seen_.has_agent_of(ids[i]) && seen_.has_agent_of(ids[i], true))
+      why += "an agent answered with another configuration (its run hash differs: started with "
+             "other flags or another --seed?)";
+    else if (!seen_.has_agent_of(ids[i])) why += "no agent process seen";
+    else why += std::string("agent seen, ") + (m & 1 ? "" : "its cmd_motion writer") +
+                (m == 0 ? " and " : "") + (m & 2 ? "" : "its sensors reader") + " unmatched";
+  }
+  if (!why.empty()) missing += why + ")";
+  const auto waited = std::chrono::duration<double>(Clock::now() - barrier_start).count();
+  std::string what = "after " + std::to_string(static_cast<int>(waited)) + " s of discovery (the last " +
+                     std::to_string(static_cast<int>(o_.discovery_timeout_s)) +
+                     " s without a new match) on domain " + std::to_string(bus_options_.domain) + ", missing: ";
+  if (!ids.empty()) what += "robots " + missing;
+  if (!inbox_.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
+  const int agents = seen_.agent_processes();
+  if (const auto [writers, readers] = inbox_.beacon_pairs_missing(agents); writers > 0 || readers > 0)
+    what += std::string(ids.empty() ? "" : "; ") + "the beacon service matched with " +
+            std::to_string(agents - writers) + " of " + std::to_string(agents) +
+            " agent processes' claim writers and " + std::to_string(agents - readers) + " of " +
+            std::to_string(agents) + " claim-ack readers";
+  throw DiscoveryFailed(what);
+}
 
-  // The brains answer on the bus: every simulated robot's frame out, its command back (or held
-  // at the deadline); claims go to the beacon service, whose verdict arrives before the next step.
-  const auto resend = [&](const std::vector<int>& silent) {
-    for (int i : silent) sensors[i]->write(&sensors_msgs[i]);
+// The brains answer on the bus: every simulated robot's frame out, its command back (or held
+// at the deadline); claims go to the beacon service, whose verdict arrives before the next step.
+void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<agents::BodyCommand>& body_commands) {
+  const world::WorldState& state = core_.state();
+  const auto& cfg = sc_.config;
+  const uint64_t k = state.step;
+  const auto now = Clock::now();
+  if (k > 0) cycle_ms_.push_back(std::chrono::duration<double, std::milli>(now - cycle_start_).count() / period_);
+  cycle_start_ = now;
+  inbox_.expect(k);
+  truth_msg_.step(k);
+  truth_msg_.time(state.time_s);
+  truth_msg_.header().stamp(bus::step_stamp(k, cfg.dt_s));
+  truth_msg_.bodies().resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) {
+    auto& b = truth_msg_.bodies()[i];
+    b.id(i);
+    b.x(state.bodies[i].x_m);
+    b.y(state.bodies[i].y_m);
+    b.z(state.bodies[i].z_m);
+    b.yaw(state.bodies[i].yaw_rad);
+  }
+  truth_->write(&truth_msg_);
+  for (int i = 0; i < n_; ++i) {
+    if (!simulated_[static_cast<std::size_t>(i)]) continue;
+    codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], sensors_msgs_[i]);
+    sensors_[i]->write(&sensors_msgs_[i]);
+  }
+  const auto resend = [this](const std::vector<int>& silent) {
+    for (int i : silent) sensors_[i]->write(&sensors_msgs_[i]);
   };
-  const sim::Lockstep::Decide ask = [&](const std::vector<world::SensorReadings>& readings,
-                                        std::vector<world::BodyCommand>& body_commands) {
-    const world::WorldState& state = core.state();
-    const uint64_t k = state.step;
-    const auto now = Clock::now();
-    if (k > 0) cycle_ms.push_back(std::chrono::duration<double, std::milli>(now - cycle_start).count() / period);
-    cycle_start = now;
-    inbox.expect(k);
-    truth_msg.step(k);
-    truth_msg.time(state.time_s);
-    truth_msg.header().stamp(bus::step_stamp(k, cfg.dt_s));
-    truth_msg.bodies().resize(n);
-    for (int i = 0; i < n; ++i) {
-      auto& b = truth_msg.bodies()[i];
-      b.id(i);
-      b.x(state.bodies[i].x_m);
-      b.y(state.bodies[i].y_m);
-      b.z(state.bodies[i].z_m);
-      b.yaw(state.bodies[i].yaw_rad);
-    }
-    truth->write(&truth_msg);
-    for (int i = 0; i < n; ++i) {
-      if (!simulated[static_cast<std::size_t>(i)]) continue;
-      fill_sensors(readings[i], k, cfg.dt_s, control_dt_s, cfg.ir.max_range_m, frame_ids[i],
-                   sensors_msgs[i]);
-      sensors[i]->write(&sensors_msgs[i]);
-    }
-    held += inbox.collect(Clock::now() + seconds(o.step_deadline_s), seconds(o.resend_after_s),
-                          resend, body_commands, stop);
-    for (const PeerChange& c : inbox.take_peer_changes())
-      if (o.on_notice) o.on_notice(peer_change_notice(c, kSilentAfterMisses, o.step_deadline_s));
-    for (int i = 0; i < n; ++i) {
-      if (!body_commands[i].held) continue;
-      auto [it, first] = held_by_robot.try_emplace(i);
-      if (first) it->second.first_held_s = state.time_s;
-      it->second.held_steps += static_cast<uint64_t>(period);
-      it->second.last_held_s = state.time_s;
-    }
-    last_control = k;
-    any_control = true;
-  };
+  held_ += inbox_.collect(Clock::now() + seconds(o_.step_deadline_s), seconds(o_.resend_after_s), resend,
+                          body_commands, stop_);
+  for (const PeerChange& c : inbox_.take_peer_changes())
+    if (o_.on_notice) o_.on_notice(peer_change_notice(c, kSilentAfterMisses, o_.step_deadline_s));
+  for (int i = 0; i < n_; ++i) {
+    if (!body_commands[i].held) continue;
+    auto [it, first] = held_by_robot_.try_emplace(i);
+    if (first) it->second.first_held_s = state.time_s;
+    it->second.held_steps += static_cast<uint64_t>(period_);
+    it->second.last_held_s = state.time_s;
+  }
+  last_control_ = k;
+  any_control_ = true;
+}
 
-  const auto wall_start = Clock::now();
+bool WorldRun::take_verdict(uint64_t k) {
+  if (!inbox_.wait_closed(last_control_, Clock::now() + seconds(o_.beacon_timeout_s), beacon_msg_, stop_)) {
+    if (stop_) return false;
+    publish_status(bus::RunPhase::kFailed, k);
+    throw std::runtime_error("the beacon service did not judge the claims of step " + std::to_string(last_control_) +
+                             " within " + std::to_string(o_.beacon_timeout_s) + " s");
+  }
+  core_.set_beacons(beacons_from(sc_, beacon_msg_, claims_accepted_, claims_rejected_));
+  return true;
+}
+
+void WorldRun::drive() {
+  const sim::Lockstep::Decide decide = [this](const std::vector<agents::SensorFrame>& frames,
+                                              std::vector<agents::BodyCommand>& commands) { ask(frames, commands); };
+  wall_start_ = Clock::now();
   for (;;) {
-    if (stop) break;
-    const uint64_t k = core.state().step;
+    if (stop_) break;
+    const uint64_t k = core_.state().step;
     // The claims of the last control step are judged before anything else depends on them.
-    if (any_control && k == last_control + 1) {
-      if (!inbox.wait_closed(last_control, Clock::now() + seconds(o.beacon_timeout_s), beacon_msg,
-                             stop)) {
-        if (stop) break;
-        publish_status(bus::RunPhase::kFailed, k);
-        throw std::runtime_error("the beacon service did not judge the claims of step " +
-                                 std::to_string(last_control) + " within " +
-                                 std::to_string(o.beacon_timeout_s) + " s");
-      }
-      core.set_beacons(beacons_from(sc, beacon_msg, claims_accepted, claims_rejected));
-    }
-    if (core.finished()) break;
-    core.step(ask);
-    const world::WorldState& state = core.state();
-    if (o.pace > 0) {
-      const auto due = wall_start + seconds(state.time_s / o.pace);
-      while (!stop && Clock::now() < due)
+    if (any_control_ && k == last_control_ + 1 && !take_verdict(k)) break;
+    if (core_.finished()) break;
+    core_.step(decide);
+    const world::WorldState& state = core_.state();
+    if (o_.pace > 0) {
+      const auto due = wall_start_ + seconds(state.time_s / o_.pace);
+      while (!stop_ && Clock::now() < due)
         std::this_thread::sleep_until(std::min(due, Clock::now() + std::chrono::milliseconds(50)));
     }
     if (state.step == 1) {
-      timing.first_step_s = std::chrono::duration<double>(Clock::now() - node_start).count();
-      timing.first_step_unix_s =
+      timing_.first_step_s = std::chrono::duration<double>(Clock::now() - node_start_).count();
+      timing_.first_step_unix_s =
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     }
-    clock_msg.clock(bus::step_stamp(state.step, cfg.dt_s));
-    clock->write(&clock_msg);
-    if (o.on_step) o.on_step(state);
-    if (o.on_progress && state.step % 250 == 0) o.on_progress(core.progress());
+    clock_msg_.clock(bus::step_stamp(state.step, sc_.config.dt_s));
+    clock_->write(&clock_msg_);
+    if (o_.on_step) o_.on_step(state);
+    if (o_.on_progress && state.step % 250 == 0) o_.on_progress(core_.progress());
   }
-  const auto wall_end = Clock::now();
-  publish_status(bus::RunPhase::kFinished, core.state().step);
+  wall_end_ = Clock::now();
+}
+
+sim::RunResult WorldRun::finish() {
+  publish_status(bus::RunPhase::kFinished, core_.state().step);
   // Every brain and the beacon stop on this sample; on a lossy link it may need a resend, which
   // only a live writer makes, so the world waits (bounded) for them to acknowledge it.
-  status->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
-  if (o.on_timing) {
-    timing.steps = core.state().step;
-    timing.resends = inbox.resends();
-    timing.loop_s = std::chrono::duration<double>(wall_end - wall_start).count();
-    if (!cycle_ms.empty()) {
-      std::sort(cycle_ms.begin(), cycle_ms.end());
-      timing.step_ms_median = cycle_ms[cycle_ms.size() / 2];
-      timing.step_ms_p99 = cycle_ms[std::min(cycle_ms.size() - 1, cycle_ms.size() * 99 / 100)];
+  status_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  const double loop_s = std::chrono::duration<double>(wall_end_ - wall_start_).count();
+  if (o_.on_timing) {
+    timing_.steps = core_.state().step;
+    timing_.resends = inbox_.resends();
+    timing_.loop_s = loop_s;
+    if (!cycle_ms_.empty()) {
+      std::sort(cycle_ms_.begin(), cycle_ms_.end());
+      timing_.step_ms_median = cycle_ms_[cycle_ms_.size() / 2];
+      timing_.step_ms_p99 = cycle_ms_[std::min(cycle_ms_.size() - 1, cycle_ms_.size() * 99 / 100)];
     }
-    o.on_timing(timing);
+    o_.on_timing(timing_);
   }
-
-  sim::RunResult r =
-      core.result("distributed", std::chrono::duration<double>(wall_end - wall_start).count());
-  r.claims_accepted = claims_accepted;
-  r.claims_rejected = claims_rejected;
-  r.held_commands = held;
-  r.rejected_commands = inbox.rejected();
-  RunLosses losses{held, {}, r.rejected_commands, inbox.foreign(), inbox.conflicting(), inbox.other_run(), inbox.other_run_beacons()};
-  losses.late_claims = inbox.latest_beacons().claims_late();
-  for (auto& [id, h] : held_by_robot) {
+  sim::RunResult r = core_.result("distributed", loop_s);
+  r.claims_accepted = claims_accepted_;
+  r.claims_rejected = claims_rejected_;
+  r.held_commands = held_;
+  r.rejected_commands = inbox_.rejected();
+  RunLosses losses{held_, {}, r.rejected_commands, inbox_.foreign(), inbox_.conflicting(), inbox_.other_run(),
+                   inbox_.other_run_beacons()};
+  losses.late_claims = inbox_.latest_beacons().claims_late();
+  for (auto& [id, h] : held_by_robot_) {
     h.id = id;
     r.held_robots.push_back(h);
     losses.held_ids.push_back(id);
   }
   r.incomplete_reason = incomplete_reason(losses);
   r.complete = r.incomplete_reason.empty();
-  if (o.on_commands) {
-    const auto by = inbox.rejected_by();
-    o.on_commands({by[static_cast<std::size_t>(bus::CommandVerdict::kBadStamp)],
-                   by[static_cast<std::size_t>(bus::CommandVerdict::kNonFinite)],
-                   by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox.stale()});
+  if (o_.on_commands) {
+    const auto by = inbox_.rejected_by();
+    o_.on_commands({by[static_cast<std::size_t>(bus::CommandVerdict::kBadStamp)],
+                    by[static_cast<std::size_t>(bus::CommandVerdict::kNonFinite)],
+                    by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox_.stale()});
   }
   return r;
+}
+
+}  // namespace
+
+sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
+                         const std::atomic<bool>& stop) {
+  WorldRun run(trial, run_hash, o, stop);
+  run.await_swarm();
+  run.drive();
+  return run.finish();
 }
 
 }  // namespace levyswarm::world_node

@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "levyswarm/sim/embedded_run.h"
+#include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/participant.h"
 
 namespace levyswarm::world_node {
 
 /// The discovery barrier timed out (its message names who is missing); levyswarm-world exits
 /// with bus::kExitDiscoveryFailed for it.
-struct DiscoveryFailed : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct DiscoveryFailed : bus::ExitError {
+  explicit DiscoveryFailed(const std::string& what) : bus::ExitError(bus::kExitDiscoveryFailed, what) {}
 };
 
 /// Wall-clock timing of one run of the world, for benchmarks (never part of the result).

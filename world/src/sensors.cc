@@ -166,7 +166,7 @@ void grow(std::vector<double>& v, size_t n) {
 
 void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
                const IrLayout& layout, const CellGrid& grid, int i, Scratch& s,
-               SensorReadings& out) {
+               SensorFrame& out) {
   const ScenarioConfig& c = sc.config;
   const internal::Physics& ph = state.physics();
   const BodyState& me = state.bodies[i];
@@ -175,7 +175,7 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
   const double cy = std::cos(me.yaw_rad);
   const double sy = std::sin(me.yaw_rad);
 
-  out.robot_id = i;
+  out.ir_max_range_m = max_range;
   out.step = state.step;
   out.time_s = state.time_s;
   out.beacons.clear();
@@ -379,7 +379,7 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
 }  // namespace
 
 void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
-               std::vector<SensorReadings>& out, int thread_count) {
+               std::vector<SensorFrame>& out, int thread_count) {
   assert(thread_count >= 1);
   if (state.underwater()) {
     out.resize(state.bodies.size());
@@ -411,7 +411,7 @@ void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSe
 }
 
 void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
-           int robot_index, SensorReadings& out) {
+           int robot_index, SensorFrame& out) {
   assert(robot_index >= 0 && robot_index < static_cast<int>(state.bodies.size()));
   if (state.underwater()) return internal::sense_underwater(scenario, state, beacons, robot_index, out);
   const IrLayout layout = make_layout(scenario.config.ir);

@@ -15,12 +15,6 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-void require(bool ok, const std::string& field, const std::string& allowed) {
-  if (!ok) throw std::invalid_argument(field + " is out of range: " + allowed);
-}
-
-bool positive(double v) { return v > 0.0 && std::isfinite(v); }
-bool non_negative(double v) { return v >= 0.0 && std::isfinite(v); }
 
 // Row-major rotation matrix of a unit quaternion (w, x, y, z): world = R body.
 struct Rot {
@@ -82,61 +76,6 @@ double vertical_half_extent(const VehicleConfig& v, const Rot& r) {
 double clamp_abs(double v, double limit) { return std::clamp(v, -limit, limit); }
 
 }  // namespace
-
-void VehicleConfig::validate(const std::string& p) const {
-  require(positive(length_m) && length_m <= 100.0, p + "length_m", "(0, 100]");
-  require(positive(width_m) && width_m <= 100.0, p + "width_m", "(0, 100]");
-  require(positive(height_m) && height_m <= 100.0, p + "height_m", "(0, 100]");
-  require(positive(mass_kg), p + "mass_kg", "> 0");
-  require(positive(volume_m3), p + "volume_m3", "> 0");
-  for (int i = 0; i < 3; ++i) {
-    require(positive(inertia_kgm2[i]), p + "inertia_kgm2[" + std::to_string(i) + "]", "> 0");
-    require(std::isfinite(cob_m[i]), p + "cob_m[" + std::to_string(i) + "]", "finite");
-  }
-  for (int i = 0; i < 6; ++i) {
-    const std::string k = "[" + std::to_string(i) + "]";
-    require(non_negative(added_mass[i]), p + "added_mass" + k, ">= 0");
-    require(non_negative(linear_damping[i]), p + "linear_damping" + k, ">= 0");
-    require(non_negative(quadratic_damping[i]), p + "quadratic_damping" + k, ">= 0");
-  }
-  require(non_negative(thrusters.max_surge_n), p + "thrusters.max_surge_n", ">= 0");
-  require(non_negative(thrusters.max_heave_n), p + "thrusters.max_heave_n", ">= 0");
-  require(non_negative(thrusters.max_yaw_nm), p + "thrusters.max_yaw_nm", ">= 0");
-  require(non_negative(thrusters.response_time_s), p + "thrusters.response_time_s", ">= 0");
-  require(non_negative(thrusters.speed_gain_per_s), p + "thrusters.speed_gain_per_s", ">= 0");
-}
-
-void WaterConfig::validate(const std::string& p) const {
-  require(positive(density_kgpm3), p + "density_kgpm3", "> 0");
-  require(non_negative(gravity_mps2), p + "gravity_mps2", ">= 0");
-  for (int i = 0; i < 3; ++i)
-    require(std::isfinite(current.uniform_mps[i]) && std::abs(current.uniform_mps[i]) <= 10.0,
-            p + "current.uniform_mps[" + std::to_string(i) + "]", "[-10, 10] m/s");
-  require(non_negative(current.gauss_markov_stddev_mps) && current.gauss_markov_stddev_mps <= 10,
-          p + "current.gauss_markov_stddev_mps", "[0, 10] m/s");
-  require(positive(current.gauss_markov_time_s), p + "current.gauss_markov_time_s", "> 0");
-  require(substeps >= 1 && substeps <= 1000, p + "substeps", "[1, 1000]");
-}
-
-VehicleConfig swarm_auv() { return VehicleConfig{}; }
-
-VehicleConfig bluerov2_heavy() {
-  VehicleConfig v;
-  v.name = "bluerov2-heavy";
-  v.hull = HullShape::kBox;
-  v.length_m = 0.457;  // Blue Robotics' published frame: 457 x 575 x 254 mm (heavy)
-  v.width_m = 0.575;
-  v.height_m = 0.254;
-  v.mass_kg = 13.5;
-  v.volume_m3 = 0.0134;
-  v.inertia_kgm2 = {0.26, 0.23, 0.37};
-  v.cob_m = {0.0, 0.0, 0.01};  // NED r_b = (0, 0, -0.01): 1 cm above the CG
-  v.added_mass = {6.36, 7.12, 18.68, 0.189, 0.135, 0.222};
-  v.linear_damping = {13.7, 0.0, 33.0, 0.0, 0.8, 0.0};
-  v.quadratic_damping = {141.0, 217.0, 190.0, 1.19, 0.47, 1.5};
-  v.thrusters = {80.0, 80.0, 20.0, 0.1, 4.0};
-  return v;
-}
 
 double submerged_volume_fraction(HullShape hull, double s) {
   if (!(s > 0.0)) return 0.0;

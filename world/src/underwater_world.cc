@@ -149,11 +149,11 @@ void step_underwater(const Scenario& sc, WorldState& state, std::span<const Body
 }
 
 void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
-                      int robot, SensorReadings& out) {
+                      int robot, SensorFrame& out) {
   const auto& c = sc.config;
   const Underwater& w = state.water();
   const BodyState& b = state.bodies[robot];
-  out.robot_id = robot;
+  out.ir_max_range_m = c.ir.max_range_m;
   out.step = state.step;
   out.time_s = state.time_s;
   Rng rng = stream(sc.seed, "world/underwater_sensing", robot, state.step);

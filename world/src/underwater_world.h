@@ -46,7 +46,7 @@ void step_underwater(const Scenario& scenario, WorldState& state,
 
 /// sense() for the underwater world.
 void sense_underwater(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
-                      int robot, SensorReadings& out);
+                      int robot, SensorFrame& out);
 
 /// Half of a level hull's vertical extent, in metres.
 double hull_half_height(const VehicleConfig& v);

@@ -24,7 +24,7 @@
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 namespace levyswarm {
 namespace {
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
   double seconds = 10;
   bo.name = "intruder";
   Probe probe;
-  sim::add_bus_flags(app, bo);
+  process::add_bus_flags(app, bo);
   app.add_option("--enclave", bo.name, "participant name (the enclave used with --security)");
   app.add_option("--participant-id", bo.participant_id,
                  "RTPS participant id (default 3: between the launcher's and the first agent's)");
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
                "send only bad commands (NaN, Inf, huge, bad stamp, stale) and claims for an "
                "unknown robot");
   CLI11_PARSE(app, argc, argv);
-  const auto& stop = sim::install_stop_signals();
+  const auto& stop = process::install_stop_signals();
   std::string participant = "created", writer = "created", reader = "created";
   std::unique_ptr<bus::Participant> p;
   try {

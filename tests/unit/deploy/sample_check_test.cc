@@ -130,3 +130,34 @@ TEST(RunStatus, AnotherRunsWorldAfterOursIsIgnored) {
 
 }  // namespace
 }  // namespace levyswarm::bus
+
+namespace levyswarm::bus {
+namespace {
+
+TEST(ParticipantNames, AnAgentsNameSaysWhichRobotsItHosts) {
+  EXPECT_EQ(agent_participant_name(3, 3), "agent_3");
+  EXPECT_EQ(agent_participant_name(0, 49), "agent_0-49");
+  EXPECT_EQ(agent_robots_of(agent_participant_name(3, 3)), (std::pair<int32_t, int32_t>{3, 3}));
+  EXPECT_EQ(agent_robots_of(agent_participant_name(10, 19)), (std::pair<int32_t, int32_t>{10, 19}));
+  for (const char* other : {"world", "beacon", "agent_", "agent_x", "agent_3-", "agent_5-2", "agent_-1",
+                            "agent_3-4x", "agent_3x", "bridge_3", "xagent_3"})
+    EXPECT_FALSE(agent_robots_of(other)) << other;
+}
+
+TEST(ParticipantNames, EveryRoleHasItsOwnNameAndId) {
+  EXPECT_EQ(identity_of(Role::kWorld).name, "world");
+  EXPECT_EQ(identity_of(Role::kWorld).participant_id, kWorldParticipantId);
+  EXPECT_EQ(identity_of(Role::kBeacon).participant_id, kBeaconParticipantId);
+  const auto agent = identity_of(Role::kAgent, 20, 29);
+  EXPECT_EQ(agent.name, "agent_20-29");
+  EXPECT_EQ(agent.participant_id, kFirstAgentParticipantId + 20);
+  EXPECT_EQ(agent_robots_of(agent.name), (std::pair<int32_t, int32_t>{20, 29}));
+  EXPECT_EQ(identity_of(Role::kBridge, 3).name, "bridge_3");
+  EXPECT_EQ(identity_of(Role::kBridge, 3).participant_id, kLastBridgeParticipantId - 3);
+  // Never into the agents' ids (counting up from kFirstAgentParticipantId).
+  EXPECT_EQ(identity_of(Role::kBridge, 500).participant_id, kFirstAgentParticipantId - 1);
+  EXPECT_FALSE(agent_robots_of(identity_of(Role::kBridge, 3).name));
+}
+
+}  // namespace
+}  // namespace levyswarm::bus

@@ -1,12 +1,12 @@
 levyswarm_add_test(NAME stats_test SOURCES stats_test.cc LIBS levyswarm::stats)
 levyswarm_add_test(NAME experiment_theory_test SOURCES experiment_theory_test.cc LIBS levyswarm::stats)
 levyswarm_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
-                   LIBS levyswarm::experiment nlohmann_json::nlohmann_json yaml-cpp)
+                   LIBS levyswarm::experiment_runner nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(experiment_config_test PRIVATE LEVYSWARM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 levyswarm_add_test(NAME reproduce_test SOURCES reproduce_test.cc
-                   LIBS levyswarm::experiment nlohmann_json::nlohmann_json)
+                   LIBS levyswarm::experiment_runner nlohmann_json::nlohmann_json)
 target_compile_definitions(reproduce_test PRIVATE LEVYSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-levyswarm_add_test(NAME report_test SOURCES report_test.cc LIBS levyswarm::experiment nlohmann_json::nlohmann_json)
+levyswarm_add_test(NAME report_test SOURCES report_test.cc LIBS levyswarm::experiment_runner nlohmann_json::nlohmann_json)
 # The survival statistics against statsmodels: a small driver prints the C++ results, a python
 # script computes statsmodels' and compares (needs /usr/bin/python3 with statsmodels).
 add_executable(survival_dump survival_dump.cc)

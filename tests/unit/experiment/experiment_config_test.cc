@@ -45,7 +45,7 @@ TEST(ExperimentConfig, Fig8IsPairedAcrossStrategies) {
   EXPECT_EQ(keys.size(), trials.size()) << "trial keys must be unique (one file each)";
   EXPECT_EQ(seeds_lp.size(), 20u);
   EXPECT_EQ(seeds_lp, seeds_fl);
-  const sim::RunOverrides o = trial_overrides(s, trials[0]);
+  const config::RunOverrides o = trial_overrides(s, trials[0]);
   EXPECT_EQ(*o.robots, 10);
   EXPECT_EQ(*o.targets, 1);
   EXPECT_EQ(*o.max_time_s, 3600.0);

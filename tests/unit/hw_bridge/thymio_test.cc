@@ -247,7 +247,7 @@ TEST(ThymioDriver, FindsItsVariablesInTheNodeDescription) {
   EXPECT_EQ(dut.failsafe().first_free, FakeNode::kFree);
   EXPECT_EQ(node.memory(FakeNode::kLeft), 0);  // connect stops the robot
   EXPECT_EQ(node.memory(FakeNode::kTimerPeriod), c.failsafe_tick_ms);  // the program's init ran
-  BodyReading r;
+  SensorFrame r;
   ASSERT_TRUE(dut.read(r, 1.0)) << dut.last_error();
   ASSERT_EQ(r.ir_ranges_m.size(), 7u);
   EXPECT_DOUBLE_EQ(r.ir_ranges_m[2], 0.01);            // 4450: the last calibration point
@@ -281,7 +281,7 @@ TEST(ThymioDriver, TheRobotStopsItselfWhenTheHeartbeatStops) {
   BodyCommand k;
   k.linear_mps = 0.08;  // 200 units
   ASSERT_TRUE(dut.write(k));
-  BodyReading r;
+  SensorFrame r;
   ASSERT_TRUE(dut.read(r, 1.0));
   // The bridge goes silent (killed): the robot's own ticks, counted by the test, stop it.
   for (int i = 0; i < 5; ++i) {
@@ -305,7 +305,7 @@ TEST(ThymioDriver, NoticesWhenAnotherProgramReplacesTheFailsafe) {
   c.port = node.port();
   ThymioDriver dut(c);
   ASSERT_TRUE(dut.connect(2.0)) << dut.last_error();
-  BodyReading r;
+  SensorFrame r;
   ASSERT_TRUE(dut.read(r, 1.0)) << dut.last_error();
   node.replace_program();
   bool failed = false;

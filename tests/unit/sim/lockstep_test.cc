@@ -23,8 +23,8 @@ TEST(Lockstep, DecideIsAskedAtControlStepsOnlyWithTheStateOfThatStep) {
   const Trial trial = small_trial(3);
   Lockstep dut(trial);
   std::vector<uint64_t> asked;
-  const Lockstep::Decide decide = [&](const std::vector<world::SensorReadings>& readings,
-                                      std::vector<world::BodyCommand>& commands) {
+  const Lockstep::Decide decide = [&](const std::vector<agents::SensorFrame>& readings,
+                                      std::vector<agents::BodyCommand>& commands) {
     asked.push_back(dut.state().step);
     EXPECT_EQ(readings.size(), 3u);
     EXPECT_EQ(commands.size(), 3u);
@@ -38,12 +38,12 @@ TEST(Lockstep, DecideIsAskedAtControlStepsOnlyWithTheStateOfThatStep) {
 TEST(Lockstep, CommandsHoldBetweenControlSteps) {
   const Trial trial = small_trial(4);
   Lockstep moving(trial), still(trial);
-  const Lockstep::Decide go = [](const std::vector<world::SensorReadings>&,
-                                 std::vector<world::BodyCommand>& commands) {
+  const Lockstep::Decide go = [](const std::vector<agents::SensorFrame>&,
+                                 std::vector<agents::BodyCommand>& commands) {
     for (auto& c : commands) c.linear_mps = 0.2;
   };
-  const Lockstep::Decide stop = [](const std::vector<world::SensorReadings>&,
-                                   std::vector<world::BodyCommand>&) {};
+  const Lockstep::Decide stop = [](const std::vector<agents::SensorFrame>&,
+                                   std::vector<agents::BodyCommand>&) {};
   for (int i = 0; i < 4; ++i) {
     moving.step(go);
     still.step(stop);
@@ -59,7 +59,7 @@ TEST(Lockstep, ClaimsAreJudgedAgainstTheGroundTruthOfTheirStep) {
   const Trial trial = small_trial(1);
   Lockstep dut(trial);
   // A robot far from every target claims one: rejected, counted, not found.
-  dut.step([&](const std::vector<world::SensorReadings>&, std::vector<world::BodyCommand>&) {
+  dut.step([&](const std::vector<agents::SensorFrame>&, std::vector<agents::BodyCommand>&) {
     dut.claim(0, 0);
   });
   EXPECT_FALSE(dut.beacons().targets()[0].found);
@@ -71,8 +71,8 @@ TEST(Lockstep, ClaimsAreJudgedAgainstTheGroundTruthOfTheirStep) {
 TEST(Lockstep, TheTimeLimitFinishesTheRun) {
   const Trial trial = small_trial(1);
   Lockstep dut(trial);
-  const Lockstep::Decide none = [](const std::vector<world::SensorReadings>&,
-                                   std::vector<world::BodyCommand>&) {};
+  const Lockstep::Decide none = [](const std::vector<agents::SensorFrame>&,
+                                   std::vector<agents::BodyCommand>&) {};
   uint64_t steps = 0;
   while (!dut.finished()) {
     dut.step(none);
@@ -93,13 +93,13 @@ TEST(Lockstep, TheEmbeddedRunIsThisCoreDrivenByTheControllers) {
   std::vector<Rng> rngs;
   for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
   while (!dut.finished())
-    dut.step([&](const std::vector<world::SensorReadings>& readings,
-                 std::vector<world::BodyCommand>& commands) {
+    dut.step([&](const std::vector<agents::SensorFrame>& readings,
+                 std::vector<agents::BodyCommand>& commands) {
       for (int i = 0; i < n; ++i) {
-        const auto cmd = agents::step(trial.controller, brains[i],
-                                      to_frame(readings[i], trial.scenario.config.ir.max_range_m),
-                                      dut.control_dt_s(), rngs[i]);
-        commands[i] = to_body_command(cmd);
+        EXPECT_EQ(readings[i].dt_s, dut.control_dt_s());
+        EXPECT_EQ(readings[i].ir_max_range_m, trial.scenario.config.ir.max_range_m);
+        const auto cmd = agents::step(trial.controller, brains[i], readings[i], readings[i].dt_s, rngs[i]);
+        commands[i] = cmd;
         if (cmd.claim_target) dut.claim(i, *cmd.claim_target);
       }
     });

@@ -95,13 +95,13 @@ std::vector<Rock> rocks(const Scenario& sc) {
   return out;
 }
 
-std::set<int> neighbour_ids(const SensorReadings& r) {
+std::set<int> neighbour_ids(const SensorFrame& r) {
   std::set<int> ids;
   for (const auto& nb : r.neighbours) ids.insert(nb.id);
   return ids;
 }
 
-std::set<int> beacon_ids(const SensorReadings& r, bool repelling) {
+std::set<int> beacon_ids(const SensorFrame& r, bool repelling) {
   std::set<int> ids;
   for (const auto& b : r.beacons)
     if (b.repelling == repelling) ids.insert(b.target_id);
@@ -127,7 +127,7 @@ TEST(LineOfSight, NeighboursAndTargetsAgreeWithABruteForceOverEveryShape) {
     const Scenario blind = build_scenario(random_planar(false), seed);
     const WorldState state = init_state(sc);
     const BeaconSet beacons = make_beacons(sc);
-    std::vector<SensorReadings> seen, all;
+    std::vector<SensorFrame> seen, all;
     sense_all(sc, state, beacons, seen, 2);
     sense_all(blind, state, beacons, all);
     const std::vector<Rock> shapes = planar_shapes(sc);
@@ -185,7 +185,7 @@ TEST(LineOfSight, AFoundTargetsPheromoneIsHeardThroughObstacles) {
     const BeaconSet unfound = make_beacons(sc);
     for (const Target& t : unfound.targets())
       ASSERT_EQ(beacons.claim(0, t.id, t.x_m, t.y_m, 1, 0.032, 1.0), ClaimResult::kAccepted);
-    std::vector<SensorReadings> out;
+    std::vector<SensorFrame> out;
     sense_all(sc, state, beacons, out);
     int through = 0;
     for (size_t i = 0; i < state.bodies.size(); ++i) {
@@ -227,12 +227,12 @@ Obstacle pole(double x, double y, double r) {
   return o;
 }
 
-std::vector<SensorReadings> read_all(const ScenarioConfig& c, const BeaconSet* beacons = nullptr,
+std::vector<SensorFrame> read_all(const ScenarioConfig& c, const BeaconSet* beacons = nullptr,
                                      double time_s = 0.0) {
   const Scenario sc = build_scenario(c, 1);
   WorldState state = init_state(sc);
   state.time_s = time_s;
-  std::vector<SensorReadings> out;
+  std::vector<SensorFrame> out;
   sense_all(sc, state, beacons ? *beacons : make_beacons(sc), out);
   return out;
 }
@@ -325,7 +325,7 @@ TEST(LineOfSight3D, ARockHidesAuvsBelowItsTopButNotAbove) {
   Obstacle rock = box(5.5, 10, 0.2, 1.0);
   rock.height_m = 3.0;  // seabed at -10: top at -7
   auto sees = [](const ScenarioConfig& c) {
-    std::vector<SensorReadings> r;
+    std::vector<SensorFrame> r;
     const Scenario sc = build_scenario(c, 1);
     sense_all(sc, init_state(sc), make_beacons(sc), r);
     return !r[0].neighbours.empty();
@@ -350,7 +350,7 @@ TEST(LineOfSight3D, ARockHidesATargetButNotItsPheromone) {
   const Scenario sc = build_scenario(c, 1);
   const WorldState state = init_state(sc);
   BeaconSet beacons = make_beacons(sc);
-  SensorReadings r;
+  SensorFrame r;
   sense(sc, state, beacons, 0, r);
   EXPECT_TRUE(r.beacons.empty());
   c.targets.line_of_sight = false;
@@ -378,7 +378,7 @@ TEST(LineOfSight3D, RangingAgreesWithADenseSamplingOfEverySegment) {
     c.underwater.max_rock_height_m = 3.5;
     const Scenario sc = build_scenario(c, seed);
     const WorldState state = init_state(sc);
-    std::vector<SensorReadings> out;
+    std::vector<SensorFrame> out;
     sense_all(sc, state, make_beacons(sc), out);
     const std::vector<Rock> shapes = rocks(sc);
     int hidden = 0, visible = 0, grazing = 0;
@@ -422,13 +422,13 @@ uint64_t trace(const ScenarioConfig& c, uint64_t seed, int steps) {
   WorldState state = init_state(sc);
   BeaconSet beacons = make_beacons(sc);
   Rng rng = Rng::for_stream(seed, "test/trace");
-  std::vector<SensorReadings> out;
+  std::vector<SensorFrame> out;
   std::vector<BodyCommand> commands(sc.robot_starts.size());
   uint64_t h = 0;
   for (int k = 0; k < steps; ++k) {
     sense_all(sc, state, beacons, out);
     for (size_t i = 0; i < out.size(); ++i) {
-      const SensorReadings& r = out[i];
+      const SensorFrame& r = out[i];
       for (double d : r.ir_ranges_m) mixd(h, d);
       for (const auto& nb : r.neighbours) {
         mix(h, static_cast<uint64_t>(nb.id));

@@ -15,8 +15,8 @@ using Clock = LockstepInbox::Clock;
 using std::chrono::milliseconds;
 using Verdict = bus::CommandVerdict;
 
-world::BodyCommand forward(double v) {
-  world::BodyCommand c;
+agents::BodyCommand forward(double v) {
+  agents::BodyCommand c;
   c.linear_mps = v;
   return c;
 }
@@ -50,7 +50,7 @@ TEST(LockstepInbox, EveryAnswerInEndsTheWaitAtOnce) {
   dut.expect(3);
   dut.offer(0, Verdict::kAccepted, 3, forward(0.1));
   dut.offer(1, Verdict::kAccepted, 3, forward(0.2));
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   const auto start = Clock::now();
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
   EXPECT_LT(seconds_since(start), 1.0);
@@ -65,7 +65,7 @@ TEST(LockstepInbox, ASilentRobotIsHeldAtTheDeadline) {
   std::atomic<bool> stop{false};
   dut.expect(0);
   dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
-  std::vector<world::BodyCommand> out(2, forward(9.0));
+  std::vector<agents::BodyCommand> out(2, forward(9.0));
   const auto start = Clock::now();
   EXPECT_EQ(dut.collect(Clock::now() + milliseconds(100), milliseconds(5000), kNoResend, out, stop), 1u);
   const double waited = seconds_since(start);
@@ -84,7 +84,7 @@ TEST(LockstepInbox, SilentRobotsAreResentToOnTheDoublingSchedule) {
   dut.offer(0, Verdict::kAccepted, 7, forward(0.3));
   std::vector<Clock::time_point> calls;
   const auto start = Clock::now();
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   // Resends at >= 20, +40, +80, +160 ms (300 ms in all); a fifth would come after 620 ms.
   dut.collect(start + milliseconds(350), milliseconds(20),
               [&](const std::vector<int>& silent) {
@@ -107,7 +107,7 @@ TEST(LockstepInbox, AnAnswerToAResentFrameEndsTheWait) {
   dut.expect(2);
   dut.offer(0, Verdict::kAccepted, 2, forward(0.3));
   int resends = 0;
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   const auto start = Clock::now();
   const uint64_t held = dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(10),
                                     [&](const std::vector<int>&) {
@@ -128,7 +128,7 @@ TEST(LockstepInbox, ARobotWhoseCommandWriterIsGoneIsHeldWithoutWaiting) {
   dut.set_cmd_matched(1, 0);
   dut.expect(0);
   dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   const auto start = Clock::now();
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 1u);
   EXPECT_LT(seconds_since(start), 5.0);
@@ -144,7 +144,7 @@ TEST(LockstepInbox, ARejectedAnswerToTheOpenStepHoldsTheRobotAndIsCounted) {
   dut.expect(4);
   dut.offer(0, Verdict::kAccepted, 4, forward(0.3));
   dut.offer(1, Verdict::kNonFinite, 4, forward(0.5));
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   const auto start = Clock::now();
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 1u);
   EXPECT_LT(seconds_since(start), 5.0);
@@ -163,7 +163,7 @@ TEST(LockstepInbox, CommandsForAnotherStepAndDuplicatesAreStale) {
   dut.offer(0, Verdict::kAccepted, 5, forward(0.2));
   dut.offer(0, Verdict::kAccepted, 5, forward(0.7));  // a second answer
   dut.offer(1, Verdict::kAccepted, 5, forward(0.3));
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
   EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.2);
   EXPECT_EQ(dut.stale(), 2u);
@@ -179,7 +179,7 @@ TEST(LockstepInbox, ARealRobotsStandInIsNeitherWaitedForNorHeld) {
   EXPECT_TRUE(dut.missing_robots().empty());
   dut.expect(0);
   dut.offer(0, Verdict::kAccepted, 0, forward(0.3));
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
   EXPECT_FALSE(out[1].held);
 }
@@ -263,7 +263,7 @@ using Kind = PeerChange::Kind;
 
 // One control step in which only robot 0 answers (at once); returns how many were held.
 uint64_t step_without_robot_1(LockstepInbox& dut, uint64_t k, Clock::duration deadline,
-                              std::vector<world::BodyCommand>& out) {
+                              std::vector<agents::BodyCommand>& out) {
   std::atomic<bool> stop{false};
   dut.expect(k);
   dut.offer(0, Verdict::kAccepted, k, forward(0.1));
@@ -273,7 +273,7 @@ uint64_t step_without_robot_1(LockstepInbox& dut, uint64_t k, Clock::duration de
 TEST(LockstepInbox, AMatchedRobotSilentForThreeStepsIsNoLongerWaitedFor) {
   LockstepInbox dut({true, true});
   match_both(dut);
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   for (uint64_t k = 0; k < 3; ++k) {
     EXPECT_TRUE(dut.take_peer_changes().empty()) << "step " << k;
     const auto start = Clock::now();
@@ -298,7 +298,7 @@ TEST(LockstepInbox, AMatchedRobotSilentForThreeStepsIsNoLongerWaitedFor) {
 TEST(LockstepInbox, ASilentRobotThatAnswersTheOpenStepIsWaitedForAgain) {
   LockstepInbox dut({true, true}, 1, 2);
   match_both(dut);
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   step_without_robot_1(dut, 0, milliseconds(50), out);
   step_without_robot_1(dut, 1, milliseconds(50), out);
   ASSERT_EQ(dut.take_peer_changes().size(), 1u);
@@ -322,7 +322,7 @@ TEST(LockstepInbox, MissesNotInARowNeverSilenceARobot) {
   LockstepInbox dut({true, true});
   match_both(dut);
   std::atomic<bool> stop{false};
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   for (uint64_t k = 0; k < 8; ++k) {
     if (k % 2 == 0) {
       step_without_robot_1(dut, k, milliseconds(20), out);
@@ -339,7 +339,7 @@ TEST(LockstepInbox, MissesNotInARowNeverSilenceARobot) {
 TEST(LockstepInbox, ASilentRobotWithANewCommandWriterIsWaitedForAgain) {
   LockstepInbox dut({true, true});
   match_both(dut);
-  std::vector<world::BodyCommand> out(2);
+  std::vector<agents::BodyCommand> out(2);
   for (uint64_t k = 0; k < 3; ++k) step_without_robot_1(dut, k, milliseconds(20), out);
   ASSERT_EQ(dut.take_peer_changes().size(), 1u);
   dut.set_cmd_matched(1, 2);  // the real agent beside a writer that never delivers
@@ -363,7 +363,7 @@ TEST(LockstepInbox, AStepWithADeadRobotEndsOnTheLastAnswerNotOnATimer) {
     dut.offer(0, Verdict::kAccepted, 0, forward(0.1));
     dut.offer(2, Verdict::kAccepted, 0, forward(0.1));
   });
-  std::vector<world::BodyCommand> out(3);
+  std::vector<agents::BodyCommand> out(3);
   const auto start = Clock::now();
   // No resend for 5 s: only the last answer's wake-up can end the wait early.
   EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 1u);

@@ -271,9 +271,9 @@ TEST(BuildScenario, RobotsStartOutOfEveryTargetsSensingRange) {
       EXPECT_GT(nearest_target(sc, p), c.targets.sensing_range_m) << "seed " << seed;
     }
     // So no robot hears an unfound target at time 0.
-    std::vector<SensorReadings> readings;
+    std::vector<SensorFrame> readings;
     sense_all(sc, init_state(sc), make_beacons(sc), readings);
-    for (const auto& r : readings) EXPECT_TRUE(r.beacons.empty()) << "robot " << r.robot_id;
+    for (std::size_t i = 0; i < readings.size(); ++i) EXPECT_TRUE(readings[i].beacons.empty()) << "robot " << i;
   }
 }
 

@@ -19,9 +19,9 @@ constexpr double kTol = 1e-9;
 
 using levyswarm::testing::crafted;
 
-SensorReadings read(const Scenario& sc, const WorldState& state, int i,
+SensorFrame read(const Scenario& sc, const WorldState& state, int i,
                     const BeaconSet& beacons = BeaconSet()) {
-  std::vector<SensorReadings> all;
+  std::vector<SensorFrame> all;
   sense_all(sc, state, beacons, all);
   return all.at(i);
 }
@@ -29,7 +29,7 @@ SensorReadings read(const Scenario& sc, const WorldState& state, int i,
 TEST(IrSensors, FacingAWallReadsTheDistanceFromTheSurface) {
   // Wall surface at x = 20; centre 0.3 m away: the front sensor reads 0.3 - 0.15.
   const Scenario sc = build_scenario(crafted({{19.7, 10, 0}}), 1);
-  const SensorReadings r = read(sc, init_state(sc), 0);
+  const SensorFrame r = read(sc, init_state(sc), 0);
   ASSERT_EQ(r.ir_ranges_m.size(), 6u);
   EXPECT_NEAR(r.ir_ranges_m[0], 0.15, kTol);
   // 60 deg sensors: mount at (19.7 + 0.075, 10 +- 0.13), best ray at 60 - 14.3 deg.
@@ -42,7 +42,7 @@ TEST(IrSensors, FacingAWallReadsTheDistanceFromTheSurface) {
 
 TEST(IrSensors, NothingIsSeenBeyondMaxRange) {
   const Scenario sc = build_scenario(crafted({{19.4, 10, 0}}), 1);  // 0.45 m from the surface
-  const SensorReadings r = read(sc, init_state(sc), 0);
+  const SensorFrame r = read(sc, init_state(sc), 0);
   for (double range : r.ir_ranges_m) EXPECT_EQ(range, 0.4);
 }
 
@@ -54,7 +54,7 @@ TEST(IrSensors, AnObstacleOnTheLeftIsSeenBy60And120DegreeSensors) {
   wall.half_x_m = 2;
   wall.half_y_m = 0.1;
   const Scenario sc = build_scenario(crafted({{10, 10, 0}}, {wall}), 1);
-  const SensorReadings r = read(sc, init_state(sc), 0);
+  const SensorFrame r = read(sc, init_state(sc), 0);
   const double oy = 10 + 0.15 * std::sin(kPi / 3);
   const double expected = (10.4 - oy) / std::sin(kPi / 3 + 0.25);
   EXPECT_NEAR(r.ir_ranges_m[1], expected, kTol);
@@ -70,7 +70,7 @@ TEST(IrSensors, SeeCylindersAndOtherRobotsButNotTargets) {
   pole.radius_m = 0.2;
   const Scenario sc = build_scenario(
       crafted({{10, 10, kPi / 2}, {10, 10.5, 0}}, {pole}, {{11, 10, 0}}), 1);
-  const SensorReadings r = read(sc, init_state(sc), 0);
+  const SensorFrame r = read(sc, init_state(sc), 0);
   EXPECT_NEAR(r.ir_ranges_m[0], 0.5 - 0.3, kTol);        // the robot ahead
   EXPECT_NEAR(r.ir_ranges_m[3], 0.5 - 0.2 - 0.15, kTol); // the pole behind
   EXPECT_EQ(r.ir_ranges_m[5], 0.4);                      // the target on the right is no body
@@ -104,7 +104,7 @@ TEST(IrSensors, ReadOtherRobotsAsABruteForceRayCastDoes) {
     c.robot.wheel_base_m = 1.5 * radius;
     c.obstacles.clearance_m = 2 * radius;
     const Scenario sc = build_scenario(c, 1);
-    std::vector<SensorReadings> all;
+    std::vector<SensorFrame> all;
     sense_all(sc, init_state(sc), BeaconSet(), all);
     const auto& ir = c.ir;
     int hits = 0;
@@ -134,7 +134,7 @@ TEST(IrSensors, ReadOtherRobotsAsABruteForceRayCastDoes) {
 TEST(NeighbourSensor, ReportsExactRangeAndBearingWithinRange) {
   const Scenario sc = build_scenario(
       crafted({{5, 5, kPi / 2}, {6, 5, 0}, {5, 6.4, 0}, {5, 3.4, 0}, {4, 4, 0}}), 1);
-  SensorReadings r = read(sc, init_state(sc), 0);
+  SensorFrame r = read(sc, init_state(sc), 0);
   std::sort(r.neighbours.begin(), r.neighbours.end(),
             [](const auto& a, const auto& b) { return a.id < b.id; });
   ASSERT_EQ(r.neighbours.size(), 3u);
@@ -156,7 +156,7 @@ TEST(TargetSensor, UnfoundTargetsOnlyWithinSensingRangePheromoneOnlyOnceFound) {
       1);
   const WorldState state = init_state(sc);
   BeaconSet beacons = make_beacons(sc);
-  SensorReadings r = read(sc, state, 0, beacons);
+  SensorFrame r = read(sc, state, 0, beacons);
   ASSERT_EQ(r.beacons.size(), 1u);
   EXPECT_EQ(r.beacons[0].target_id, 0);
   EXPECT_FALSE(r.beacons[0].repelling);
@@ -188,7 +188,7 @@ ScenarioConfig noisy_crowd() {
   return c;
 }
 
-bool equal(const std::vector<SensorReadings>& a, const std::vector<SensorReadings>& b) {
+bool equal(const std::vector<SensorFrame>& a, const std::vector<SensorFrame>& b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {
     if (a[i].ir_ranges_m != b[i].ir_ranges_m || a[i].neighbours.size() != b[i].neighbours.size() ||
@@ -222,19 +222,19 @@ TEST(SenseAll, DoesNotDependOnThreadCountOrOrder) {
     step(sc, state, commands);
   }
   const BeaconSet beacons = make_beacons(sc);
-  std::vector<SensorReadings> one, two, three;
+  std::vector<SensorFrame> one, two, three;
   sense_all(sc, state, beacons, one, 1);
   sense_all(sc, state, beacons, two, 2);
   sense_all(sc, state, beacons, three, 3);
   EXPECT_TRUE(equal(one, two));
   EXPECT_TRUE(equal(one, three));
   // One robot at a time, in reverse order, gives the same readings.
-  std::vector<SensorReadings> single(200);
+  std::vector<SensorFrame> single(200);
   for (int i = 199; i >= 0; --i) sense(sc, state, beacons, i, single[i]);
   EXPECT_TRUE(equal(one, single));
   // A copy of the state (a rebuilt broadphase) reads the same.
   const WorldState copy = state;
-  std::vector<SensorReadings> from_copy;
+  std::vector<SensorFrame> from_copy;
   sense_all(sc, copy, beacons, from_copy, 2);
   EXPECT_TRUE(equal(one, from_copy));
 }
@@ -248,14 +248,14 @@ TEST(SenseAll, NoiseComesFromTheSeededStreamAndChangesEachStep) {
   const Scenario quiet_sc = build_scenario(quiet, 4);
   WorldState state = init_state(noisy_sc);
   const BeaconSet beacons = make_beacons(noisy_sc);
-  std::vector<SensorReadings> noisy, clean, again;
+  std::vector<SensorFrame> noisy, clean, again;
   sense_all(noisy_sc, state, beacons, noisy);
   sense_all(quiet_sc, state, beacons, clean);
   sense_all(noisy_sc, state, beacons, again);
   EXPECT_TRUE(equal(noisy, again));
   EXPECT_FALSE(equal(noisy, clean));
   step(noisy_sc, state, {});  // nobody moves; only the step changes
-  std::vector<SensorReadings> next;
+  std::vector<SensorFrame> next;
   sense_all(noisy_sc, state, beacons, next);
   EXPECT_FALSE(equal(noisy, next));
   for (const auto& r : noisy) {

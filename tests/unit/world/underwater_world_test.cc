@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "levyswarm/agents/rng.h"
 #include "levyswarm/world/scenario.h"
 #include "levyswarm/world/sensors.h"
 #include "levyswarm/world/world.h"
@@ -84,7 +85,7 @@ TEST(UnderwaterSensors, RangeBearingElevationAndClearances) {
   const Scenario sc = two_robots(1.0);
   const WorldState state = init_state(sc);
   const BeaconSet beacons = make_beacons(sc);
-  SensorReadings r;
+  SensorFrame r;
   sense(sc, state, beacons, 0, r);
   ASSERT_EQ(r.neighbours.size(), 1u);
   EXPECT_EQ(r.neighbours[0].id, 1);
@@ -110,7 +111,7 @@ TEST(UnderwaterSensors, RangingDropsOutAtItsRateAndHoldsBetweenUpdates) {
       std::llround(sc.config.underwater.ranging.update_period_s / sc.config.dt_s));
   ASSERT_GT(period, 1u);
   int updates = 0, heard = 0;
-  SensorReadings r, previous;
+  SensorFrame r, previous;
   std::vector<BodyCommand> idle(2);
   for (int k = 0; k < 4000; ++k) {
     sense(sc, state, beacons, 0, r);
@@ -144,7 +145,7 @@ TEST(UnderwaterSensors, TargetsAreDetectedWithTheirProbability) {
   const BeaconSet beacons = make_beacons(sc);
   int seen = 0;
   const int n = 3000;
-  SensorReadings r;
+  SensorFrame r;
   std::vector<BodyCommand> idle(1);
   for (int k = 0; k < n; ++k) {
     sense(sc, state, beacons, 0, r);

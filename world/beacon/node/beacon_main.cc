@@ -10,27 +10,28 @@
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/trial.h"
-#include "levyswarm/sim/command_line.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/command_line.h"
+#include "levyswarm/process/process_flags.h"
+#include "levyswarm/process/run_main.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
   CLI::App app{"levyswarm-beacon: the targets of a swarm search as beacons on DDS"};
   std::string scenario;
-  sim::RunOverrides overrides;
+  config::RunOverrides overrides;
   beacon_node::BeaconNodeOptions options;
   bool quiet = false;
   app.add_option("scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
-  sim::add_override_flags(app, overrides);
-  sim::add_bus_flags(app, options.bus);
+  process::add_override_flags(app, overrides);
+  process::add_bus_flags(app, options.bus);
   app.add_option("--state", options.state_file,
                  "persist judged claims to this file; a beacon restarted with it mid-run "
                  "restores every target (removed when the run ends)");
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
-  if (const auto code = sim::parse_command_line(app, argc, argv, "levyswarm-beacon")) return *code;
-  const auto& stop = sim::install_stop_signals();
-  try {
-    const config::RunConfig run = sim::resolve_run_config(scenario, overrides);
+  if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-beacon")) return *code;
+  const auto& stop = process::install_stop_signals();
+  return process::run_main("levyswarm-beacon", [&]() -> int {
+    const config::RunConfig run = config::resolve_run_config(scenario, overrides);
     const sim::Trial trial = sim::make_trial(run);
     options.control_period_steps = run.control_period_steps;
     const auto stats = beacon_node::run_beacon(trial.scenario, config::run_hash(run), options, stop);
@@ -47,14 +48,5 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(stats.rejected),
                    static_cast<unsigned long long>(stats.late));
     return bus::kExitOk;
-  } catch (const bus::Refused& e) {
-    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
-    return bus::kExitRefused;
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
-    return bus::kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "levyswarm-beacon: %s\n", e.what());
-    return bus::kExitFailure;
-  }
+  });
 }

@@ -369,8 +369,9 @@ class Service {
 BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const BeaconNodeOptions& o,
                        const std::atomic<bool>& stop) {
   bus::BusOptions bo = o.bus;
-  bo.name = "beacon";
-  bo.participant_id = bus::kBeaconParticipantId;
+  const auto me = bus::identity_of(bus::Role::kBeacon);
+  bo.name = me.name;
+  bo.participant_id = me.participant_id;
   bo.run_hash = run_hash;
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
   // The service outlives the participant: DDS threads may call it until then.

@@ -75,6 +75,8 @@ enum class Strategy { kLevyApf, kLevy, kFixed };
 std::string_view to_string(Strategy s);
 /// "levy+apf", "levy" or "fixed"; throws std::invalid_argument naming the allowed values.
 Strategy strategy_from_string(std::string_view name);
+/// Every strategy's name, in the enum's order: the one list flags and files check against.
+std::vector<std::string_view> strategy_names();
 
 struct ControllerParams {
   double speed_mps = 0.6;             ///< k of eq. 9, in metres per second

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "levyswarm/agents/controller.h"
-#include "levyswarm/world/scenario.h"
+#include "levyswarm/world/scenario_config.h"
 
 namespace levyswarm::config {
 

@@ -73,6 +73,7 @@ class Section {
   void read(std::string_view key, uint64_t& out);
   void read(std::string_view key, bool& out);
   void read(std::string_view key, std::string& out, std::initializer_list<std::string_view> allowed);
+  void read(std::string_view key, std::string& out, const std::vector<std::string_view>& allowed);
   void read(std::string_view key, std::vector<double>& out, const Range& each);
 
   /// Throws if a key was never read, listing the keys this section accepts.

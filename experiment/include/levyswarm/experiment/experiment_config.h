@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "levyswarm/experiment/experiment_theory.h"
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/config/overrides.h"
 
 namespace levyswarm::experiment {
 
@@ -95,7 +95,7 @@ bool has_derived_scenario(const Condition& c);
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c);
 
 /// The command-line overrides of a swarm trial (seed, robots, targets, strategy, max time).
-sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t);
+config::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t);
 
 /// The theory params of a condition.
 TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c);

@@ -6,24 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "levyswarm/agents/sensor_frame.h"
+
 namespace levyswarm::hw_bridge {
 
-/// What the robot's sensors read at one tick, already in SI units.
-struct BodyReading {
-  /// Range to the nearest surface per IR/distance sensor, in the order of the scenario's
-  /// sensors.ir.angles_deg, in metres; ir_max_range_m when nothing is seen.
-  std::vector<double> ir_ranges_m;
-  double ir_max_range_m = 0.1;       ///< reading when nothing is seen, in metres
-  double clearance_below_m = 1.0e9;  ///< 3D: distance to the seabed, in metres (large if unknown)
-  double clearance_above_m = 1.0e9;  ///< 3D: distance to the surface, in metres (large if unknown)
-};
-
-/// A motion request in the body frame (REP-103: x forward, z up).
-struct BodyCommand {
-  double linear_mps = 0.0;     ///< forward speed, in metres per second
-  double angular_radps = 0.0;  ///< yaw rate, counter-clockwise, in radians per second
-  double vertical_mps = 0.0;   ///< heave, up positive, in metres per second (3D bodies)
-};
+/// What the robot's sensors read, and what it is asked to do: the brain's own structs
+/// (agents/sensor_frame.h), so a real body's frame is a simulated body's frame. A driver fills a
+/// frame's ir_ranges_m (in the order of the scenario's sensors.ir.angles_deg, ir_max_range_m when
+/// nothing is seen), ir_max_range_m and, in 3D, the clearances (large if unknown); the bridge
+/// sets its step, time and dt.
+using agents::BodyCommand;
+using agents::SensorFrame;
 
 /// One real robot. Every call returns within about the timeout it is given and never throws on
 /// what the robot sends: failures come back as false with last_error() set.
@@ -34,7 +27,7 @@ class Driver {
   /// reachable within timeout_s.
   virtual bool connect(double timeout_s) = 0;
   /// Reads one sensor frame; false if the robot did not answer within timeout_s (link lost).
-  virtual bool read(BodyReading& out, double timeout_s) = 0;
+  virtual bool read(SensorFrame& out, double timeout_s) = 0;
   /// Sends one motion command; false if the link is gone.
   virtual bool write(const BodyCommand& command) = 0;
   /// Stops the motors and waits, within about a second, until the robot confirms it (read-back

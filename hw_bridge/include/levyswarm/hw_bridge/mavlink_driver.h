@@ -68,7 +68,7 @@ class MavlinkDriver : public Driver {
   explicit MavlinkDriver(MavlinkConfig config);
   ~MavlinkDriver() override;
   bool connect(double timeout_s) override;
-  bool read(BodyReading& out, double timeout_s) override;
+  bool read(SensorFrame& out, double timeout_s) override;
   bool write(const BodyCommand& command) override;
   bool stop() override;
   bool refused() const override { return refused_; }

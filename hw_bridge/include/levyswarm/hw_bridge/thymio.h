@@ -51,7 +51,7 @@ class ThymioDriver : public Driver {
   explicit ThymioDriver(ThymioConfig config);
   ~ThymioDriver() override;
   bool connect(double timeout_s) override;
-  bool read(BodyReading& out, double timeout_s) override;
+  bool read(SensorFrame& out, double timeout_s) override;
   bool write(const BodyCommand& command) override;
   bool stop() override;
   void disconnect() override;

@@ -17,10 +17,10 @@ namespace levyswarm::sim {
 
 class Lockstep {
  public:
-  /// The brains' answer to a control step: commands[i] for robot i from readings[i], both
+  /// The brains' answer to a control step: commands[i] for robot i from frames[i], both
   /// indexed by robot id. Commands left untouched hold from the last control step.
-  using Decide = std::function<void(const std::vector<world::SensorReadings>& readings,
-                                    std::vector<world::BodyCommand>& commands)>;
+  using Decide = std::function<void(const std::vector<agents::SensorFrame>& frames,
+                                    std::vector<agents::BodyCommand>& commands)>;
 
   /// The trial's scenario at step 0 and its beacons; trial must outlive this.
   explicit Lockstep(const Trial& trial);
@@ -60,8 +60,8 @@ class Lockstep {
   world::BeaconSet beacons_;
   world::WorldState state_;
   uint64_t max_steps_ = 0;
-  std::vector<world::SensorReadings> readings_;
-  std::vector<world::BodyCommand> commands_;
+  std::vector<agents::SensorFrame> frames_;
+  std::vector<agents::BodyCommand> commands_;
 };
 
 }  // namespace levyswarm::sim

@@ -1,77 +1,21 @@
 #pragma once
-// A trial (a scenario from a seed, and the controller every robot runs) and what it gives (the
-// result and its JSON line). Shared by the embedded run and every process of a distributed run.
+// A trial: a scenario from a seed, and the controller every robot runs. Shared by the embedded
+// run and the world process; what it gives is result.h.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "levyswarm/agents/controller.h"
 #include "levyswarm/config/loader.h"
+#include "levyswarm/sim/result.h"
 #include "levyswarm/world/beacon.h"
 #include "levyswarm/world/scenario.h"
 #include "levyswarm/world/sensors.h"
 #include "levyswarm/world/world.h"
 
 namespace levyswarm::sim {
-
-/// A target's outcome in the result.
-struct TargetOutcome {
-  int32_t id = -1;
-  bool found = false;
-  int32_t found_by = -1;     ///< robot id, -1 if not found
-  double found_at_s = -1.0;  ///< simulated time, in seconds, -1 if not found
-  uint64_t found_at_step = 0;
-};
-
-/// What a trial gives; printed as the run's JSON line.
-/// A robot the world held still for some control steps (a missed deadline, a dead brain).
-struct HeldRobot {
-  int id = 0;
-  uint64_t held_steps = 0;   ///< physics steps it stood still for want of a command
-  double first_held_s = 0;   ///< simulated time of the first such step, s
-  double last_held_s = 0;    ///< simulated time of the last such step, s
-};
-
-struct RunResult {
-  uint64_t seed = 0;
-  int robots = 0;
-  int targets = 0;
-  std::string strategy;
-  std::string mode;          ///< "embedded" or "distributed"
-  bool interrupted = false;  ///< stopped by SIGINT/SIGTERM before its end: not a result
-  bool all_found = false;
-  double search_time_s = 0;  ///< time of the last find, or the time limit if not all found
-  double sim_time_s = 0;     ///< simulated time at the end, in seconds
-  uint64_t steps = 0;
-  double wall_time_s = 0;    ///< wall-clock duration of the step loop (reporting only)
-  uint64_t held_commands = 0;  ///< robot-steps held still for a missed deadline or a lost robot
-  std::vector<HeldRobot> held_robots;  ///< who was held, by id (empty in a healthy run)
-  uint64_t rejected_commands = 0;  ///< commands rejected (non-finite, bad stamp), never applied
-  uint64_t claims_accepted = 0;
-  uint64_t claims_rejected = 0;
-  uint64_t state_hash = 0;   ///< hash of the final world and beacon state
-  /// False when a sample the result depends on was lost or came from outside the run (a held or
-  /// refused command, a command for a step never opened); an embedded run is always complete.
-  bool complete = true;
-  std::string incomplete_reason;  ///< why not complete, one line; empty when complete
-  /// The swarm's controller counters and time in each mode, summed over robots in id order;
-  /// absent when the launcher did not host every brain (agents started by hand elsewhere).
-  std::optional<agents::ControllerCounters> controller;
-  std::vector<TargetOutcome> outcome;
-};
-
-/// Progress of a running trial, for display.
-struct Progress {
-  uint64_t step = 0;
-  double sim_time_s = 0;
-  double max_time_s = 0;
-  int found = 0;
-  int targets = 0;
-};
 
 /// Everything a trial is built from.
 struct Trial {
@@ -87,31 +31,10 @@ inline bool is_control_step(uint64_t k, int period) { return k % static_cast<uin
 /// Builds the scenario of (run, run.seed) and the controller every robot uses.
 Trial make_trial(const config::RunConfig& run);
 
-/// The brain's view of one body's readings (the same conversion the DDS adapter makes).
-agents::SensorFrame to_frame(const world::SensorReadings& r, double ir_max_range_m);
-
-/// The body's command from the brain's answer.
-world::BodyCommand to_body_command(const agents::MotionCommand& c);
-
 /// Combined hash of the final world state and the beacons.
 uint64_t final_hash(const world::WorldState& state, const world::BeaconSet& beacons);
 
 /// The outcome of every target and the summary fields of a finished trial.
 void fill_outcome(const world::BeaconSet& beacons, RunResult& result);
-
-/// The result as one line of JSON.
-std::string to_json_line(const RunResult& r);
-
-/// Counters as a JSON object (the run's "controller" field): integers, and time_in_mode_s by
-/// mode name. Exact (an agent's counters file, summed by the launcher), or with the times as
-/// the run line writes them (time_as_written).
-nlohmann::ordered_json counters_json(const agents::ControllerCounters& c, bool times_as_written = false);
-
-/// Inverse of counters_json; throws std::runtime_error naming a missing or mistyped field.
-agents::ControllerCounters counters_from_json(const nlohmann::ordered_json& j);
-
-/// The JSON line of a run with "controller" set to c (before "wall_time_s"), every other field
-/// as it was, bit for bit.
-std::string with_controller(const std::string& json_line, const agents::ControllerCounters& c);
 
 }  // namespace levyswarm::sim

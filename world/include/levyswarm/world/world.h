@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "levyswarm/agents/sensor_frame.h"
 #include "levyswarm/world/scenario.h"
 
 namespace levyswarm::world {
@@ -17,13 +18,8 @@ class Physics;
 class Underwater;
 }
 
-/// A motion command for one body, as on rt/robot_<id>/cmd_motion.
-struct BodyCommand {
-  double linear_mps = 0.0;     ///< forward speed, in m/s
-  double angular_radps = 0.0;  ///< turn rate, counter-clockwise, in rad/s
-  double vertical_mps = 0.0;   ///< reserved for the 3D world, in m/s (ignored in 2D)
-  bool held = false;           ///< no command arrived for this step: the body stands still
-};
+/// A motion command for one body, as on rt/robot_<id>/cmd_motion: the brain's (sensor_frame.h).
+using agents::BodyCommand;
 
 /// One body's kinematic state.
 struct BodyState {

@@ -21,8 +21,8 @@ namespace levyswarm::bus {
 
 /// This process was started for another configuration than the world's: it must not take part
 /// (its main exits with kExitRefused).
-struct Refused : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct Refused : ExitError {
+  explicit Refused(const std::string& what) : ExitError(kExitRefused, what) {}
 };
 
 struct StatusVerdict {

@@ -14,7 +14,7 @@
 
 #include "levyswarm/bus/exit_codes.h"
 
-namespace levyswarm::sim {
+namespace levyswarm::process {
 
 /// A file flag whose name must end in one of extensions (".png", ".svg"): a wrong name is then
 /// a parse error (exit 2, one line) before anything has started, not a runtime failure.
@@ -55,4 +55,4 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, const char
   }
 }
 
-}  // namespace levyswarm::sim
+}  // namespace levyswarm::process

@@ -1,11 +1,14 @@
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-namespace levyswarm::sim {
+namespace levyswarm::process {
 namespace {
+
+using config::resolve_run_config;
+using config::RunOverrides;
 
 TEST(ProcessFlags, ParsesIdLists) {
   EXPECT_EQ(parse_id_list("3"), (std::vector<int32_t>{3}));
@@ -108,4 +111,4 @@ TEST(ProcessFlags, BusArgumentsRoundTrip) {
 }
 
 }  // namespace
-}  // namespace levyswarm::sim
+}  // namespace levyswarm::process

@@ -1,4 +1,4 @@
-#include "levyswarm/sim/process_flags.h"
+#include "levyswarm/process/process_flags.h"
 
 #include <csignal>
 #include <cstdio>
@@ -7,38 +7,22 @@
 
 #include <CLI/CLI.hpp>
 
-namespace levyswarm::sim {
+namespace levyswarm::process {
 
 namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) { g_stop = true; }
-
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 }  // namespace
 
-std::vector<std::string> RunOverrides::as_args() const {
-  std::vector<std::string> a;
-  if (seed) a.insert(a.end(), {"--seed", std::to_string(*seed)});
-  if (robots) a.insert(a.end(), {"--robots", std::to_string(*robots)});
-  if (targets) a.insert(a.end(), {"--targets", std::to_string(*targets)});
-  if (strategy) a.insert(a.end(), {"--strategy", *strategy});
-  if (max_time_s) a.insert(a.end(), {"--max-time", number(*max_time_s)});
-  if (control_period_steps)
-    a.insert(a.end(), {"--control-period", std::to_string(*control_period_steps)});
-  for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
-  return a;
-}
-
-void add_override_flags(CLI::App& app, RunOverrides& o) {
+void add_override_flags(CLI::App& app, config::RunOverrides& o) {
   app.add_option("--seed", o.seed, "trial seed (overrides the file)");
   app.add_option("--robots", o.robots, "number of robots")->check(CLI::Range(1, 100000));
   app.add_option("--targets", o.targets, "number of targets")->check(CLI::Range(0, 100000));
-  app.add_option("--strategy", o.strategy, "levy+apf | levy | fixed")
-      ->check(CLI::IsMember({"levy+apf", "levy", "fixed"}));
+  const auto names = agents::strategy_names();
+  std::string list;
+  for (auto n : names) list += (list.empty() ? "" : " | ") + std::string(n);
+  app.add_option("--strategy", o.strategy, list)
+      ->check(CLI::IsMember(std::vector<std::string>(names.begin(), names.end())));
   app.add_option("--max-time", o.max_time_s, "time limit, in simulated seconds")
       ->check(CLI::PositiveNumber);
   app.add_option("--control-period", o.control_period_steps,
@@ -76,24 +60,6 @@ std::vector<std::string> bus_args(const bus::BusOptions& o) {
   a.insert(a.end(), {"--dds-participant-profile", o.participant_profile});
   if (!o.security_dir.empty()) a.insert(a.end(), {"--security", o.security_dir});
   return a;
-}
-
-config::RunConfig resolve_run_config(const std::string& file, const RunOverrides& o) {
-  std::vector<config::KeySetting> settings;
-  for (const std::string& s : o.sets) settings.push_back(config::parse_key_setting(s));
-  config::RunConfig run = config::load_run_config(file, settings);
-  if (o.seed) run.seed = *o.seed;
-  if (o.robots) run.scenario.robot_count = *o.robots;
-  if (o.targets) run.scenario.target_count = *o.targets;
-  if (o.strategy) run.strategy = agents::strategy_from_string(*o.strategy);
-  if (o.max_time_s) run.scenario.max_time_s = *o.max_time_s;
-  if (o.control_period_steps) run.control_period_steps = *o.control_period_steps;
-  try {
-    config::validate(run);
-  } catch (const config::ConfigError& e) {
-    throw config::ConfigError(file + " with the command line's overrides: " + e.what());
-  }
-  return run;
 }
 
 const std::atomic<bool>& install_stop_signals() {
@@ -139,4 +105,4 @@ std::vector<int32_t> parse_id_list(const std::string& text) {
   return {ids.begin(), ids.end()};
 }
 
-}  // namespace levyswarm::sim
+}  // namespace levyswarm::process

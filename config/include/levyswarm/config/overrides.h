@@ -1,19 +1,16 @@
 #pragma once
-// Flags every levyswarm process shares: the run's overrides (so that every process of a
-// distributed run resolves the same configuration) and the bus options.
+// A scenario file's overrides from a command line (the value every process of a run is given, so
+// that all resolve the same configuration), and the file resolved with them. No flag parsing here
+// (levyswarm/process/process_flags.h adds the flags).
 
-#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <CLI/App.hpp>
-
-#include "levyswarm/bus/participant.h"
 #include "levyswarm/config/loader.h"
 
-namespace levyswarm::sim {
+namespace levyswarm::config {
 
 /// Command-line overrides of a scenario file.
 struct RunOverrides {
@@ -31,19 +28,8 @@ struct RunOverrides {
   std::vector<std::string> as_args() const;
 };
 
-void add_override_flags(CLI::App& app, RunOverrides& o);
-void add_bus_flags(CLI::App& app, bus::BusOptions& o);
-/// The bus options as flags, to hand to a child process.
-std::vector<std::string> bus_args(const bus::BusOptions& o);
-
 /// The scenario file with the --set settings and the overrides applied and validated; throws
 /// ConfigError (a bad setting: "--set KEY: problem").
 config::RunConfig resolve_run_config(const std::string& file, const RunOverrides& o);
 
-/// SIGINT and SIGTERM set the returned flag (a clean stop); SIGPIPE is ignored.
-const std::atomic<bool>& install_stop_signals();
-
-/// Parses "3", "0-49" or "0-4,7,9" into ids; throws std::invalid_argument with the text.
-std::vector<int32_t> parse_id_list(const std::string& text);
-
-}  // namespace levyswarm::sim
+}  // namespace levyswarm::config

@@ -65,6 +65,7 @@ add_library(levyswarm_bus STATIC
   bus/src/run_status.cc
   bus/src/sample_check.cc
   bus/src/security.cc
+  bus/src/session.cc
   bus/src/topics.cc
 )
 add_library(levyswarm::bus ALIAS levyswarm_bus)

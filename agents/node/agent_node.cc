@@ -16,6 +16,7 @@
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/sample_check.h"
+#include "levyswarm/bus/session.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/codec/codec.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
@@ -36,8 +37,8 @@ struct Brain {
   std::string frame_id;  ///< "robot_<id>", built once
   agents::ControllerState state;
   Rng rng{0};
-  dds::DataWriter* cmd = nullptr;
-  dds::DataWriter* state_writer = nullptr;  ///< rt/robot_<id>/state, for viewers
+  bus::Publisher<geometry_msgs::msg::TwistStampedPubSubType> cmd;
+  bus::Publisher<levyswarm_msgs::msg::RobotStatePubSubType> state_writer;  ///< rt/robot_<id>/state, for viewers
   int published_mode = -1;                  ///< the mode last written there; -1: none yet
   bool answered_any = false;
   uint64_t last_step = 0;
@@ -56,7 +57,7 @@ struct Brain {
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash), others_(run_hash) {}
+  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), others_(run_hash) {}
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
@@ -66,7 +67,11 @@ class Node {
     brains_.push_back(std::move(b));
     return *brains_.back();
   }
-  void attach(dds::DataWriter* claims) { claims_ = claims; }
+  // The session, before any of its readers exists: their listeners use it.
+  void attach(bus::Session& session) {
+    session_ = &session;
+    claims_ = session.publish<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
+  }
 
   void on_sensors(Brain& b, dds::DataReader* r) {
     std::lock_guard lock(mutex_);
@@ -107,7 +112,7 @@ class Node {
       if (it == by_id_.end()) continue;
       Brain& b = *it->second;
       if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
-        b.cmd->write(&*b.pending);
+        b.cmd.write(*b.pending);
         b.pending.reset();
       }
     }
@@ -115,7 +120,7 @@ class Node {
 
   void on_status(dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    const bus::StatusVerdict v = bus::take_status(*r, run_hash_, own_run_seen_);
+    const bus::StatusVerdict v = session_->take_status(*r);
     if (!v.error.empty()) error_ = v.error;
     if (v.ends_run) done_ = true;
     cv_.notify_all();
@@ -128,7 +133,7 @@ class Node {
     for (auto& b : brains_) {
       if (b->pending && now - b->pending_since > std::chrono::duration<double>(timeout_s)) {
         ++stats_.ack_timeouts;
-        b->cmd->write(&*b->pending);
+        b->cmd.write(*b->pending);
         b->pending.reset();
       }
     }
@@ -166,7 +171,7 @@ class Node {
     // The newest frame again means our command was lost (or is held for an ack): repeat it.
     if (b.answered_any && m.step() <= b.last_step) {
       ++stats_.duplicate_frames;
-      if (m.step() == b.last_step && !b.pending) b.cmd->write(&b.last_cmd);
+      if (m.step() == b.last_step && !b.pending) b.cmd.write(b.last_cmd);
       return;
     }
     b.answered_any = true;
@@ -195,12 +200,12 @@ class Node {
       b.pending_since = Clock::now();
       rearm_ = true;  // the waiting loop must now also watch this command's timeout
       cv_.notify_all();
-      claims_->write(&claim);
+      claims_.write(claim);
       publish_mode(b, m);
       return;
     }
     b.last_cmd = t;
-    b.cmd->write(&t);
+    b.cmd.write(t);
     publish_mode(b, m);
   }
 
@@ -216,18 +221,17 @@ class Node {
     state_msg_.robot_id(b.id);
     state_msg_.step(m.step());
     state_msg_.mode(static_cast<uint8_t>(mode));
-    b.state_writer->write(&state_msg_);
+    b.state_writer.write(state_msg_);
   }
 
   const agents::ControllerParams params_;
-  const uint64_t run_hash_;
   bus::OtherRuns others_;  // the participant's discovery listener
-  bool own_run_seen_ = false;  // our world's status arrived: another's is another run's
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::unique_ptr<Brain>> brains_;
   std::unordered_map<int32_t, Brain*> by_id_;
-  dds::DataWriter* claims_ = nullptr;
+  bus::Session* session_ = nullptr;
+  bus::Publisher<levyswarm_msgs::msg::ClaimPubSubType> claims_;
   bool done_ = false;
   bool rearm_ = false;  // a command was held: the waiting loop recomputes its deadline
   std::string error_;
@@ -242,32 +246,26 @@ class Node {
 AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
                       const AgentNodeOptions& o, const std::atomic<bool>& stop) {
   if (o.robot_ids.empty()) throw std::runtime_error("no robot ids to host");
-  bus::BusOptions bo = o.bus;
-  const auto me = bus::identity_of(bus::Role::kAgent, o.robot_ids.front(), o.robot_ids.back());
-  if (bo.name.empty()) bo.name = me.name;
-  if (bo.participant_id < 0) bo.participant_id = me.participant_id;
-  bo.run_hash = run_hash;  // the world tells this run's brains from another's by it
-  // The node outlives the participant: DDS threads may call its listener until then.
+  // The node outlives the session: DDS threads may call its listener until then. The world
+  // tells this run's brains from another's by the run hash the session announces.
   Node node(params, run_hash);
-  if (!bo.discovery_listener) bo.discovery_listener = &node.others();
-  bus::Participant participant(bo);
-  node.attach(participant.writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events"));
+  bus::Session session(o.bus, bus::identity_of(bus::Role::kAgent, o.robot_ids.front(), o.robot_ids.back()),
+                       run_hash, node.others());
+  node.attach(session);
   std::vector<dds::DataReader*> readers;
-  readers.push_back(participant.subscribe<levyswarm_msgs::msg::ClaimAckPubSubType>(
+  readers.push_back(session.subscribe<levyswarm_msgs::msg::ClaimAckPubSubType>(
       bus::kClaimAcksTopic, "events", [&node](dds::DataReader* r) { node.on_acks(r); }));
-  readers.push_back(participant.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(
+  readers.push_back(session.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(
       bus::kStatusTopic, "state", [&node](dds::DataReader* r) { node.on_status(r); }));
   for (int32_t id : o.robot_ids) {
     auto b = std::make_unique<Brain>();
     b->id = id;
     b->frame_id = "robot_" + std::to_string(id);
     b->rng = Rng::for_robot(o.seed, static_cast<uint32_t>(id));
-    b->cmd = participant.writer<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id),
-                                                                           "lockstep");
-    b->state_writer = participant.writer<levyswarm_msgs::msg::RobotStatePubSubType>(
-        bus::robot_state_topic(id), "state");
+    b->cmd = session.publish<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id), "lockstep");
+    b->state_writer = session.publish<levyswarm_msgs::msg::RobotStatePubSubType>(bus::robot_state_topic(id), "state");
     Brain& brain = node.add(std::move(b));
-    readers.push_back(participant.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(
+    readers.push_back(session.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(
         bus::sensors_topic(id), "lockstep",
         [&node, &brain](dds::DataReader* r) { node.on_sensors(brain, r); }));
   }

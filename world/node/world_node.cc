@@ -22,6 +22,7 @@
 #include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/sample_check.h"
+#include "levyswarm/bus/session.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/codec/codec.h"
@@ -289,15 +290,14 @@ class WorldRun {
   LockstepInbox inbox_;
   SeenParticipants seen_;
   InboxListener listener_;
-  bus::BusOptions bus_options_;
-  std::unique_ptr<bus::Participant> participant_;
+  std::unique_ptr<bus::Session> session_;
   std::vector<dds::DataWriter*> sensors_;
   std::vector<dds::DataReader*> commands_;
   std::vector<std::string> frame_ids_;
-  dds::DataWriter* clock_ = nullptr;
-  dds::DataWriter* truth_ = nullptr;
-  dds::DataWriter* status_ = nullptr;
-  dds::DataWriter* arena_ = nullptr;
+  bus::Publisher<rosgraph_msgs::msg::ClockPubSubType> clock_;
+  bus::Publisher<levyswarm_msgs::msg::GroundTruthPubSubType> truth_;
+  bus::Publisher<levyswarm_msgs::msg::RunStatusPubSubType> status_;
+  bus::Publisher<levyswarm_msgs::msg::ArenaPubSubType> arena_;
 
   sim::Lockstep core_;
   StepTiming timing_;
@@ -348,26 +348,19 @@ WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOp
       inbox_(simulated_, period_),
       seen_(run_hash),
       listener_(inbox_, seen_, whole_dt_ns(trial.scenario.config.dt_s), o.on_notice),
-      bus_options_(o.bus),
       core_(trial),
       sensors_msgs_(static_cast<std::size_t>(n_)) {
-  const auto me = bus::identity_of(bus::Role::kWorld);
-  bus_options_.name = me.name;
-  bus_options_.participant_id = me.participant_id;
-  bus_options_.discovery_listener = &seen_;
-  bus_options_.run_hash = run_hash;
-  participant_ = std::make_unique<bus::Participant>(bus_options_);
+  session_ = std::make_unique<bus::Session>(o.bus, bus::identity_of(bus::Role::kWorld), run_hash, seen_);
   open_robot_endpoints();
   // Heard from the reader's first moment: the beacon's first state may be waiting for it.
-  participant_->subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
+  session_->subscribe<levyswarm_msgs::msg::BeaconStatesPubSubType>(
       bus::kBeaconsTopic, "state", [this](dds::DataReader* r) { listener_.take_beacons(r); });
-  clock_ = participant_->writer<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
-  truth_ = participant_->writer<levyswarm_msgs::msg::GroundTruthPubSubType>(bus::kGroundTruthTopic, "events");
-  status_ = participant_->writer<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
+  clock_ = session_->publish<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state");
+  truth_ = session_->publish<levyswarm_msgs::msg::GroundTruthPubSubType>(bus::kGroundTruthTopic, "events");
+  status_ = session_->publish<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state");
   publish_status(bus::RunPhase::kWaiting, 0);
-  arena_ = participant_->writer<levyswarm_msgs::msg::ArenaPubSubType>(bus::kArenaTopic, "state");
-  levyswarm_msgs::msg::Arena a = arena_msg(sc_);
-  arena_->write(&a);
+  arena_ = session_->publish<levyswarm_msgs::msg::ArenaPubSubType>(bus::kArenaTopic, "state");
+  arena_.write(arena_msg(sc_));
 }
 
 void WorldRun::open_robot_endpoints() {
@@ -380,10 +373,11 @@ void WorldRun::open_robot_endpoints() {
     // No listener yet: a robot matched while the inbox's maps are still filling would be
     // looked up in a map being written to, not found, and its match never counted (one robot
     // in three runs was then "missing" for good when the agents started with the world).
-    sensors_[i] = participant_->writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i), "lockstep");
+    sensors_[i] = session_->participant().writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i),
+                                                                                     "lockstep");
     listener_.index_writer(sensors_[i], i);
-    commands_[i] = participant_->reader<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(i),
-                                                                                  "lockstep");
+    commands_[i] = session_->participant().reader<geometry_msgs::msg::TwistStampedPubSubType>(
+        bus::cmd_motion_topic(i), "lockstep");
     listener_.index_reader(commands_[i], i);
   }
   for (int i = 0; i < n_; ++i) {
@@ -401,7 +395,7 @@ void WorldRun::publish_status(bus::RunPhase phase, uint64_t step) {
   s.robots(static_cast<uint32_t>(n_));
   s.phase(static_cast<uint8_t>(phase));
   s.step(step);
-  status_->write(&s);
+  status_.write(s);
 }
 
 void WorldRun::await_swarm() {
@@ -412,9 +406,7 @@ void WorldRun::await_swarm() {
     fail_discovery(barrier_start);
   // The run's own recorder or view: it subscribes to the arena after the ground truth.
   for (const auto deadline = Clock::now() + seconds(o_.discovery_timeout_s);;) {
-    dds::PublicationMatchedStatus matched;
-    arena_->get_publication_matched_status(matched);
-    if (matched.current_count >= o_.observers) break;
+    if (arena_.matched_readers() >= o_.observers) break;
     if (stop_ || Clock::now() >= deadline) {
       publish_status(bus::RunPhase::kFailed, 0);
       throw std::runtime_error(stop_ ? "stopped while waiting for the recorder or view"
@@ -451,7 +443,7 @@ void WorldRun::fail_discovery(Clock::time_point barrier_start) {
   const auto waited = std::chrono::duration<double>(Clock::now() - barrier_start).count();
   std::string what = "after " + std::to_string(static_cast<int>(waited)) + " s of discovery (the last " +
                      std::to_string(static_cast<int>(o_.discovery_timeout_s)) +
-                     " s without a new match) on domain " + std::to_string(bus_options_.domain) + ", missing: ";
+                     " s without a new match) on domain " + std::to_string(session_->options().domain) + ", missing: ";
   if (!ids.empty()) what += "robots " + missing;
   if (!inbox_.has_beacons()) what += std::string(ids.empty() ? "" : "; ") + "the beacon service";
   const int agents = seen_.agent_processes();
@@ -485,7 +477,7 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
     b.z(state.bodies[i].z_m);
     b.yaw(state.bodies[i].yaw_rad);
   }
-  truth_->write(&truth_msg_);
+  truth_.write(truth_msg_);
   for (int i = 0; i < n_; ++i) {
     if (!simulated_[static_cast<std::size_t>(i)]) continue;
     codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], sensors_msgs_[i]);
@@ -543,7 +535,7 @@ void WorldRun::drive() {
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     }
     clock_msg_.clock(bus::step_stamp(state.step, sc_.config.dt_s));
-    clock_->write(&clock_msg_);
+    clock_.write(clock_msg_);
     if (o_.on_step) o_.on_step(state);
     if (o_.on_progress && state.step % 250 == 0) o_.on_progress(core_.progress());
   }
@@ -554,7 +546,7 @@ sim::RunResult WorldRun::finish() {
   publish_status(bus::RunPhase::kFinished, core_.state().step);
   // Every brain and the beacon stop on this sample; on a lossy link it may need a resend, which
   // only a live writer makes, so the world waits (bounded) for them to acknowledge it.
-  status_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
+  status_.get()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(3, 0));
   const double loop_s = std::chrono::duration<double>(wall_end_ - wall_start_).count();
   if (o_.on_timing) {
     timing_.steps = core_.state().step;

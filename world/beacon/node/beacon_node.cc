@@ -18,6 +18,7 @@
 
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/sim/trial.h"
+#include "levyswarm/bus/session.h"
 #include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/topics.h"
@@ -106,9 +107,11 @@ class Service {
   }
 
   // Before the readers exist: their listeners answer on these.
-  void attach(dds::DataWriter* states, dds::DataWriter* acks) {
-    states_ = states;
-    acks_ = acks;
+  // The session, before any of its readers exists: their listeners use it.
+  void attach(bus::Session& session) {
+    session_ = &session;
+    states_ = session.publish<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
+    acks_ = session.publish<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
   }
 
   enum class Input { kClaims, kTruth, kClock, kStatus };
@@ -152,7 +155,7 @@ class Service {
       s.repel_radius(t.repel_radius_m);
       m.targets().push_back(s);
     }
-    states_->write(&m);
+    states_.write(m);
   }
 
   // Waits at most idle for the run's end; whether it ended (or stop was asked).
@@ -173,6 +176,9 @@ class Service {
   // The claim writers and ack readers matched with this beacon, published when they change:
   // the world's discovery barrier waits until every agent is matched both ways, so that no
   // claim of step 0 can go unheard (or its ack, which releases the agent's command, unsent).
+  // Readers of the acks matched now: a DDS call, never under the service's lock (see run_beacon).
+  int ack_readers_matched() const { return acks_.matched_readers(); }
+
   void set_matches(uint32_t claim_writers, uint32_t ack_readers) {
     std::lock_guard lock(mutex_);
     if (claim_writers == claim_writers_ && ack_readers == ack_readers_) return;
@@ -200,7 +206,7 @@ class Service {
       ack.robot_id(c.robot_id());
       ack.target_id(c.target_id());
       ack.step(c.step());
-      acks_->write(&ack);
+      acks_.write(ack);
       // A brain's claim history is replayed to a restarted beacon: those were judged already.
       if (restored_ && c.step() <= restored_step_) continue;
       // So is it when a link comes back after the participants lost each other (transient
@@ -259,7 +265,7 @@ class Service {
   }
 
   void take_status(dds::DataReader* r) {
-    const bus::StatusVerdict v = bus::take_status(*r, run_hash_, own_run_seen_);
+    const bus::StatusVerdict v = session_->take_status(*r);
     if (!v.error.empty()) {
       error_ = v.error;
       refused_ = true;
@@ -342,8 +348,9 @@ class Service {
   world::BeaconSet beacons_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  dds::DataWriter* states_ = nullptr;
-  dds::DataWriter* acks_ = nullptr;
+  bus::Session* session_ = nullptr;
+  bus::Publisher<levyswarm_msgs::msg::BeaconStatesPubSubType> states_;
+  bus::Publisher<levyswarm_msgs::msg::ClaimAckPubSubType> acks_;
   std::map<uint64_t, std::vector<PendingClaim>> pending_;
   std::map<uint64_t, StepTruth> truth_by_step_;
   uint64_t clock_step_ = 0;
@@ -354,7 +361,6 @@ class Service {
   bool awaiting_first_close_ = false;
   const std::string state_file_;
   bus::OtherRuns others_;  // the participant's discovery listener
-  bool own_run_seen_ = false;  // our world's status arrived: another's is another run's
   bool done_ = false;
   std::string error_;
   bool refused_ = false;  // error_ is the world's: another configuration
@@ -368,21 +374,12 @@ class Service {
 
 BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const BeaconNodeOptions& o,
                        const std::atomic<bool>& stop) {
-  bus::BusOptions bo = o.bus;
-  const auto me = bus::identity_of(bus::Role::kBeacon);
-  bo.name = me.name;
-  bo.participant_id = me.participant_id;
-  bo.run_hash = run_hash;
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
-  // The service outlives the participant: DDS threads may call it until then.
+  // The service outlives the session: DDS threads may call it until then.
   Service service(sc, run_hash, o.control_period_steps, dt_ns, o.state_file);
   service.restore();
-  if (!bo.discovery_listener) bo.discovery_listener = &service.others();
-  bus::Participant participant(bo);
-
-  auto* states = participant.writer<levyswarm_msgs::msg::BeaconStatesPubSubType>(bus::kBeaconsTopic, "state");
-  auto* acks = participant.writer<levyswarm_msgs::msg::ClaimAckPubSubType>(bus::kClaimAcksTopic, "events");
-  service.attach(states, acks);
+  bus::Session session(o.bus, bus::identity_of(bus::Role::kBeacon), run_hash, service.others());
+  service.attach(session);
   // The first state (nothing found, nothing closed) tells the world the beacon is up.
   service.publish_state();
   using Input = Service::Input;
@@ -390,23 +387,21 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
     return [&service, input](dds::DataReader* r) { service.heard(input, r); };
   };
   dds::DataReader* readers[] = {
-      participant.subscribe<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events",
+      session.subscribe<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events",
                                                                   heard(Input::kClaims)),
-      participant.subscribe<levyswarm_msgs::msg::GroundTruthPubSubType>(
+      session.subscribe<levyswarm_msgs::msg::GroundTruthPubSubType>(
           bus::kGroundTruthTopic, "events", heard(Input::kTruth)),
-      participant.subscribe<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state",
+      session.subscribe<rosgraph_msgs::msg::ClockPubSubType>(bus::kClockTopic, "state",
                                                                  heard(Input::kClock)),
-      participant.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state",
+      session.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(bus::kStatusTopic, "state",
                                                                       heard(Input::kStatus))};
   // Matches are read here, outside the service's lock (a DDS call under it could wait on a
   // reader's lock that a listener holds while it waits for the service: a deadlock).
   while (!service.wait_done(stop, std::chrono::milliseconds(50))) {
     dds::SubscriptionMatchedStatus claims;
-    dds::PublicationMatchedStatus acked;
     readers[0]->get_subscription_matched_status(claims);
-    acks->get_publication_matched_status(acked);
     service.set_matches(static_cast<uint32_t>(std::max(0, claims.current_count)),
-                        static_cast<uint32_t>(std::max(0, acked.current_count)));
+                        static_cast<uint32_t>(std::max(0, service.ack_readers_matched())));
   }
   const bool done = service.done();
   for (auto* r : readers) r->set_listener(nullptr);

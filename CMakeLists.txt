@@ -30,10 +30,11 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
-# DDS-Security keystores: signatures checked before Fast DDS reads them (idl/bus).
+# DDS-Security keystores: signatures checked before Fast DDS reads them (bus/).
 find_package(OpenSSL REQUIRED)
 
 add_subdirectory(idl)
+add_subdirectory(bus)
 add_subdirectory(agents)
 add_subdirectory(world)
 add_subdirectory(config)

@@ -58,23 +58,6 @@ add_library(levyswarm::msgs ALIAS levyswarm_msgs)
 target_include_directories(levyswarm_msgs SYSTEM PUBLIC ${gen_root})
 target_link_libraries(levyswarm_msgs PUBLIC fastrtps fastcdr)
 
-# The DDS layer every process shares: participant, profiles, discovery, topic names.
-add_library(levyswarm_bus STATIC
-  bus/src/participant.cc
-  bus/src/peer_events.cc
-  bus/src/run_status.cc
-  bus/src/sample_check.cc
-  bus/src/security.cc
-  bus/src/session.cc
-  bus/src/topics.cc
-)
-add_library(levyswarm::bus ALIAS levyswarm_bus)
-target_include_directories(levyswarm_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bus/include)
-target_link_libraries(levyswarm_bus PUBLIC levyswarm::msgs fastrtps PRIVATE OpenSSL::Crypto)
-target_compile_definitions(levyswarm_bus PRIVATE
-  LEVYSWARM_DEFAULT_DDS_PROFILES="${PROJECT_SOURCE_DIR}/config/dds_profiles.xml")
-levyswarm_warnings(levyswarm_bus)
-
 # The one codec between the robot's frame and command and their messages (above the messages and
 # the brain's plain structs; no DDS entity in it).
 add_library(levyswarm_codec STATIC codec/src/codec.cc)

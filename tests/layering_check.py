@@ -5,7 +5,7 @@ Reads every #include "..." of the project's C++ files and every target_link_libr
 target_include_directories of its CMakeLists.txt, and fails (exit 1, one line per edge) on
   - an upward edge: a file or target of a lower layer using one of a higher layer;
   - a reach into another folder's src/ (its private headers), by include or include path;
-  - a heavy header out of its room: Fast DDS only in the bus (idl/bus) and the process adapters
+  - a heavy header out of its room: Fast DDS only in the bus (bus/) and the process adapters
     (*/node), Bullet only in the world's sources (world/src);
   - a light process linking, even through others, what it must not carry: the brain
     (levyswarm-agent) no physics engine and no world.
@@ -18,7 +18,8 @@ import sys
 # Longest prefix wins. Same rank: allowed both ways (agents' rng is used by world).
 LAYERS = [
     ("idl/codec/", 1, "the frame and command codec"),
-    ("idl/", 0, "bus and messages"),
+    ("idl/", 0, "messages"),
+    ("bus/", 0, "bus"),
     ("agents/node/", 4, "process"),
     ("agents/", 1, "pure core"),
     ("world/beacon/node/", 4, "process"),
@@ -38,7 +39,7 @@ LAYERS = [
 ]
 SKIP = ("build", ".git", "tests", "bench")
 # Headers confined to their rooms (path prefixes, or a "/node/" folder: the process adapters).
-FAST_DDS_ROOMS = ("idl/bus/", "/node/")
+FAST_DDS_ROOMS = ("bus/", "/node/")
 CONFINED = [
     (re.compile(r'^\s*#\s*include\s+[<"](?:fastdds|fastrtps)/[^>"]+[>"]', re.M), FAST_DDS_ROOMS, "a Fast DDS header"),
     (re.compile(r'^\s*#\s*include\s+"[^"]*PubSubTypes\.h"', re.M), FAST_DDS_ROOMS, "Fast DDS type support"),

@@ -14,7 +14,7 @@ import time
 
 from system_tests import PAPER, Failure, check, comparable, our_processes, run_main
 
-# docs/exit-codes.md, idl/bus/include/levyswarm/bus/exit_codes.h
+# docs/exit-codes.md, bus/include/levyswarm/bus/exit_codes.h
 EXIT_USAGE, EXIT_REFUSED, EXIT_INTERRUPTED = 2, 5, 130
 BRIDGE_FILE = os.path.join(os.path.dirname(PAPER), "bridges", "thymio.yaml")
 

@@ -72,7 +72,7 @@ struct Brain {
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), run_hash_(run_hash), others_(run_hash) {}
+  Node(const agents::ControllerParams& p, uint64_t run_hash) : controller_(p), run_hash_(run_hash), others_(run_hash) {}
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
@@ -195,7 +195,7 @@ class Node {
     }
     ++stats_.frames;
     const agents::MotionCommand c =
-        agents::step(params_, b.state, to_frame(m), m.dt(), b.rng);
+        controller_.step(b.state, to_frame(m), m.dt(), b.rng);
     geometry_msgs::msg::TwistStamped t;
     t.header().stamp(m.header().stamp());
     t.header().frame_id(b.frame_id);
@@ -239,7 +239,7 @@ class Node {
     b.state_writer->write(&state_msg_);
   }
 
-  const agents::ControllerParams params_;
+  const agents::Controller controller_;  // the walk's geometry chosen once, for every robot here
   const uint64_t run_hash_;
   bus::OtherRuns others_;  // the participant's discovery listener
   bool own_run_seen_ = false;  // our world's status arrived: another's is another run's

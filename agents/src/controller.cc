@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace levyswarm::agents {
 
@@ -51,6 +52,9 @@ struct CleanFrame {
   std::vector<double> ir_m;
   std::vector<NeighbourReading> neighbours;
   std::vector<BeaconReading> beacons;
+  /// To the seabed and the surface, in metres; an unreadable one counts as far (1e9).
+  double clearance_below_m = 1e9;
+  double clearance_above_m = 1e9;
 };
 
 CleanFrame sanitize(const SensorFrame& f, ControllerCounters& counters) {
@@ -78,6 +82,8 @@ CleanFrame sanitize(const SensorFrame& f, ControllerCounters& counters) {
     else
       ++counters.invalid_readings;
   }
+  if (std::isfinite(f.clearance_below_m)) c.clearance_below_m = f.clearance_below_m;
+  if (std::isfinite(f.clearance_above_m)) c.clearance_above_m = f.clearance_above_m;
   return c;
 }
 
@@ -181,28 +187,13 @@ const BeaconReading* nearest_unfound(const CleanFrame& f, const ControllerState&
   return best;
 }
 
-}  // namespace
-
-// The field and the pheromone in 2D and 3D alike: mode m from now on, an entry counted when it
-// is new.
+// The field and the pheromone: mode m from now on, an entry counted when it is new.
 void enter(ControllerState& s, Mode m, uint64_t& entries) {
   if (s.mode != m) ++entries;
   s.mode = m;
 }
 
-MotionCommand bound_command(MotionCommand c, const ControllerParams& p) {
-  auto bound = [](double v, double lo, double hi) {
-    return std::isnan(v) ? 0.0 : std::clamp(v, lo, hi);
-  };
-  c.linear_mps = bound(c.linear_mps, 0.0, p.speed_mps);
-  c.angular_radps = bound(c.angular_radps, -p.max_turn_rate_radps, p.max_turn_rate_radps);
-  c.vertical_mps = bound(c.vertical_mps, -p.max_vertical_mps, p.max_vertical_mps);
-  return c;
-}
-
-namespace {
-
-// ---- The 3D walk (p.three_d). The 2D code above is untouched by it. ----
+// The 3D walk's motions, for the Spatial geometry below.
 
 // A step along a fresh isotropic direction: turn in place by its azimuth (the robot has no
 // compass: the azimuth is relative to its heading), then walk along it. `away` forces the sign
@@ -260,19 +251,10 @@ Eigen::Vector3d unit_from(double bearing, double elevation) {
   return {ce * std::cos(bearing), ce * std::sin(bearing), std::sin(elevation)};
 }
 
-// +1: the seabed is near and the step goes down; -1: the surface is near and it goes up.
-int depth_limit(const ControllerParams& p, const SensorFrame& f, double dz) {
-  const double below = std::isfinite(f.clearance_below_m) ? f.clearance_below_m : 1e9;
-  const double above = std::isfinite(f.clearance_above_m) ? f.clearance_above_m : 1e9;
-  if (below < p.depth_margin_m && dz <= 0.0) return 1;
-  if (above < p.depth_margin_m && dz >= 0.0) return -1;
-  return 0;
-}
-
 // The catching-target rules of 2D and 3D alike (section IV-C): a robot that hears an unfound
 // target approaches it; when that target is found (its pheromone is on) or lost, or the approach
 // takes too long (then it is ignored for a while), the robot turns away to search elsewhere.
-// may_enter: whether the robot's state lets it start an approach (Fig. 4: from walking).
+// may_enter: whether the robot's state lets it start an approach (Geometry::may_start_approach).
 enum class Catching { kNo, kApproach, kTurnAway };
 Catching update_catching(const ControllerParams& p, ControllerState& s, const CleanFrame& f,
                          double dt_s, bool may_enter, const BeaconReading*& target) {
@@ -341,203 +323,335 @@ Eigen::Vector3d away_from_signals(const ControllerParams& p, const CleanFrame& f
   return away;
 }
 
-MotionCommand step_3d(const ControllerParams& p, ControllerState& s, const SensorFrame& frame,
-                      const CleanFrame& f, double dt_s, Rng& rng) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (!s.started) {
-    s.started = true;
-    begin_turn_3d(p, s, rng, 0, nan);
+}  // namespace
+
+// The Fig. 4 rules that differ between the paper's plane and the underwater volume, each named;
+// fig4_step applies them in its one order of checks. A Controller picks one geometry when it is
+// built (geometry_for), so no step asks which world it is in.
+namespace internal {
+
+class Geometry {
+ public:
+  virtual ~Geometry() = default;
+  /// The first phase of a run.
+  virtual void begin_first_phase(const ControllerParams& p, ControllerState& s, Rng& rng) const = 0;
+  /// Whether an approach to a heard target may begin in mode m.
+  virtual bool may_start_approach(Mode m) const = 0;
+  /// Whether an approach gives way to an obstacle ahead.
+  virtual bool approach_avoids_obstacles() const = 0;
+  /// Toward target, not yet within the catch range.
+  virtual MotionCommand approach(const ControllerParams& p, const BeaconReading& target) const = 0;
+  /// At the catch range: the motion that goes with the claim.
+  virtual MotionCommand claiming(const ControllerParams& p, const BeaconReading& target) const = 0;
+  /// The turn that ends a step, a lost or abandoned approach, or (disperse) entering a signal.
+  virtual void begin_search_turn(const ControllerParams& p, ControllerState& s, Rng& rng) const = 0;
+  /// Reflect model: a turn that ends facing azimuth_rad (body frame).
+  virtual void begin_turn_facing(const ControllerParams& p, ControllerState& s, Rng& rng,
+                                 double azimuth_rad) const = 0;
+  /// The turn away from an obstacle: away_sign -1 clockwise, +1 counter-clockwise, 0 no wall
+  /// ahead; depth_limit as depth_limit() returns it.
+  virtual void begin_avoidance_turn(const ControllerParams& p, ControllerState& s, Rng& rng,
+                                    int away_sign, int depth_limit) const = 0;
+  /// The walking phase of a step, after its turn.
+  virtual void begin_step(const ControllerParams& p, ControllerState& s, Rng& rng) const = 0;
+  /// A fresh step once the field or the pheromone lets go.
+  virtual void resume_walk(const ControllerParams& p, ControllerState& s, Rng& rng) const = 0;
+  /// +1: the seabed is near and the step goes down; -1: the surface is near and it goes up; 0.
+  virtual int depth_limit(const ControllerParams& p, double clearance_below_m,
+                          double clearance_above_m, const ControllerState& s) const = 0;
+  /// How strong a push (the field's force, the pheromone's) is in this space.
+  virtual double size(const Eigen::Vector3d& push) const = 0;
+  /// A steering state's command: along push (level body frame) at speed_mps.
+  virtual MotionCommand steer_along(const ControllerParams& p, const Eigen::Vector3d& push,
+                                    double speed_mps) const = 0;
+  /// Walking the current step.
+  virtual MotionCommand walk(const ControllerParams& p, const ControllerState& s) const = 0;
+};
+
+}  // namespace internal
+
+namespace {
+
+// The paper's walk on the floor (Fig. 4 and eq. 9; docs/experiments.md lists the departures).
+class Planar final : public internal::Geometry {
+ public:
+  // The initial state is the walking phase of a first step (section IV-A).
+  void begin_first_phase(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_walk(p, s, rng);
   }
-  const Eigen::Vector3d entered = newly_entered_signals(p, s, f);
-  const BeaconReading* target = nullptr;
-  const Catching catching = update_catching(p, s, f, dt_s, true, target);
-  if (catching == Catching::kTurnAway) {
-    begin_turn_3d(p, s, rng, 0, nan);
-    return bound_command(turning_command(s, dt_s), p);
+  // From walking ("if the robot found the object of interest during the 'Collision Avoidance'
+  // state"), and from pheromone avoidance, since a detected unfound target wins over it.
+  bool may_start_approach(Mode m) const override {
+    return m == Mode::kCollisionAvoidance || m == Mode::kAvoidingPheromone;
   }
-  if (catching == Catching::kApproach) {
-    MotionCommand c = steer(p, target->bearing_rad);
-    // Close the vertical gap in proportion, the horizontal one as in 2D.
-    c.vertical_mps = p.heading_gain_per_s * target->range_m * std::sin(target->elevation_rad);
+  // The IR sensors guard the approach; the robot comes back to the target from its next walk.
+  bool approach_avoids_obstacles() const override { return true; }
+  MotionCommand approach(const ControllerParams& p, const BeaconReading& target) const override {
+    return drive(p, target.bearing_rad, p.speed_mps);
+  }
+  // A wheeled robot stops to claim.
+  MotionCommand claiming(const ControllerParams&, const BeaconReading&) const override { return {}; }
+  // Eq. 9's turn at a Gaussian rate.
+  void begin_search_turn(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+  }
+  void begin_turn_facing(const ControllerParams& p, ControllerState& s, Rng&,
+                         double azimuth_rad) const override {
+    begin_turn_to(p, s, azimuth_rad);
+  }
+  // Away from the blocked side at a Gaussian rate no slower than min_avoid_turn_rate_radps (a
+  // floor has no depth limit, so there is always a wall and a side).
+  void begin_avoidance_turn(const ControllerParams& p, ControllerState& s, Rng& rng, int away_sign,
+                            int) const override {
+    const double magnitude = std::max(std::abs(draw_turn_rate(p.turn, p.max_turn_rate_radps, rng)),
+                                      p.avoidance.min_avoid_turn_rate_radps);
+    begin_turn(p, s, away_sign * magnitude);
+  }
+  void begin_step(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_walk(p, s, rng);
+  }
+  void resume_walk(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_walk(p, s, rng);
+  }
+  // A floor has neither seabed nor surface.
+  int depth_limit(const ControllerParams&, double, double, const ControllerState&) const override {
+    return 0;
+  }
+  // Only the level part moves a robot on a floor.
+  double size(const Eigen::Vector3d& push) const override { return push.head<2>().norm(); }
+  // Eq. 9: turn in place until aligned, then translate.
+  MotionCommand steer_along(const ControllerParams& p, const Eigen::Vector3d& push,
+                            double speed_mps) const override {
+    return drive(p, std::atan2(push.y(), push.x()), speed_mps);
+  }
+  MotionCommand walk(const ControllerParams& p, const ControllerState&) const override {
+    MotionCommand c;
+    c.linear_mps = p.speed_mps;
+    return c;
+  }
+};
+
+// The underwater walk (docs/underwater.md, "Search in 3D"): steps along isotropic directions,
+// the field and the pheromone in 3D, the seabed and the surface as obstacles.
+class Spatial final : public internal::Geometry {
+ public:
+  // Every step begins by turning to its direction, the first one too.
+  void begin_first_phase(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_search_turn(p, s, rng);
+  }
+  // From every state: the underwater walk was built so, and docs/underwater.md's hash pins it.
+  bool may_start_approach(Mode) const override { return true; }
+  // No: the approach closes the vertical gap too and is not cut by the sonar or the depth
+  // limits (as built; docs/underwater.md's hash pins it). The timeout still ends it.
+  bool approach_avoids_obstacles() const override { return false; }
+  // Turning and translating at once; the vertical gap closes in proportion, the horizontal one
+  // slows within the catch range.
+  MotionCommand approach(const ControllerParams& p, const BeaconReading& target) const override {
+    MotionCommand c = steer(p, target.bearing_rad);
+    c.vertical_mps = p.heading_gain_per_s * target.range_m * std::sin(target.elevation_rad);
     c.linear_mps *=
-        std::min(1.0, target->range_m * std::cos(target->elevation_rad) / p.catching.catch_range_m);
-    if (target->range_m <= p.catching.catch_range_m) {
-      c.linear_mps = 0.0;
-      c.vertical_mps = 0.0;
-      c.claim_target = target->target_id;
-      ++s.counters.claims_sent;
-    }
-    return bound_command(c, p);
+        std::min(1.0, target.range_m * std::cos(target.elevation_rad) / p.catching.catch_range_m);
+    return c;
   }
-
-  // Entering a signal's radius ends the step: a fresh isotropic direction (disperse) or one
-  // whose azimuth faces away from the signal (reflect).
-  if (entered.head<2>().squaredNorm() > 0.0) {
-    ++s.counters.dispersals;
-    begin_turn_3d(p, s, rng, 0,
-                  p.pheromone.model == PheromoneModel::kReflect ? std::atan2(entered.y(), entered.x()) : nan);
-    return bound_command(turning_command(s, dt_s), p);
+  // Holds position while it claims, still turning toward the target.
+  MotionCommand claiming(const ControllerParams& p, const BeaconReading& target) const override {
+    MotionCommand c = steer(p, target.bearing_rad);
+    c.linear_mps = 0.0;
+    c.vertical_mps = 0.0;
+    return c;
   }
-
-  if (s.mode == Mode::kTurning) {
-    if (s.wave.remaining_s > 0.0) return bound_command(turning_command(s, dt_s), p);
+  // A fresh isotropic direction.
+  void begin_search_turn(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
+    begin_turn_3d(p, s, rng, 0, std::numeric_limits<double>::quiet_NaN());
+  }
+  void begin_turn_facing(const ControllerParams& p, ControllerState& s, Rng& rng,
+                         double azimuth_rad) const override {
+    begin_turn_3d(p, s, rng, 0, azimuth_rad);
+  }
+  // A fresh direction away from the seabed or surface; with a wall ahead, its azimuth is turned
+  // away from the blocked side by 0.5 to pi.
+  void begin_avoidance_turn(const ControllerParams& p, ControllerState& s, Rng& rng, int away_sign,
+                            int depth_limit) const override {
+    const double azimuth = away_sign != 0 ? away_sign * rng.uniform(0.5, std::numbers::pi)
+                                          : std::numeric_limits<double>::quiet_NaN();
+    begin_turn_3d(p, s, rng, depth_limit, azimuth);
+  }
+  void begin_step(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
     begin_walk_3d(p, s, rng);
   }
-
-  // Obstacles: rocks and walls by sonar (the IR layout), the seabed and surface by clearance.
-  const Blockage blockage = forward_blockage(p, f.ir_m);
-  const int limit = depth_limit(p, frame, s.mode == Mode::kCollisionAvoidance ? s.dir_z : 0.0);
-  if (blockage.blocked || limit != 0) {
-    if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
-    double azimuth = nan;
-    if (blockage.blocked) {
-      int sign = blockage.away_sign;
-      if (sign == 0) sign = rng.uniform01() < 0.5 ? -1 : 1;
-      azimuth = sign * rng.uniform(0.5, std::numbers::pi);
-    }
-    begin_turn_3d(p, s, rng, limit, azimuth);
-    return bound_command(turning_command(s, dt_s), p);
-  }
-
-  if (p.potential_field.enabled) {
-    const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
-    if (force.squaredNorm() > 0.0) {
-      enter(s, Mode::kPotentialField, s.counters.field_entries);
-      // The force's size sets the speed (section IV-A), its direction the heading.
-      MotionCommand c = steer_3d(p, force);
-      const double scale = field_speed_mps(force.norm(), p.potential_field, p.speed_mps) / p.speed_mps;
-      c.linear_mps *= scale;
-      c.vertical_mps *= scale;
-      return bound_command(c, p);
-    }
-    if (s.mode == Mode::kPotentialField) {
-      begin_turn_3d(p, s, rng, 0, 0.0);  // a fresh direction, starting where the field left it
-      begin_walk_3d(p, s, rng);
-    }
-  }
-
-  const Eigen::Vector3d away = away_from_signals(p, f);
-  if (away.squaredNorm() > 0.0) {
-    enter(s, Mode::kAvoidingPheromone, s.counters.pheromone_entries);
-    return bound_command(steer_3d(p, away), p);
-  }
-  if (s.mode == Mode::kAvoidingPheromone) {
+  // A fresh direction, starting where the field or the pheromone left the robot's heading.
+  void resume_walk(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
     begin_turn_3d(p, s, rng, 0, 0.0);
     begin_walk_3d(p, s, rng);
   }
-
-  s.mode = Mode::kCollisionAvoidance;
-  if (s.wave.remaining_s <= 0.0) {
-    begin_turn_3d(p, s, rng, 0, nan);
-    return bound_command(turning_command(s, dt_s), p);
+  // Only a walking step has a vertical direction; in the other modes (dz = 0) either clearance
+  // below the margin is a limit.
+  int depth_limit(const ControllerParams& p, double clearance_below_m, double clearance_above_m,
+                  const ControllerState& s) const override {
+    const double dz = s.mode == Mode::kCollisionAvoidance ? s.dir_z : 0.0;
+    if (clearance_below_m < p.depth_margin_m && dz <= 0.0) return 1;
+    if (clearance_above_m < p.depth_margin_m && dz >= 0.0) return -1;
+    return 0;
   }
-  advance(s.wave, dt_s);
-  return bound_command(walk_command(s), p);
+  double size(const Eigen::Vector3d& push) const override { return push.norm(); }
+  // Heading and heave at once, the speed shared along the push.
+  MotionCommand steer_along(const ControllerParams& p, const Eigen::Vector3d& push,
+                            double speed_mps) const override {
+    MotionCommand c = steer_3d(p, push);
+    const double scale = speed_mps / p.speed_mps;
+    c.linear_mps *= scale;
+    c.vertical_mps *= scale;
+    return c;
+  }
+  MotionCommand walk(const ControllerParams&, const ControllerState& s) const override {
+    return walk_command(s);
+  }
+};
+
+const Planar kPlanar;
+const Spatial kSpatial;
+
+// The one place where the scenario's choice becomes a geometry.
+const internal::Geometry& geometry_for(const ControllerParams& p) {
+  if (p.three_d) return kSpatial;
+  return kPlanar;
 }
 
-// The obstacle-avoidance turn of every moving 2D state: away from the blocked side at a
-// Gaussian rate no slower than min_avoid_turn_rate_radps.
-MotionCommand avoid_obstacle(const ControllerParams& p, ControllerState& s, const Blockage& b,
-                             double dt_s, Rng& rng) {
-  int sign = b.away_sign;
-  if (sign == 0) sign = rng.uniform01() < 0.5 ? -1 : 1;
-  const double magnitude = std::max(std::abs(draw_turn_rate(p.turn, p.max_turn_rate_radps, rng)),
-                                    p.avoidance.min_avoid_turn_rate_radps);
-  begin_turn(p, s, sign * magnitude);
+// A wall ahead (the IR sensors, or 3D's level sonar) or a depth limit (3D's seabed, surface).
+struct Obstacle {
+  Blockage blockage;
+  int depth_limit = 0;
+  bool any() const { return blockage.blocked || depth_limit != 0; }
+};
+
+Obstacle obstacle_ahead(const internal::Geometry& g, const ControllerParams& p,
+                        const ControllerState& s, const CleanFrame& f) {
+  return {forward_blockage(p, f.ir_m), g.depth_limit(p, f.clearance_below_m, f.clearance_above_m, s)};
+}
+
+// Meeting an obstacle ends the step (counted when walking) with a turn away from it; with a
+// wall dead ahead the side is a coin toss.
+MotionCommand turn_away_from(const internal::Geometry& g, const ControllerParams& p,
+                             ControllerState& s, const Obstacle& o, double dt_s, Rng& rng) {
+  if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
+  int away_sign = 0;
+  if (o.blockage.blocked) {
+    away_sign = o.blockage.away_sign;
+    if (away_sign == 0) away_sign = rng.uniform01() < 0.5 ? -1 : 1;
+  }
+  g.begin_avoidance_turn(p, s, rng, away_sign, o.depth_limit);
   return turning_command(s, dt_s);
 }
 
-// The 2D controller: the state machine of Fig. 4 (docs/experiments.md lists where it departs).
-MotionCommand step_2d(const ControllerParams& p, ControllerState& s, const CleanFrame& f,
-                      double dt_s, Rng& rng) {
+// The state machine of Fig. 4, once for both geometries (docs/experiments.md lists where it
+// departs from the paper). The order of checks: catching target (lost or given up, claiming,
+// approaching), entering a found target's signal, the turn phase, obstacles, the potential
+// field, the pheromone, and the walk.
+MotionCommand fig4_step(const internal::Geometry& g, const ControllerParams& p, ControllerState& s,
+                        const CleanFrame& f, double dt_s, Rng& rng) {
   if (!s.started) {
-    // The initial state is the walking phase of a first step (section IV-A).
     s.started = true;
-    begin_walk(p, s, rng);
+    g.begin_first_phase(p, s, rng);
   }
   const Eigen::Vector3d entered = newly_entered_signals(p, s, f);
 
-  // Catching target is entered from walking ("if the robot found the object of interest during
-  // the 'Collision Avoidance' state"), and from pheromone avoidance, since a detected unfound
-  // target wins over the pheromone.
-  const bool may_catch =
-      s.mode == Mode::kCollisionAvoidance || s.mode == Mode::kAvoidingPheromone;
   const BeaconReading* target = nullptr;
-  const Catching catching = update_catching(p, s, f, dt_s, may_catch, target);
+  const Catching catching = update_catching(p, s, f, dt_s, g.may_start_approach(s.mode), target);
   if (catching == Catching::kTurnAway) {
-    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+    g.begin_search_turn(p, s, rng);
     return turning_command(s, dt_s);
   }
-  const Blockage blockage = forward_blockage(p, f.ir_m);
   if (catching == Catching::kApproach) {
     if (target->range_m <= p.catching.catch_range_m) {
-      MotionCommand c;
+      MotionCommand c = g.claiming(p, *target);
       c.claim_target = target->target_id;
       ++s.counters.claims_sent;
       return c;
     }
-    // The approach avoids obstacles too; the robot comes back to the target from its next walk.
-    if (blockage.blocked) {
-      s.target_id = -1;
-      return avoid_obstacle(p, s, blockage, dt_s, rng);
+    if (g.approach_avoids_obstacles()) {
+      const Obstacle o = obstacle_ahead(g, p, s, f);
+      if (o.any()) {
+        s.target_id = -1;  // approached_id keeps the approach's clock for the way back
+        return turn_away_from(g, p, s, o, dt_s, rng);
+      }
     }
-    return drive(p, target->bearing_rad, p.speed_mps);
+    return g.approach(p, *target);
   }
 
-  // Entering a found target's signal ends the step: a turn (disperse: eq. 9's Gaussian turn, as
-  // when a step ends; reflect: to face away from the signal), then a fresh step.
+  // Entering a found target's signal ends the step: a turn (disperse: as when a step ends;
+  // reflect: to face away from the signal), then a fresh step.
   if (entered.head<2>().squaredNorm() > 0.0) {
     ++s.counters.dispersals;
     if (p.pheromone.model == PheromoneModel::kReflect)
-      begin_turn_to(p, s, std::atan2(entered.y(), entered.x()));
+      g.begin_turn_facing(p, s, rng, std::atan2(entered.y(), entered.x()));
     else
-      begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+      g.begin_search_turn(p, s, rng);
     return turning_command(s, dt_s);
   }
 
   if (s.mode == Mode::kTurning) {
     if (s.wave.remaining_s > 0.0) return turning_command(s, dt_s);
-    begin_walk(p, s, rng);
+    g.begin_step(p, s, rng);
   }
 
   // Every moving mode (L = 1) avoids obstacles first; meeting one ends the step early.
-  if (blockage.blocked) {
-    if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
-    return avoid_obstacle(p, s, blockage, dt_s, rng);
-  }
+  const Obstacle o = obstacle_ahead(g, p, s, f);
+  if (o.any()) return turn_away_from(g, p, s, o, dt_s, rng);
 
   if (p.potential_field.enabled) {
     const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
-    const double size = force.head<2>().norm();
+    const double size = g.size(force);
     if (size > 0.0) {
       enter(s, Mode::kPotentialField, s.counters.field_entries);
       // Away along the force, as fast as the force says (section IV-A), within the body's limit.
-      return drive(p, std::atan2(force.y(), force.x()),
-                   field_speed_mps(size, p.potential_field, p.speed_mps));
+      return g.steer_along(p, force, field_speed_mps(size, p.potential_field, p.speed_mps));
     }
-    if (s.mode == Mode::kPotentialField) begin_walk(p, s, rng);  // dispersed: a fresh step
+    if (s.mode == Mode::kPotentialField) g.resume_walk(p, s, rng);  // dispersed: a fresh step
   }
 
   const Eigen::Vector3d away = away_from_signals(p, f);
-  if (away.head<2>().squaredNorm() > 0.0) {
+  if (g.size(away) > 0.0) {
     enter(s, Mode::kAvoidingPheromone, s.counters.pheromone_entries);
-    return drive(p, std::atan2(away.y(), away.x()), p.speed_mps);
+    return g.steer_along(p, away, p.speed_mps);
   }
-  if (s.mode == Mode::kAvoidingPheromone) begin_walk(p, s, rng);
+  if (s.mode == Mode::kAvoidingPheromone) g.resume_walk(p, s, rng);
 
   // Walking the current step; when it is used up, L(t) drops to 0 and a turn begins.
   s.mode = Mode::kCollisionAvoidance;
   if (s.wave.remaining_s <= 0.0) {
-    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+    g.begin_search_turn(p, s, rng);
     return turning_command(s, dt_s);
   }
   advance(s.wave, dt_s);
-  MotionCommand c;
-  c.linear_mps = p.speed_mps;
+  return g.walk(p, s);
+}
+
+// Everything of a step around the state machine: the frame cleaned, the clocks, the bounds.
+MotionCommand run_step(const internal::Geometry& g, const ControllerParams& p, ControllerState& s,
+                       const SensorFrame& frame, double dt_s, Rng& rng) {
+  if (!std::isfinite(dt_s) || dt_s < 0.0) {
+    ++s.counters.invalid_readings;
+    dt_s = 0.0;
+  }
+  const CleanFrame f = sanitize(frame, s.counters);
+  s.time_s += dt_s;
+  std::erase_if(s.ignored_until_s, [&](const auto& e) { return e.second <= s.time_s; });
+  const MotionCommand c = bound_command(fig4_step(g, p, s, f, dt_s, rng), p);
+  s.counters.time_in_mode_s[static_cast<int>(s.mode)] += dt_s;
   return c;
 }
 
 }  // namespace
+
+MotionCommand bound_command(MotionCommand c, const ControllerParams& p) {
+  auto bound = [](double v, double lo, double hi) {
+    return std::isnan(v) ? 0.0 : std::clamp(v, lo, hi);
+  };
+  c.linear_mps = bound(c.linear_mps, 0.0, p.speed_mps);
+  c.angular_radps = bound(c.angular_radps, -p.max_turn_rate_radps, p.max_turn_rate_radps);
+  c.vertical_mps = bound(c.vertical_mps, -p.max_vertical_mps, p.max_vertical_mps);
+  return c;
+}
 
 void accumulate(ControllerCounters& total, const ControllerCounters& c) {
   total.steps_started += c.steps_started;
@@ -559,19 +673,17 @@ Direction3 sample_isotropic_direction(Rng& rng) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+Controller::Controller(ControllerParams params)
+    : params_(std::move(params)), geometry_(&geometry_for(params_)) {}
+
+MotionCommand Controller::step(ControllerState& s, const SensorFrame& frame, double dt_s,
+                               Rng& rng) const {
+  return run_step(*geometry_, params_, s, frame, dt_s, rng);
+}
+
 MotionCommand step(const ControllerParams& p, ControllerState& s, const SensorFrame& frame,
                    double dt_s, Rng& rng) {
-  if (!std::isfinite(dt_s) || dt_s < 0.0) {
-    ++s.counters.invalid_readings;
-    dt_s = 0.0;
-  }
-  const CleanFrame f = sanitize(frame, s.counters);
-  s.time_s += dt_s;
-  std::erase_if(s.ignored_until_s, [&](const auto& e) { return e.second <= s.time_s; });
-  const MotionCommand c =
-      p.three_d ? step_3d(p, s, frame, f, dt_s, rng) : bound_command(step_2d(p, s, f, dt_s, rng), p);
-  s.counters.time_in_mode_s[static_cast<int>(s.mode)] += dt_s;
-  return c;
+  return run_step(geometry_for(p), p, s, frame, dt_s, rng);
 }
 
 }  // namespace levyswarm::agents

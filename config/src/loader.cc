@@ -522,19 +522,23 @@ void resolve_auto_alpha(const RunConfig& run, agents::ControllerParams& p) {
   p.steps.mu = choice.mu;
 }
 
-}  // namespace
-
-agents::ControllerParams levy_controller_for(const RunConfig& run) {
-  agents::ControllerParams p = agents::apply_strategy(run.controller, agents::Strategy::kLevy);
+// The run's params for strategy s: the walk's geometry from the scenario (the one place three_d
+// is derived) and an auto alpha resolved for it.
+agents::ControllerParams params_for(const RunConfig& run, agents::Strategy s) {
+  agents::ControllerParams p = agents::apply_strategy(run.controller, s);
   p.three_d = run.scenario.underwater.enabled;
   resolve_auto_alpha(run, p);
   return p;
 }
 
+}  // namespace
+
+agents::ControllerParams levy_controller_for(const RunConfig& run) {
+  return params_for(run, agents::Strategy::kLevy);
+}
+
 agents::ControllerParams controller_for(const RunConfig& run) {
-  agents::ControllerParams p = agents::apply_strategy(run.controller, run.strategy);
-  p.three_d = run.scenario.underwater.enabled;
-  resolve_auto_alpha(run, p);
+  agents::ControllerParams p = params_for(run, run.strategy);
   // A fair baseline: FL walks the mean step of the Levy walk it is compared with (PAPER-NOTES).
   if (p.steps.generator == agents::StepGenerator::kFixed && !run.fixed_step_given)
     p.steps.fixed_step_m = agents::mean_step_m(levy_controller_for(run).steps);

@@ -18,6 +18,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   rngs.reserve(n);
   for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
   std::vector<agents::Mode> modes(n, agents::Mode::kCollisionAvoidance);
+  const agents::Controller controller(trial.controller);
 
   // Every brain answers in this process, in id order; a claim is judged at once, against the
   // ground truth of the step it was made at.
@@ -26,7 +27,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
     for (int i = 0; i < n; ++i) {
       const agents::SensorFrame frame = to_frame(readings[i], ir_max_range_m);
       const agents::MotionCommand cmd =
-          agents::step(trial.controller, brains[i], frame, control_dt_s, rngs[i]);
+          controller.step(brains[i], frame, control_dt_s, rngs[i]);
       commands[i] = to_body_command(cmd);
       modes[i] = brains[i].mode;
       if (cmd.claim_target) core.claim(i, *cmd.claim_target);

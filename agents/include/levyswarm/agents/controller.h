@@ -87,6 +87,7 @@ struct ControllerParams {
   double align_tolerance_rad = 0.15;
   /// 3D search (the underwater world): step directions isotropic on the sphere, the field and
   /// the pheromone in 3D, the seabed and the surface as obstacles. false: the paper's 2D walk.
+  /// Read once, where a Controller is built: it picks the walk's geometry.
   bool three_d = false;
   /// 3D: clearance to the seabed or the surface below which the robot treats it as an
   /// obstacle (ends the step and heads away), in metres.
@@ -163,9 +164,32 @@ struct Direction3 {
 };
 Direction3 sample_isotropic_direction(Rng& rng);
 
-/// One control step of duration dt_s. With p.three_d the walk is the 3D one (see three_d). Any frame is accepted: non-finite readings are dropped
-/// (and counted), and the result always satisfies |linear| <= speed_mps (linear >= 0),
-/// |angular| <= max_turn_rate_radps, |vertical| <= max_vertical_mps, all finite.
+namespace internal {
+class Geometry;
+}
+
+/// A robot's controller: its params and the geometry of its walk, the paper's plane or (with
+/// params.three_d) the underwater volume, chosen once here. Both run one state machine, Fig. 4's
+/// checks in one order; what differs between the two is a named rule of the geometry
+/// (agents/src/controller.cc).
+class Controller {
+ public:
+  explicit Controller(ControllerParams params);
+
+  const ControllerParams& params() const { return params_; }
+
+  /// One control step of duration dt_s. Any frame is accepted: non-finite readings are dropped
+  /// (and counted), and the result always satisfies |linear| <= speed_mps (linear >= 0),
+  /// |angular| <= max_turn_rate_radps, |vertical| <= max_vertical_mps, all finite.
+  MotionCommand step(ControllerState& s, const SensorFrame& frame, double dt_s, Rng& rng) const;
+
+ private:
+  ControllerParams params_;
+  const internal::Geometry* geometry_;  ///< static storage, never null
+};
+
+/// Controller(p).step(s, frame, dt_s, rng) without keeping the Controller (tests, one-off
+/// callers); a robot's loop keeps a Controller.
 MotionCommand step(const ControllerParams& p, ControllerState& s, const SensorFrame& frame,
                    double dt_s, Rng& rng);
 

@@ -23,14 +23,9 @@ void Lockstep::step(const Decide& decide) {
 }
 
 void Lockstep::claim(int robot, int32_t target_id) {
-  const auto& cfg = trial_.scenario.config;
   const auto& body = state_.bodies[static_cast<std::size_t>(robot)];
-  if (cfg.underwater.enabled)
-    beacons_.claim_3d(robot, target_id, body.x_m, body.y_m, body.z_m, state_.step, state_.time_s,
-                      cfg.targets.sensing_range_m);
-  else
-    beacons_.claim(robot, target_id, body.x_m, body.y_m, state_.step, state_.time_s,
-                   cfg.targets.sensing_range_m);
+  beacons_.claim(robot, target_id, body.x_m, body.y_m, body.z_m, state_.step, state_.time_s,
+                 trial_.scenario.config.targets.sensing_range_m);
 }
 
 Progress Lockstep::progress() const {

@@ -252,7 +252,7 @@ world::BeaconSet beacons_from(const world::Scenario& sc, const levyswarm_msgs::m
   }
   accepted = m.claims_accepted();
   rejected = m.claims_rejected();
-  return world::BeaconSet(targets);
+  return world::BeaconSet(targets, base.claim_distance());
 }
 
 levyswarm_msgs::msg::Obstacle obstacle_msg(const world::Obstacle& o) {

@@ -431,7 +431,9 @@ BeaconSet make_beacons(const Scenario& scenario) {
     t.repel_radius_m = scenario.config.targets.pheromone_radius_m;
     targets.push_back(t);
   }
-  return BeaconSet(targets);
+  // Targets on the floor are reached across it; in the water, at their depth too.
+  return BeaconSet(targets, scenario.config.underwater.enabled ? ClaimDistance::kSpatial
+                                                               : ClaimDistance::kHorizontal);
 }
 
 }  // namespace levyswarm::world

@@ -5,7 +5,7 @@
 namespace levyswarm::world {
 namespace {
 
-BeaconSet two_targets() {
+BeaconSet two_targets(ClaimDistance distance = ClaimDistance::kHorizontal) {
   Target a;
   a.id = 0;
   a.x_m = 5.0;
@@ -14,12 +14,12 @@ BeaconSet two_targets() {
   b.id = 1;
   b.x_m = 15.0;
   b.y_m = 15.0;
-  return BeaconSet({a, b});
+  return BeaconSet({a, b}, distance);
 }
 
 TEST(BeaconSet, AcceptsAClaimWithinSensingRangeAndRecordsIt) {
   BeaconSet dut = two_targets();
-  EXPECT_EQ(dut.claim(7, 0, 5.6, 5.8, 120, 3.84, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(dut.claim(7, 0, 5.6, 5.8, 0.0, 120, 3.84, 1.0), ClaimResult::kAccepted);
   const Target& t = dut.targets()[0];
   EXPECT_TRUE(t.found);
   EXPECT_EQ(t.found_by, 7);
@@ -31,29 +31,40 @@ TEST(BeaconSet, AcceptsAClaimWithinSensingRangeAndRecordsIt) {
 }
 
 TEST(BeaconSet, AThreeDimensionalClaimIsJudgedByTheThreeDimensionalDistance) {
-  BeaconSet dut = two_targets();  // targets at z = 0
+  BeaconSet dut = two_targets(ClaimDistance::kSpatial);  // targets at z = 0
   // Horizontally on top of target 0, but 1.5 m above it: too far for a 1 m range in 3D.
-  EXPECT_EQ(dut.claim_3d(2, 0, 5.0, 5.0, 1.5, 10, 0.32, 1.0), ClaimResult::kTooFar);
-  EXPECT_EQ(dut.claim(2, 0, 5.0, 5.0, 10, 0.32, 1.0), ClaimResult::kAccepted);  // 2D: near
-  EXPECT_EQ(dut.claim_3d(3, 1, 15.5, 15.0, -0.8, 11, 0.352, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(dut.claim(2, 0, 5.0, 5.0, 1.5, 10, 0.32, 1.0), ClaimResult::kTooFar);
+  EXPECT_EQ(dut.claim(3, 1, 15.5, 15.0, -0.8, 11, 0.352, 1.0), ClaimResult::kAccepted);
   EXPECT_EQ(dut.counters().too_far, 1u);
+}
+
+TEST(BeaconSet, TheClaimRuleIsTheOneTheSetWasMadeWith) {
+  // One claim, 1.5 m above target 0: near across the floor, too far in the water.
+  BeaconSet floor = two_targets(ClaimDistance::kHorizontal);
+  BeaconSet water = two_targets(ClaimDistance::kSpatial);
+  EXPECT_EQ(floor.claim(2, 0, 5.0, 5.0, 1.5, 10, 0.32, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(water.claim(2, 0, 5.0, 5.0, 1.5, 10, 0.32, 1.0), ClaimResult::kTooFar);
+  // A set rebuilt from reported states (the world from the beacon's messages) keeps its rule.
+  const BeaconSet rebuilt(water.targets(), water.claim_distance());
+  EXPECT_EQ(rebuilt.claim_distance(), ClaimDistance::kSpatial);
+  EXPECT_EQ(BeaconSet().claim_distance(), ClaimDistance::kHorizontal);
 }
 
 TEST(BeaconSet, RejectsAClaimFromTooFar) {
   BeaconSet dut = two_targets();
-  EXPECT_EQ(dut.claim(3, 0, 6.01, 5.0, 1, 0.032, 1.0), ClaimResult::kTooFar);
+  EXPECT_EQ(dut.claim(3, 0, 6.01, 5.0, 0.0, 1, 0.032, 1.0), ClaimResult::kTooFar);
   EXPECT_FALSE(dut.targets()[0].found);
   EXPECT_EQ(dut.targets()[0].found_by, -1);
   EXPECT_EQ(dut.counters().too_far, 1u);
   // The boundary counts as within range.
-  EXPECT_EQ(dut.claim(3, 0, 6.0, 5.0, 2, 0.064, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(dut.claim(3, 0, 6.0, 5.0, 0.0, 2, 0.064, 1.0), ClaimResult::kAccepted);
 }
 
 TEST(BeaconSet, FirstClaimWinsAndRepeatsAreIdempotent) {
   BeaconSet dut = two_targets();
-  ASSERT_EQ(dut.claim(1, 1, 15.0, 15.5, 10, 0.32, 1.0), ClaimResult::kAccepted);
-  EXPECT_EQ(dut.claim(2, 1, 15.0, 15.2, 11, 0.352, 1.0), ClaimResult::kAlreadyFound);
-  EXPECT_EQ(dut.claim(1, 1, 15.0, 15.5, 12, 0.384, 1.0), ClaimResult::kAlreadyFound);
+  ASSERT_EQ(dut.claim(1, 1, 15.0, 15.5, 0.0, 10, 0.32, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(dut.claim(2, 1, 15.0, 15.2, 0.0, 11, 0.352, 1.0), ClaimResult::kAlreadyFound);
+  EXPECT_EQ(dut.claim(1, 1, 15.0, 15.5, 0.0, 12, 0.384, 1.0), ClaimResult::kAlreadyFound);
   EXPECT_EQ(dut.targets()[1].found_by, 1);
   EXPECT_EQ(dut.targets()[1].found_at_step, 10u);
   EXPECT_EQ(dut.found_count(), 1);
@@ -62,18 +73,18 @@ TEST(BeaconSet, FirstClaimWinsAndRepeatsAreIdempotent) {
 
 TEST(BeaconSet, RejectsUnknownTargetsAndCountsThem) {
   BeaconSet dut = two_targets();
-  EXPECT_EQ(dut.claim(0, 2, 5.0, 5.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
-  EXPECT_EQ(dut.claim(0, -1, 5.0, 5.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
+  EXPECT_EQ(dut.claim(0, 2, 5.0, 5.0, 0.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
+  EXPECT_EQ(dut.claim(0, -1, 5.0, 5.0, 0.0, 0, 0.0, 1.0), ClaimResult::kUnknownTarget);
   EXPECT_EQ(dut.counters().unknown_target, 2u);
   EXPECT_EQ(dut.found_count(), 0);
 }
 
 TEST(BeaconSet, AllFoundOnceEveryTargetIsClaimed) {
   BeaconSet dut = two_targets();
-  dut.claim(0, 0, 5.0, 5.0, 0, 0.0, 1.0);
+  dut.claim(0, 0, 5.0, 5.0, 0.0, 0, 0.0, 1.0);
   EXPECT_FALSE(dut.all_found());
   const uint64_t before = beacon_hash(dut);
-  dut.claim(0, 1, 15.0, 15.0, 0, 0.0, 1.0);
+  dut.claim(0, 1, 15.0, 15.0, 0.0, 0, 0.0, 1.0);
   EXPECT_TRUE(dut.all_found());
   EXPECT_NE(beacon_hash(dut), before);
 }
@@ -81,7 +92,7 @@ TEST(BeaconSet, AllFoundOnceEveryTargetIsClaimed) {
 TEST(BeaconSet, RejectsIdsOutOfOrder) {
   Target a;
   a.id = 1;
-  EXPECT_THROW(BeaconSet({a}), std::invalid_argument);
+  EXPECT_THROW(BeaconSet({a}, ClaimDistance::kHorizontal), std::invalid_argument);
 }
 
 }  // namespace

@@ -184,7 +184,7 @@ TEST(LineOfSight, AFoundTargetsPheromoneIsHeardThroughObstacles) {
     BeaconSet beacons = make_beacons(sc);
     const BeaconSet unfound = make_beacons(sc);
     for (const Target& t : unfound.targets())
-      ASSERT_EQ(beacons.claim(0, t.id, t.x_m, t.y_m, 1, 0.032, 1.0), ClaimResult::kAccepted);
+      ASSERT_EQ(beacons.claim(0, t.id, t.x_m, t.y_m, t.z_m, 1, 0.032, 1.0), ClaimResult::kAccepted);
     std::vector<SensorReadings> out;
     sense_all(sc, state, beacons, out);
     int through = 0;
@@ -266,7 +266,7 @@ TEST(LineOfSight, AnObstacleHidesATargetButNotItsPheromone) {
   // Once found, robot 0 hears its pheromone through the pole.
   const Scenario sc = build_scenario(c, 1);
   BeaconSet beacons = make_beacons(sc);
-  ASSERT_EQ(beacons.claim(1, 0, 5.9, 10.8, 1, 0.032, 1.0), ClaimResult::kAccepted);
+  ASSERT_EQ(beacons.claim(1, 0, 5.9, 10.8, 0.0, 1, 0.032, 1.0), ClaimResult::kAccepted);
   r = read_all(c, &beacons);
   EXPECT_EQ(beacon_ids(r[0], true), (std::set<int>{0}));
   // Without line of sight the unfound target is seen through the pole.
@@ -288,7 +288,7 @@ TEST(Pheromone, RadiusHalvesEveryHalfLifeAfterTheTargetIsFound) {
   c.targets.pheromone_half_life_s = 10.0;
   const Scenario sc = build_scenario(c, 1);
   BeaconSet beacons = make_beacons(sc);
-  ASSERT_EQ(beacons.claim(1, 0, 7, 11, 31, 1.0, 1.0), ClaimResult::kAccepted);
+  ASSERT_EQ(beacons.claim(1, 0, 7, 11, 0.0, 31, 1.0, 1.0), ClaimResult::kAccepted);
   auto heard = [&](double t) { return beacon_ids(read_all(c, &beacons, t)[0], true).size(); };
   EXPECT_EQ(heard(0.5), 1u);  // before the claim's time: the full radius
   EXPECT_EQ(heard(6.8), 1u);
@@ -357,7 +357,7 @@ TEST(LineOfSight3D, ARockHidesATargetButNotItsPheromone) {
   const Scenario open = build_scenario(c, 1);
   sense(open, state, beacons, 0, r);
   EXPECT_EQ(beacon_ids(r, false), (std::set<int>{0}));
-  ASSERT_EQ(beacons.claim_3d(0, 0, 6.2, 10, -9.7, 1, 0.032, 1.5), ClaimResult::kAccepted);
+  ASSERT_EQ(beacons.claim(0, 0, 6.2, 10, -9.7, 1, 0.032, 1.5), ClaimResult::kAccepted);
   sense(sc, state, beacons, 0, r);
   EXPECT_EQ(beacon_ids(r, true), (std::set<int>{0}));
 }
@@ -444,8 +444,8 @@ uint64_t trace(const ScenarioConfig& c, uint64_t seed, int steps) {
         mix(h, bc.repelling);
         if (!bc.repelling && bc.range_m < 0.5) {
           const BodyState& me = state.bodies[i];
-          beacons.claim_3d(static_cast<int32_t>(i), bc.target_id, me.x_m, me.y_m, me.z_m,
-                           state.step, state.time_s, 1e9);
+          beacons.claim(static_cast<int32_t>(i), bc.target_id, me.x_m, me.y_m, me.z_m,
+                        state.step, state.time_s, 1e9);
         }
       }
       mixd(h, r.clearance_below_m);

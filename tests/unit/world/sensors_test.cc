@@ -165,7 +165,7 @@ TEST(TargetSensor, UnfoundTargetsOnlyWithinSensingRangePheromoneOnlyOnceFound) {
 
   // Robot 1 finds targets 1, 2 and 3 (it stands within 1 m of none of them, so move the claim).
   for (int t : {1, 2, 3}) {
-    ASSERT_EQ(beacons.claim(1, t, sc.targets[t].x_m, sc.targets[t].y_m + 0.5, 1, 0.032, 1.0),
+    ASSERT_EQ(beacons.claim(1, t, sc.targets[t].x_m, sc.targets[t].y_m + 0.5, 0.0, 1, 0.032, 1.0),
               ClaimResult::kAccepted);
   }
   r = read(sc, state, 0, beacons);

@@ -90,7 +90,7 @@ class Service {
       targets[id].found_at_step = at_step;
     }
     if (!in) throw std::runtime_error("state file " + state_file_ + " is damaged");
-    beacons_ = world::BeaconSet(targets);
+    beacons_ = world::BeaconSet(targets, beacons_.claim_distance());
     stats_ = st;
     stats_.restored = true;
     stats_.restored_found = beacons_.found_count();
@@ -299,12 +299,9 @@ class Service {
             continue;
           }
           const Pose& p = truth->second.bodies[c.robot];
-          const auto result =
-              sc_.config.underwater.enabled
-                  ? beacons_.claim_3d(c.robot, c.target, p.x_m, p.y_m, p.z_m, next,
-                                      truth->second.time_s, sc_.config.targets.sensing_range_m)
-                  : beacons_.claim(c.robot, c.target, p.x_m, p.y_m, next, truth->second.time_s,
-                                   sc_.config.targets.sensing_range_m);
+          const auto result = beacons_.claim(c.robot, c.target, p.x_m, p.y_m, p.z_m, next,
+                                             truth->second.time_s,
+                                             sc_.config.targets.sensing_range_m);
           if (result == world::ClaimResult::kAccepted) ++stats_.accepted;
           if (result == world::ClaimResult::kTooFar || result == world::ClaimResult::kUnknownTarget)
             ++stats_.rejected;

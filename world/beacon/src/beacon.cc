@@ -6,7 +6,8 @@
 
 namespace levyswarm::world {
 
-BeaconSet::BeaconSet(const std::vector<Target>& targets) : targets_(targets) {
+BeaconSet::BeaconSet(const std::vector<Target>& targets, ClaimDistance distance)
+    : targets_(targets), distance_(distance) {
   for (size_t i = 0; i < targets_.size(); ++i) {
     Target& t = targets_[i];
     if (t.id != static_cast<int32_t>(i)) {
@@ -18,22 +19,8 @@ BeaconSet::BeaconSet(const std::vector<Target>& targets) : targets_(targets) {
 }
 
 ClaimResult BeaconSet::claim(int32_t robot_id, int32_t target_id, double robot_x_m,
-                             double robot_y_m, uint64_t step, double time_s,
+                             double robot_y_m, double robot_z_m, uint64_t step, double time_s,
                              double sensing_range_m) {
-  return judge(robot_id, target_id, robot_x_m, robot_y_m, std::nullopt, step, time_s,
-               sensing_range_m);
-}
-
-ClaimResult BeaconSet::claim_3d(int32_t robot_id, int32_t target_id, double robot_x_m,
-                                double robot_y_m, double robot_z_m, uint64_t step, double time_s,
-                                double sensing_range_m) {
-  return judge(robot_id, target_id, robot_x_m, robot_y_m, robot_z_m, step, time_s,
-               sensing_range_m);
-}
-
-ClaimResult BeaconSet::judge(int32_t robot_id, int32_t target_id, double robot_x_m,
-                             double robot_y_m, std::optional<double> robot_z_m, uint64_t step,
-                             double time_s, double sensing_range_m) {
   if (target_id < 0 || target_id >= static_cast<int32_t>(targets_.size())) {
     ++counters_.unknown_target;
     return ClaimResult::kUnknownTarget;
@@ -44,8 +31,10 @@ ClaimResult BeaconSet::judge(int32_t robot_id, int32_t target_id, double robot_x
     return ClaimResult::kAlreadyFound;
   }
   // The evidence is ground truth: a claim is only as good as the claimant's real position.
-  const double distance = robot_z_m ? std::hypot(robot_x_m - t.x_m, robot_y_m - t.y_m, *robot_z_m - t.z_m)
-                                    : std::hypot(robot_x_m - t.x_m, robot_y_m - t.y_m);
+  const double distance =
+      distance_ == ClaimDistance::kSpatial
+          ? std::hypot(robot_x_m - t.x_m, robot_y_m - t.y_m, robot_z_m - t.z_m)
+          : std::hypot(robot_x_m - t.x_m, robot_y_m - t.y_m);
   if (!(distance <= sensing_range_m)) {
     ++counters_.too_far;
     return ClaimResult::kTooFar;

@@ -3,7 +3,6 @@
 // the beacon service (levyswarm-beacon) hosts on the bus. Nothing here is random.
 
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 namespace levyswarm::world {
@@ -37,34 +36,37 @@ struct ClaimCounters {
   uint64_t unknown_target = 0;
 };
 
+/// How a claim's distance to its target is measured; fixed when the beacons are made.
+enum class ClaimDistance : uint8_t {
+  kHorizontal,  ///< in the x-y plane (the planar world, where bodies and targets share a floor)
+  kSpatial,     ///< in 3D (the underwater world)
+};
+
 /// All targets of a trial. Target ids are 0..size()-1.
 class BeaconSet {
  public:
+  /// No targets.
   BeaconSet() = default;
-  /// Targets at the given positions (x, y, z in metres), ids by index, each with repel_radius_m.
-  explicit BeaconSet(const std::vector<Target>& targets);
+  /// Targets at the given positions (x, y, z in metres), ids by index, each with
+  /// repel_radius_m; their claims judged by `distance`.
+  BeaconSet(const std::vector<Target>& targets, ClaimDistance distance);
 
-  /// A claim by robot_id on target_id with the robot at (robot_x_m, robot_y_m) in ground truth.
-  /// Accepted only if the horizontal distance to the target is <= sensing_range_m; the first
-  /// accepted claim wins; later ones are kAlreadyFound. Rejections are counted.
+  /// A claim by robot_id on target_id with the robot at (robot_x_m, robot_y_m, robot_z_m) in
+  /// ground truth. Accepted only if its claim_distance() to the target is <= sensing_range_m;
+  /// the first accepted claim wins; later ones are kAlreadyFound. Rejections are counted.
   ClaimResult claim(int32_t robot_id, int32_t target_id, double robot_x_m, double robot_y_m,
-                    uint64_t step, double time_s, double sensing_range_m);
-
-  /// The same judged by the 3D distance (the underwater world).
-  ClaimResult claim_3d(int32_t robot_id, int32_t target_id, double robot_x_m, double robot_y_m,
-                       double robot_z_m, uint64_t step, double time_s, double sensing_range_m);
+                    double robot_z_m, uint64_t step, double time_s, double sensing_range_m);
 
   const std::vector<Target>& targets() const { return targets_; }
   const ClaimCounters& counters() const { return counters_; }
   int found_count() const { return found_count_; }
   bool all_found() const { return found_count_ == static_cast<int>(targets_.size()); }
+  /// The rule the set was made with (a set rebuilt from reported states keeps it).
+  ClaimDistance claim_distance() const { return distance_; }
 
  private:
-  ClaimResult judge(int32_t robot_id, int32_t target_id, double robot_x_m, double robot_y_m,
-                    std::optional<double> robot_z_m, uint64_t step, double time_s,
-                    double sensing_range_m);
-
   std::vector<Target> targets_;
+  ClaimDistance distance_ = ClaimDistance::kHorizontal;
   ClaimCounters counters_;
   int found_count_ = 0;
 };

@@ -3,6 +3,8 @@
 // contact normals (a few Gauss-Seidel passes in index order, so the result is deterministic).
 // A body that is still in contact after the passes gets its move undone; the state at the
 // start of the step had no overlap, so undoing always terminates with none.
+// Here too: WorldState, init_state (where the world's engine is chosen) and the public entry
+// points that hand a step, a hash or a penetration check to that engine.
 
 #include "physics.h"
 #include "underwater_world.h"
@@ -145,10 +147,9 @@ WorldState::WorldState(WorldState&&) noexcept = default;
 WorldState& WorldState::operator=(WorldState&&) noexcept = default;
 
 WorldState::WorldState(const WorldState& other)
-    : bodies(other.bodies), step(other.step), time_s(other.time_s), counters(other.counters) {
-  if (other.underwater_)
-    throw std::logic_error("an underwater WorldState cannot be copied (Bullet's contact caches)");
-  if (other.physics_) physics_ = std::make_unique<internal::Physics>(*other.physics_, bodies);
+    : bodies(other.bodies), step(other.step), time_s(other.time_s), counters(other.counters),
+      underwater_(other.underwater_) {
+  if (other.backend_) backend_ = other.backend_->copy_for(bodies);
 }
 
 WorldState& WorldState::operator=(const WorldState& other) {
@@ -168,21 +169,32 @@ WorldState init_state(const Scenario& scenario) {
     state.bodies[i].y_m = p.y_m;
     state.bodies[i].yaw_rad = internal::wrap_angle(p.yaw_rad);
   }
-  if (scenario.config.underwater.enabled) {
+  // The one place the world's engine is chosen.
+  state.underwater_ = scenario.config.underwater.enabled;
+  if (state.underwater_) {
     for (size_t i = 0; i < scenario.robot_starts.size(); ++i)
       state.bodies[i].z_m = scenario.robot_starts[i].z_m;
-    state.underwater_ = std::make_unique<internal::Underwater>(scenario, state.bodies);
-    return state;
+    state.backend_ = std::make_unique<internal::Underwater>(scenario, state.bodies);
+  } else {
+    state.backend_ = std::make_unique<internal::PlanarWorld>(scenario, state.bodies);
   }
-  state.physics_ = std::make_unique<internal::Physics>(scenario, state.bodies);
   return state;
 }
 
 void step(const Scenario& scenario, WorldState& state, std::span<const BodyCommand> commands) {
-  using namespace internal;
   assert(state.initialised() && "step() needs a state from init_state()");
-  if (state.underwater()) return step_underwater(scenario, state, commands);
-  Physics& ph = state.physics();
+  state.backend().step(scenario, state, commands);
+}
+
+namespace internal {
+
+std::unique_ptr<Backend> PlanarWorld::copy_for(const std::vector<BodyState>& bodies) const {
+  return std::make_unique<PlanarWorld>(*this, bodies);
+}
+
+void PlanarWorld::step(const Scenario& scenario, WorldState& state,
+                       std::span<const BodyCommand> commands) {
+  Physics& ph = physics_;
   ph.sync(state.bodies);
   const RobotBodyConfig& body = scenario.config.robot;
   const double dt = scenario.config.dt_s;
@@ -308,12 +320,30 @@ void step(const Scenario& scenario, WorldState& state, std::span<const BodyComma
   state.time_s = static_cast<double>(state.step) * dt;
 }
 
+double PlanarWorld::max_penetration_m(const Scenario& scenario, const WorldState& state) const {
+  const double r = scenario.config.robot.radius_m;
+  double worst = 0.0;
+  std::vector<StaticShape> shapes;
+  for (const Obstacle& o : scenario.walls) shapes.push_back(make_static_shape(o));
+  for (const Obstacle& o : scenario.obstacles) shapes.push_back(make_static_shape(o));
+  for (size_t i = 0; i < state.bodies.size(); ++i) {
+    const BodyState& a = state.bodies[i];
+    for (const auto& s : shapes) {
+      worst = std::max(worst, r - signed_distance(s, a.x_m, a.y_m));
+    }
+    for (size_t j = i + 1; j < state.bodies.size(); ++j) {
+      const BodyState& b = state.bodies[j];
+      worst = std::max(worst, robot_overlap(r, a.x_m, a.y_m, b.x_m, b.y_m));
+    }
+  }
+  return worst;
+}
+
+}  // namespace internal
+
 uint64_t state_hash(const WorldState& state) {
   uint64_t h = 0xCBF29CE484222325ULL;
-  auto mix = [&h](uint64_t v) {
-    h ^= v + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
-    h *= 0x100000001B3ULL;
-  };
+  auto mix = [&h](uint64_t v) { h = internal::mix_hash(h, v); };
   mix(state.step);
   mix(std::bit_cast<uint64_t>(state.time_s));
   mix(state.bodies.size());
@@ -324,29 +354,14 @@ uint64_t state_hash(const WorldState& state) {
     mix(std::bit_cast<uint64_t>(b.linear_mps));
     mix(std::bit_cast<uint64_t>(b.angular_radps));
   }
-  // Underwater only, so that planar hashes are what they always were.
-  if (state.underwater()) mix(state.water().sim.hash());
-  return h;
+  // What the engine holds beyond the bodies (underwater: the Bullet world; planar: nothing, so
+  // planar hashes are what they always were). A state not made by init_state() has no engine.
+  return state.initialised() ? state.backend().extend_hash(h) : h;
 }
 
 double max_penetration_m(const Scenario& scenario, const WorldState& state) {
-  if (state.underwater()) return state.water().sim.max_penetration_m();
-  const double r = scenario.config.robot.radius_m;
-  double worst = 0.0;
-  std::vector<internal::StaticShape> shapes;
-  for (const Obstacle& o : scenario.walls) shapes.push_back(internal::make_static_shape(o));
-  for (const Obstacle& o : scenario.obstacles) shapes.push_back(internal::make_static_shape(o));
-  for (size_t i = 0; i < state.bodies.size(); ++i) {
-    const BodyState& a = state.bodies[i];
-    for (const auto& s : shapes) {
-      worst = std::max(worst, r - internal::signed_distance(s, a.x_m, a.y_m));
-    }
-    for (size_t j = i + 1; j < state.bodies.size(); ++j) {
-      const BodyState& b = state.bodies[j];
-      worst = std::max(worst, internal::robot_overlap(r, a.x_m, a.y_m, b.x_m, b.y_m));
-    }
-  }
-  return worst;
+  assert(state.initialised() && "max_penetration_m() needs a state from init_state()");
+  return state.backend().max_penetration_m(scenario, state);
 }
 
 }  // namespace levyswarm::world

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "backend.h"
 #include "geometry.h"
 #include "levyswarm/world/world.h"
 
@@ -131,6 +132,31 @@ class Physics {
   btDbvt robot_tree_;
   std::vector<btDbvtNode*> leaves_;
   std::vector<double> synced_x_, synced_y_;
+};
+
+/// The planar world behind WorldState: kinematic discs on the broadphase; step() and
+/// max_penetration_m() in physics.cc, the sensors in sensors.cc.
+class PlanarWorld final : public Backend {
+ public:
+  PlanarWorld(const Scenario& scenario, const std::vector<BodyState>& bodies)
+      : physics_(scenario, bodies) {}
+  /// A fresh broadphase over other's statics for `bodies` (copying a WorldState).
+  PlanarWorld(const PlanarWorld& other, const std::vector<BodyState>& bodies)
+      : physics_(other.physics_, bodies) {}
+
+  std::unique_ptr<Backend> copy_for(const std::vector<BodyState>& bodies) const override;
+  void step(const Scenario& scenario, WorldState& state,
+            std::span<const BodyCommand> commands) override;
+  void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+                 std::vector<SensorReadings>& out, int thread_count) const override;
+  void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+             int robot_index, SensorReadings& out) const override;
+  /// The bodies are the whole planar state: h as it is.
+  uint64_t extend_hash(uint64_t h) const override { return h; }
+  double max_penetration_m(const Scenario& scenario, const WorldState& state) const override;
+
+ private:
+  Physics physics_;
 };
 
 /// Box of a disc, grown by `pad`.

@@ -1,4 +1,6 @@
-// Sensor models. Other robots come from a cell grid rebuilt per call (a counting sort, O(N));
+// The planar world's sensor models (PlanarWorld::sense_all, sense; the underwater ones are in
+// underwater_world.cc), and the public entry points that hand a call to the state's engine.
+// Other robots come from a cell grid rebuilt per call (a counting sort, O(N));
 // walls and obstacles from Bullet's static AABB tree. IR rays, ranges and bearings are then
 // exact 2D geometry. Cost per robot grows with the number of bodies in its sensing disc, not
 // with the swarm's size. (The grid replaced a btDbvt query per robot over its 3 m sensing box,
@@ -24,7 +26,6 @@
 
 #include "levyswarm/agents/rng.h"
 #include "physics.h"
-#include "underwater_world.h"
 
 namespace levyswarm::world {
 namespace {
@@ -164,11 +165,10 @@ void grow(std::vector<double>& v, size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
-void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
-               const IrLayout& layout, const CellGrid& grid, int i, Scratch& s,
-               SensorReadings& out) {
+void sense_one(const Scenario& sc, const WorldState& state, const internal::Physics& ph,
+               const BeaconSet& beacons, const IrLayout& layout, const CellGrid& grid, int i,
+               Scratch& s, SensorReadings& out) {
   const ScenarioConfig& c = sc.config;
-  const internal::Physics& ph = state.physics();
   const BodyState& me = state.bodies[i];
   const double r = c.robot.radius_m;
   const double max_range = c.ir.max_range_m;
@@ -381,12 +381,18 @@ void sense_one(const Scenario& sc, const WorldState& state, const BeaconSet& bea
 void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
                std::vector<SensorReadings>& out, int thread_count) {
   assert(thread_count >= 1);
-  if (state.underwater()) {
-    out.resize(state.bodies.size());
-    for (size_t i = 0; i < state.bodies.size(); ++i)
-      internal::sense_underwater(scenario, state, beacons, static_cast<int>(i), out[i]);
-    return;
-  }
+  state.backend().sense_all(scenario, state, beacons, out, thread_count);
+}
+
+void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+           int robot_index, SensorReadings& out) {
+  assert(robot_index >= 0 && robot_index < static_cast<int>(state.bodies.size()));
+  state.backend().sense(scenario, state, beacons, robot_index, out);
+}
+
+void internal::PlanarWorld::sense_all(const Scenario& scenario, const WorldState& state,
+                                      const BeaconSet& beacons, std::vector<SensorReadings>& out,
+                                      int thread_count) const {
   const IrLayout layout = make_layout(scenario.config.ir);
   const CellGrid grid = make_grid(scenario, state, query_reach(scenario.config));
   const int n = static_cast<int>(state.bodies.size());
@@ -394,7 +400,7 @@ void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSe
   auto run = [&](int begin, int end) {
     thread_local Scratch scratch;
     for (int i = begin; i < end; ++i) {
-      sense_one(scenario, state, beacons, layout, grid, i, scratch, out[i]);
+      sense_one(scenario, state, physics_, beacons, layout, grid, i, scratch, out[i]);
     }
   };
   const int threads = std::clamp(thread_count, 1, std::max(1, n));
@@ -410,14 +416,13 @@ void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSe
   run(0, n / threads);
 }
 
-void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
-           int robot_index, SensorReadings& out) {
-  assert(robot_index >= 0 && robot_index < static_cast<int>(state.bodies.size()));
-  if (state.underwater()) return internal::sense_underwater(scenario, state, beacons, robot_index, out);
+void internal::PlanarWorld::sense(const Scenario& scenario, const WorldState& state,
+                                  const BeaconSet& beacons, int robot_index,
+                                  SensorReadings& out) const {
   const IrLayout layout = make_layout(scenario.config.ir);
   const CellGrid grid = make_grid(scenario, state, query_reach(scenario.config));
   thread_local Scratch scratch;
-  sense_one(scenario, state, beacons, layout, grid, robot_index, scratch, out);
+  sense_one(scenario, state, physics_, beacons, layout, grid, robot_index, scratch, out);
 }
 
 BeaconSet make_beacons(const Scenario& scenario) {

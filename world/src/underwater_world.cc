@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "geometry.h"
 #include "levyswarm/agents/rng.h"
@@ -125,9 +126,12 @@ void Underwater::refresh_ranging(const Scenario& sc, uint64_t step) {
   }
 }
 
-void step_underwater(const Scenario& sc, WorldState& state, std::span<const BodyCommand> commands) {
-  Underwater& w = state.water();
-  const int n = w.sim.body_count();
+std::unique_ptr<Backend> Underwater::copy_for(const std::vector<BodyState>&) const {
+  throw std::logic_error("an underwater WorldState cannot be copied (Bullet's contact caches)");
+}
+
+void Underwater::step(const Scenario& sc, WorldState& state, std::span<const BodyCommand> commands) {
+  const int n = sim.body_count();
   for (int i = 0; i < n; ++i) {
     ThrustRequest q;
     if (static_cast<size_t>(i) < commands.size() && !commands[i].held) {
@@ -139,19 +143,25 @@ void step_underwater(const Scenario& sc, WorldState& state, std::span<const Body
         ++state.counters.rejected_commands;
       }
     }
-    w.sim.set_request(i, q);
+    sim.set_request(i, q);
   }
-  w.sim.step();
-  w.copy_bodies(state.bodies);
+  sim.step();
+  copy_bodies(state.bodies);
   ++state.step;
   state.time_s = static_cast<double>(state.step) * sc.config.dt_s;
-  if (state.step % w.ranging_period_steps == 0) w.refresh_ranging(sc, state.step);
+  if (state.step % ranging_period_steps == 0) refresh_ranging(sc, state.step);
 }
 
-void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
-                      int robot, SensorReadings& out) {
+void Underwater::sense_all(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
+                           std::vector<SensorReadings>& out, int) const {
+  out.resize(state.bodies.size());
+  for (size_t i = 0; i < state.bodies.size(); ++i)
+    sense(sc, state, beacons, static_cast<int>(i), out[i]);
+}
+
+void Underwater::sense(const Scenario& sc, const WorldState& state, const BeaconSet& beacons,
+                       int robot, SensorReadings& out) const {
   const auto& c = sc.config;
-  const Underwater& w = state.water();
   const BodyState& b = state.bodies[robot];
   out.robot_id = robot;
   out.step = state.step;
@@ -169,7 +179,7 @@ void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconS
       const double offset =
           rays == 1 ? 0.0 : c.ir.aperture_rad * (static_cast<double>(j) / (rays - 1) - 0.5);
       const double a = b.yaw_rad + c.ir.angles_rad[k] + offset;
-      const double hit = w.sim.ray_cast(p, {std::cos(a), std::sin(a), 0.0}, rim + c.ir.max_range_m, robot);
+      const double hit = sim.ray_cast(p, {std::cos(a), std::sin(a), 0.0}, rim + c.ir.max_range_m, robot);
       best = std::min(best, std::max(0.0, hit - rim));
     }
     if (c.ir.noise_stddev_m > 0.0)
@@ -177,7 +187,7 @@ void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconS
     out.ir_ranges_m[k] = best;
   }
 
-  out.neighbours = w.ranging[robot];
+  out.neighbours = ranging[robot];
 
   // Targets: an unfound one is detected with a probability within the sensing radius if no
   // rock hides it (line_of_sight); a found one's pheromone (radio) is heard within its fading
@@ -192,7 +202,7 @@ void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconS
                 : c.targets.sensing_range_m;
     if (d > radius) continue;
     if (!t.found && !(rng.uniform01() < c.underwater.target_detection_probability)) continue;
-    if (!t.found && c.targets.line_of_sight && w.rock_between(p, {t.x_m, t.y_m, t.z_m})) continue;
+    if (!t.found && c.targets.line_of_sight && rock_between(p, {t.x_m, t.y_m, t.z_m})) continue;
     BeaconReading r;
     r.target_id = t.id;
     r.range_m = d;
@@ -204,7 +214,7 @@ void sense_underwater(const Scenario& sc, const WorldState& state, const BeaconS
 
   const double half = hull_half_height(c.underwater.vehicle);
   const double reach = c.underwater.depth_m + 1.0;
-  out.clearance_below_m = std::max(0.0, w.sim.ray_cast(p, {0.0, 0.0, -1.0}, reach, robot) - half);
+  out.clearance_below_m = std::max(0.0, sim.ray_cast(p, {0.0, 0.0, -1.0}, reach, robot) - half);
   out.clearance_above_m = std::max(0.0, -b.z_m - half);
 }
 

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "backend.h"
 #include "geometry.h"
 #include "levyswarm/world/scenario.h"
 #include "levyswarm/world/sensors.h"
@@ -16,9 +17,24 @@
 
 namespace levyswarm::world::internal {
 
-class Underwater {
+class Underwater final : public Backend {
  public:
   Underwater(const Scenario& scenario, std::vector<BodyState>& bodies);
+
+  /// Throws std::logic_error: Bullet's contact caches cannot be copied.
+  std::unique_ptr<Backend> copy_for(const std::vector<BodyState>& bodies) const override;
+  void step(const Scenario& scenario, WorldState& state,
+            std::span<const BodyCommand> commands) override;
+  /// Robot by robot, in id order (thread_count is not used).
+  void sense_all(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+                 std::vector<SensorReadings>& out, int thread_count) const override;
+  void sense(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
+             int robot_index, SensorReadings& out) const override;
+  /// h with the Bullet world's hash (UnderwaterSim::hash) folded in.
+  uint64_t extend_hash(uint64_t h) const override { return mix_hash(h, sim.hash()); }
+  double max_penetration_m(const Scenario&, const WorldState&) const override {
+    return sim.max_penetration_m();
+  }
 
   UnderwaterSim sim;
   /// Per robot: the neighbours of the last ranging update (with noise and dropouts applied).
@@ -39,14 +55,6 @@ class Underwater {
   /// Copies the Bullet bodies' poses and velocities into `bodies`.
   void copy_bodies(std::vector<BodyState>& bodies) const;
 };
-
-/// step() for the underwater world.
-void step_underwater(const Scenario& scenario, WorldState& state,
-                     std::span<const BodyCommand> commands);
-
-/// sense() for the underwater world.
-void sense_underwater(const Scenario& scenario, const WorldState& state, const BeaconSet& beacons,
-                      int robot, SensorReadings& out);
 
 /// Half of a level hull's vertical extent, in metres.
 double hull_half_height(const VehicleConfig& v);

@@ -54,6 +54,31 @@ TEST(UnderwaterScenario, KeepsThePlanarLayoutAndAddsDepths) {
   }
 }
 
+TEST(WorldState, TheEngineIsTheScenariosChoiceMadeOnceByInitState) {
+  ScenarioConfig c = wet_config();
+  for (bool wet : {false, true}) {
+    c.underwater.enabled = wet;
+    const Scenario sc = build_scenario(c, 3);
+    WorldState state = init_state(sc);
+    ASSERT_TRUE(state.initialised());
+    EXPECT_EQ(state.underwater(), wet);
+    const std::vector<BodyCommand> go(sc.robot_starts.size(), {0.3, 0.2, wet ? -0.1 : 0.0, false});
+    for (int k = 0; k < 50; ++k) step(sc, state, go);
+    // The same bodies with no engine hash as the bodies alone: the planar engine adds nothing to
+    // them, the underwater one its Bullet world.
+    WorldState bodies_only;
+    bodies_only.bodies = state.bodies;
+    bodies_only.step = state.step;
+    bodies_only.time_s = state.time_s;
+    EXPECT_EQ(state_hash(state) == state_hash(bodies_only), !wet) << "wet " << wet;
+    // Sensing goes to the same engine: only the underwater one measures clearances.
+    std::vector<SensorReadings> r;
+    sense_all(sc, state, make_beacons(sc), r);
+    ASSERT_EQ(r.size(), sc.robot_starts.size());
+    EXPECT_EQ(r[0].clearance_above_m < 1e9, wet) << "wet " << wet;
+  }
+}
+
 TEST(UnderwaterScenario, RejectsABodyLargerThanThePlacementRadius) {
   ScenarioConfig c = wet_config();
   c.underwater.vehicle = bluerov2_heavy();  // 0.46 x 0.58 m: half-diagonal 0.37 m

@@ -1,7 +1,8 @@
 #pragma once
-// Planar physics of the robots' bodies: a fixed-step step(const Scenario&, WorldState&, ...)
-// (STYLE item 7). Bullet's dynamic AABB trees find candidate contacts; contacts are resolved
-// exactly in 2D (see physics.cc). No Bullet header leaks out of this file.
+// The robots' bodies: a fixed-step step(const Scenario&, WorldState&, ...) (STYLE item 7) over
+// one engine that init_state() chooses from the scenario: the planar world (Bullet's dynamic
+// AABB trees find candidate contacts, resolved exactly in 2D; physics.cc) or the underwater one
+// (Bullet rigid bodies in a water column; underwater.h). No Bullet header leaks out of this file.
 
 #include <cstdint>
 #include <memory>
@@ -13,8 +14,7 @@
 namespace levyswarm::world {
 
 namespace internal {
-class Physics;
-class Underwater;
+class Backend;
 }
 
 /// A motion command for one body, as on rt/robot_<id>/cmd_motion.
@@ -63,19 +63,16 @@ class WorldState {
   WorldState& operator=(WorldState&&) noexcept;
 
   /// True once made by init_state().
-  bool initialised() const { return physics_ != nullptr || underwater_ != nullptr; }
-  /// True for the underwater world (the scenario's underwater.enabled).
-  bool underwater() const { return underwater_ != nullptr; }
-  /// The broadphase, internal to the world library; only after init_state().
-  internal::Physics& physics() { return *physics_; }
-  const internal::Physics& physics() const { return *physics_; }
-  /// The underwater world, internal to the world library; only when underwater().
-  internal::Underwater& water() { return *underwater_; }
-  const internal::Underwater& water() const { return *underwater_; }
+  bool initialised() const { return backend_ != nullptr; }
+  /// True for the underwater world (the scenario's underwater.enabled), fixed by init_state().
+  bool underwater() const { return underwater_; }
+  /// The engine init_state() chose, internal to the world library; only after init_state().
+  internal::Backend& backend() { return *backend_; }
+  const internal::Backend& backend() const { return *backend_; }
 
  private:
-  std::unique_ptr<internal::Physics> physics_;
-  std::unique_ptr<internal::Underwater> underwater_;
+  std::unique_ptr<internal::Backend> backend_;
+  bool underwater_ = false;
   friend WorldState init_state(const Scenario& scenario);
 };
 

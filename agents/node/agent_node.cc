@@ -57,7 +57,7 @@ struct Brain {
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  Node(const agents::ControllerParams& p, uint64_t run_hash) : params_(p), others_(run_hash) {}
+  Node(const agents::ControllerParams& p, uint64_t run_hash) : controller_(p), others_(run_hash) {}
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
@@ -184,7 +184,7 @@ class Node {
     }
     ++stats_.frames;
     codec::from_msg(m, frame_);
-    const agents::MotionCommand c = agents::step(params_, b.state, frame_, frame_.dt_s, b.rng);
+    const agents::MotionCommand c = controller_.step(b.state, frame_, frame_.dt_s, b.rng);
     geometry_msgs::msg::TwistStamped t;
     codec::to_msg(c, m.header().stamp(), b.frame_id, t);
     if (c.claim_target) {
@@ -224,7 +224,7 @@ class Node {
     b.state_writer.write(state_msg_);
   }
 
-  const agents::ControllerParams params_;
+  const agents::Controller controller_;  // the walk's geometry chosen once, for every robot here
   bus::OtherRuns others_;  // the participant's discovery listener
   std::mutex mutex_;
   std::condition_variable cv_;

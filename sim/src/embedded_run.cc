@@ -17,6 +17,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   rngs.reserve(n);
   for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
   std::vector<agents::Mode> modes(n, agents::Mode::kCollisionAvoidance);
+  const agents::Controller controller(trial.controller);
 
   // Every brain answers in this process, in id order; a claim is judged at once, against the
   // ground truth of the step it was made at.
@@ -24,7 +25,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
                                      std::vector<agents::BodyCommand>& commands) {
     for (int i = 0; i < n; ++i) {
       const agents::MotionCommand cmd =
-          agents::step(trial.controller, brains[i], frames[i], control_dt_s, rngs[i]);
+          controller.step(brains[i], frames[i], control_dt_s, rngs[i]);
       commands[i] = cmd;  // the body command, without the claim
       modes[i] = brains[i].mode;
       if (cmd.claim_target) core.claim(i, *cmd.claim_target);

@@ -3,6 +3,7 @@
 # launches trials is the front door's (deploy/src/experiment.cc).
 add_library(levyswarm_stats STATIC
   src/stats.cc
+  src/comparison.cc
   src/experiment_theory.cc
 )
 add_library(levyswarm::stats ALIAS levyswarm_stats)

@@ -425,6 +425,17 @@ Rmst restricted_mean(const KaplanMeier& km, double tau, double confidence) {
   const double z = normal_quantile(0.5 + confidence / 2.0);
   r.ci_low = std::max(0.0, r.mean - z * r.se);
   r.ci_high = std::min(tau, r.mean + z * r.se);
+  if (ev.empty()) {
+    // No finish by tau: Greenwood's variance is 0, yet the n trials still searching at tau only
+    // bound S(tau) from below (Clopper-Pearson with 0 events: ((1 - c) / 2)^(1/n)), and S >= S(tau)
+    // on [0, tau] because S falls: RMST >= tau S(tau).
+    int at_tau = 0;
+    for (const auto& step : km.steps)
+      if (step.time >= tau) at_tau += step.events + step.censored;
+    r.no_events = true;
+    r.ci_low = at_tau > 0 ? tau * std::pow((1 - confidence) / 2, 1.0 / at_tau) : 0.0;
+    r.ci_high = tau;
+  }
   return r;
 }
 

@@ -1,4 +1,5 @@
 levyswarm_add_test(NAME stats_test SOURCES stats_test.cc LIBS levyswarm::stats)
+levyswarm_add_test(NAME comparison_test SOURCES comparison_test.cc LIBS levyswarm::stats)
 levyswarm_add_test(NAME experiment_theory_test SOURCES experiment_theory_test.cc LIBS levyswarm::stats)
 levyswarm_add_test(NAME experiment_config_test SOURCES experiment_config_test.cc
                    LIBS levyswarm::experiment nlohmann_json::nlohmann_json yaml-cpp)
@@ -21,3 +22,11 @@ add_test(NAME plot_axes_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_axes_test.py
                  ${PROJECT_SOURCE_DIR}/experiment/scripts)
 set_tests_properties(plot_axes_test PROPERTIES LABELS unit TIMEOUT 120)
+# The comparisons behind the verdicts against scipy and statsmodels (comparison.h).
+add_executable(comparison_dump comparison_dump.cc)
+target_link_libraries(comparison_dump PRIVATE levyswarm::stats nlohmann_json::nlohmann_json)
+levyswarm_warnings(comparison_dump)
+add_test(NAME comparison_scipy_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/comparison_scipy_test.py
+                 $<TARGET_FILE:comparison_dump>)
+set_tests_properties(comparison_scipy_test PROPERTIES LABELS unit TIMEOUT 120)

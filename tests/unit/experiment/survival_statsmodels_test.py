@@ -6,7 +6,8 @@ Runs survival_dump (tests/unit/experiment/survival_dump.cc) on the data sets bel
 per sample: the Kaplan-Meier survival and Greenwood SE at each event time (SurvfuncRight), the
 median and its 95% CI (SurvfuncRight.quantile / quantile_ci, method cloglog), and per pair the
 log-rank chi-square and p (survdiff). statsmodels has no RMST: it is computed here by integrating
-statsmodels' KM step function up to tau, with Klein & Moeschberger's variance, written anew.
+statsmodels' KM step function up to tau, with Klein & Moeschberger's variance, written anew;
+where nothing finished by tau, its CI from scipy's exact binomial interval of S(tau).
 """
 import json
 import math
@@ -17,6 +18,7 @@ import tempfile
 import warnings
 
 import numpy as np
+from scipy.stats import binomtest
 from statsmodels.duration.survfunc import SurvfuncRight, survdiff
 
 REL = 1e-9
@@ -112,7 +114,17 @@ def rmst(sf, tau):
         if n[i] > d[i]:
             var += a_i * a_i * d[i] / (n[i] * (n[i] - d[i]))
     se = math.sqrt(var)
+    if len(t) == 0:
+        # No finish by tau: S(tau) >= the exact (Clopper-Pearson) lower bound with n of n still
+        # searching at tau, and S >= S(tau) on [0, tau] (stats.h).
+        at_tau = int(np.sum(np.asarray(times_of(sf)) >= tau))
+        low = binomtest(at_tau, at_tau).proportion_ci(0.95, "exact").low if at_tau else 0.0
+        return mean, se, (tau * low, tau)
     return mean, se, (max(0.0, mean - Z * se), min(tau, mean + Z * se))
+
+
+def times_of(sf):
+    return sf.time
 
 
 def check_sample(name, which, data, got, tau, fail):

@@ -127,8 +127,11 @@ struct Rmst {
   double tau = 0;      ///< horizon (the unit of the times)
   double mean = 0;     ///< integral of S(t) dt over [0, tau]
   double se = 0;       ///< standard error, Klein & Moeschberger (2003), section 4.5 (Greenwood type)
-  double ci_low = 0;   ///< mean - z se, cut at 0
-  double ci_high = 0;  ///< mean + z se, cut at tau
+  double ci_low = 0;   ///< mean - z se, cut at 0 (no_events: tau ((1 - c) / 2)^(1/n at tau))
+  double ci_high = 0;  ///< mean + z se, cut at tau (no_events: tau)
+  /// No trial finished by tau (e.g. every one censored at the limit): the se is 0 but the
+  /// interval is not; it runs from the RMST that the exact binomial bound on S(tau) allows.
+  bool no_events = false;
 };
 
 /// RMST of a Kaplan-Meier estimate up to tau > 0 (times >= 0; S after the last observed time is

@@ -14,3 +14,10 @@ x: controller.steps.fixed_step_m
 trials: 20
 first_seed: 1
 max_time_s: 3600
+# How the report tests (docs/experiments.md, "Statistics"), declared before the runs: every
+# verdict is computed from these, none chosen after seeing the results.
+analysis:
+  alpha: 0.05               # family-wise error rate of each table (Holm's correction)
+  equivalence_margin: 0.15  # "no difference" needs TOST within +/- 15% of B's RMST (A vs B)
+  bootstrap_resamples: 10000
+  seed: 1                   # of the bootstrap (each comparison mixes in its own name)

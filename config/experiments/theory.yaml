@@ -14,3 +14,6 @@ finds_per_trial: 2000        # a trial ends after this many finds ...
 max_flights_per_trial: 50000000  # ... or this many flights (then it is reported as censored)
 trials: 20
 first_seed: 1                # a seed fixes the target field: the same across mu (paired)
+# How the report tests (docs/experiments.md, "Statistics"), declared before the runs.
+analysis:
+  alpha: 0.05               # family-wise error rate of the neighbouring-mu table (Holm)

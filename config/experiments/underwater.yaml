@@ -14,3 +14,10 @@ trials: 8                   # per condition and strategy (fewer than the paper's
                             # physics costs about 10x the planar world per robot-step)
 first_seed: 1
 max_time_s: 1200            # simulated seconds; a trial that reaches it is kept as censored
+# How the report tests (docs/experiments.md, "Statistics"), declared before the runs: every
+# verdict is computed from these, none chosen after seeing the results.
+analysis:
+  alpha: 0.05               # family-wise error rate of each table (Holm's correction)
+  equivalence_margin: 0.15  # "no difference" needs TOST within +/- 15% of B's RMST (A vs B)
+  bootstrap_resamples: 10000
+  seed: 1                   # of the bootstrap (each comparison mixes in its own name)

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -19,10 +20,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "levyswarm/agents/rng.h"
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/sim/json_text.h"
+#include "levyswarm/experiment/source_fingerprint.h"
 #include "launcher.h"
 #include "levyswarm/bus/topics.h"
 
@@ -159,6 +162,13 @@ Json manifest(const ExperimentSpec& spec) {
     t["max_flights_per_trial"] = spec.theory.max_flights;
     m["theory"] = t;
   }
+  Json a;
+  a["declared"] = spec.analysis.declared;
+  a["alpha"] = spec.analysis.alpha;
+  a["equivalence_margin"] = spec.analysis.equivalence_margin;
+  a["bootstrap_resamples"] = spec.analysis.resamples;
+  a["seed"] = spec.analysis.seed;
+  m["analysis"] = a;
   Json conds = Json::array();
   for (const auto& c : spec.conditions) {
     Json j;
@@ -213,18 +223,39 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
     if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path());
 }
 
-// A trial file's "censored" flag when it holds a result; nothing when it holds none (missing,
+// What a resume needs of a trial file that holds a result.
+struct RecordedTrial {
+  bool censored = false;
+  std::string fingerprint;  // "" in a record made before records carried one
+  std::string commit;
+  std::string scenario_hash;
+};
+
+// A trial file's record when it holds a result; nothing when it holds none (missing,
 // unreadable, or an interrupted run, which a resume runs again).
-std::optional<bool> finished_trial(const fs::path& file) {
+std::optional<RecordedTrial> finished_trial(const fs::path& file) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   try {
     const Json j = Json::parse(in);
     if (!j.contains("run") || j["run"].value("interrupted", false)) return std::nullopt;
-    return j.value("censored", false);
+    RecordedTrial r;
+    r.censored = j.value("censored", false);
+    if (j.contains("code") && j["code"].is_object()) {
+      r.fingerprint = j["code"].value("fingerprint", "");
+      r.commit = j["code"].value("commit", "");
+    }
+    r.scenario_hash = j.value("scenario_hash", "");
+    return r;
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+std::string hex16(uint64_t h) {
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 // Runs `levyswarm run ...` as a child process (a distributed trial: its launcher starts the
@@ -279,6 +310,27 @@ int run_child(const std::vector<std::string>& args, const fs::path& err_file,
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// Each trial's resolved_hash, computed once per condition and strategy (the seed mixed in after):
+// resolving a scenario estimates FL's mean step from 100,000 draws.
+std::vector<uint64_t> resolved_hashes(const ExperimentSpec& spec, const std::vector<TrialSpec>& all,
+                                      const fs::path& out) {
+  std::map<std::pair<std::size_t, std::string>, uint64_t> per_group;
+  std::vector<uint64_t> out_hashes;
+  for (const auto& t : all) {
+    const auto group = std::make_pair(t.condition, t.strategy);
+    auto it = per_group.find(group);
+    if (it == per_group.end()) {
+      TrialSpec first = t;
+      first.seed = 0;
+      const fs::path scenario =
+          spec.kind == Kind::kSwarm ? scenario_for(spec, spec.conditions[t.condition], out) : fs::path();
+      it = per_group.emplace(group, resolved_hash(spec, first, scenario)).first;
+    }
+    out_hashes.push_back(mix64(it->second ^ mix64(t.seed + 0x9e3779b97f4a7c15ULL)));
+  }
+  return out_hashes;
+}
+
 bool is_censored(const ExperimentSpec& spec, const Json& run) {
   if (spec.kind == Kind::kSwarm) return !run.value("all_found", false);
   return run.value("budget_exhausted", false);
@@ -288,21 +340,46 @@ bool is_censored(const ExperimentSpec& spec, const Json& run) {
 
 fs::path trials_dir(const fs::path& out_dir) { return out_dir / "trials"; }
 
-FinishedTrials scan_trials(const std::vector<TrialSpec>& all, const fs::path& out_dir) {
+FinishedTrials scan_trials(const std::vector<TrialSpec>& all, const fs::path& out_dir,
+                           const std::vector<uint64_t>& resolved_hashes) {
+  if (resolved_hashes.size() != all.size())
+    throw std::logic_error("scan_trials: one resolved hash per trial expected");
   FinishedTrials f;
-  for (const auto& t : all) {
-    const auto censored = finished_trial(trials_dir(out_dir) / (t.key + ".json"));
-    if (!censored) {
+  const std::string& code = code_fingerprint().fingerprint;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const TrialSpec& t = all[i];
+    const auto recorded = finished_trial(trials_dir(out_dir) / (t.key + ".json"));
+    if (!recorded) {
       f.pending.push_back(t);
       continue;
     }
+    const bool same_code = recorded->fingerprint == code;
+    const bool same_scenario = recorded->scenario_hash == hex16(resolved_hashes[i]);
+    if (!same_code || !same_scenario) {
+      f.stale.push_back({t, recorded->fingerprint, recorded->commit, same_scenario});
+      continue;
+    }
     ++f.finished;
-    if (*censored) ++f.censored;
+    if (recorded->censored) ++f.censored;
   }
   return f;
 }
 
-std::string trial_record(const ExperimentSpec& spec, const TrialSpec& t, const std::string& run_json) {
+std::string stale_message(const fs::path& out_dir, const FinishedTrials& f) {
+  const StaleTrial& s = f.stale.front();
+  const CodeFingerprint& now = code_fingerprint();
+  std::string why;
+  if (s.fingerprint != now.fingerprint)
+    why = "made by code " + (s.fingerprint.empty() ? std::string("with no fingerprint (an older record)")
+                                                   : s.fingerprint + " (commit " + s.commit + ")") +
+          ", this binary is " + now.fingerprint + " (commit " + now.commit + ")";
+  if (!s.same_scenario) why += std::string(why.empty() ? "" : "; ") + "its resolved scenario differs";
+  return out_dir.string() + ": " + std::to_string(f.stale.size()) + " finished trial(s) are stale (" +
+         s.trial.key + ": " + why + "): rerun them with --rerun-stale, or use another --out";
+}
+
+std::string trial_record(const ExperimentSpec& spec, const TrialSpec& t, const std::string& run_json,
+                         uint64_t resolved_hash) {
   const Condition& c = spec.conditions[t.condition];
   const Json run = Json::parse(run_json);
   if (run.value("interrupted", false))
@@ -317,6 +394,14 @@ std::string trial_record(const ExperimentSpec& spec, const TrialSpec& t, const s
   if (!t.strategy.empty()) j["strategy"] = t.strategy;
   j["seed"] = t.seed;
   j["censored"] = is_censored(spec, run);
+  const CodeFingerprint& code = code_fingerprint();
+  Json jc;
+  jc["fingerprint"] = code.fingerprint;
+  jc["commit"] = code.commit;
+  jc["dirty"] = code.dirty;
+  jc["build"] = code.build;
+  j["code"] = jc;
+  j["scenario_hash"] = hex16(resolved_hash);
   j["run"] = run;
   return sim::json_text(j) + "\n";
 }
@@ -359,6 +444,9 @@ CLI::App* add_experiment(CLI::App& app, ExperimentOptions& o) {
                                     "every swarm trial as a distributed run (world, beacon and agent "
                                     "processes on DDS), each job on its own DDS domain");
   embedded->excludes(distributed);
+  sub->add_flag("--rerun-stale", o.rerun_stale,
+                "run again the finished trials made by other code (another fingerprint) or from "
+                "another resolved scenario; without it such trials stop the run");
   sub->add_flag("-q,--quiet", o.quiet, "no progress on stderr");
   return sub;
 }
@@ -368,8 +456,19 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
   const fs::path out = o.out_dir.empty() ? fs::path("results") / spec.name : fs::path(o.out_dir);
   prepare_out_dir(spec, out);
   const std::vector<TrialSpec> all = enumerate_trials(spec);
-  const FinishedTrials before = scan_trials(all, out);
+  const std::vector<uint64_t> hashes = resolved_hashes(spec, all, out);
+  FinishedTrials before = scan_trials(all, out, hashes);
+  if (!before.stale.empty()) {
+    if (!o.rerun_stale) throw std::runtime_error(stale_message(out, before));
+    for (const auto& s : before.stale) before.pending.push_back(s.trial);
+  }
+  if (code_fingerprint().fingerprint == "unknown" && before.finished > 0 && !o.quiet)
+    std::fprintf(stderr, "experiment %s: this binary was built without git (code fingerprint unknown): "
+                 "the %zu finished trials cannot be told from another version's\n",
+                 spec.name.c_str(), before.finished);
   const std::vector<TrialSpec>& pending = before.pending;
+  std::map<std::string, uint64_t> hash_of;
+  for (std::size_t i = 0; i < all.size(); ++i) hash_of[all[i].key] = hashes[i];
 
   const bool distributed = o.distributed && spec.kind == Kind::kSwarm;
   const int jobs = std::max(1, std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(pending.size(), 1))));
@@ -416,7 +515,7 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
           if (stop) return;  // an interrupted trial is not a result
           run_json = sim::to_json_line(r);
         }
-        const std::string record = trial_record(spec, t, run_json);
+        const std::string record = trial_record(spec, t, run_json, hash_of.at(t.key));
         sim::write_file_atomically(trials_dir(out) / (t.key + ".json"), record);
         progress.finished(Json::parse(record).value("censored", false), false);
       } catch (const std::exception& e) {

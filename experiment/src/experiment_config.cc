@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <set>
@@ -453,6 +454,17 @@ void read_theory(Section& root, ExperimentSpec& spec) {
     }
 }
 
+void read_analysis(Section& root, AnalysisSpec& a) {
+  if (!root.has("analysis")) return;
+  Section s = root.child("analysis");
+  a.declared = true;
+  s.read("alpha", a.alpha, left_open(0.0, 0.5));
+  s.read("equivalence_margin", a.equivalence_margin, closed(0.0, 1.0));
+  s.read("bootstrap_resamples", a.resamples, closed(100, 10000000));
+  s.read("seed", a.seed);
+  s.finish();
+}
+
 }  // namespace
 
 ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::path& file) {
@@ -475,6 +487,7 @@ ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::pa
   spec.kind = kind == "swarm" ? Kind::kSwarm : Kind::kTheory;
   root.read("trials", spec.trials, closed(1, 100000));
   root.read("first_seed", spec.first_seed);
+  read_analysis(root, spec.analysis);
   if (spec.kind == Kind::kSwarm) {
     read_swarm(root, spec);
   } else {
@@ -543,6 +556,38 @@ TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c) {
   p.mu = c.mu;
   p.lambda_over_rv = c.lambda_over_rv;
   return p;
+}
+
+uint64_t resolved_hash(const ExperimentSpec& spec, const TrialSpec& t, const std::filesystem::path& scenario_file) {
+  uint64_t h = mix64(hash_name(spec.kind == Kind::kSwarm ? "swarm" : "theory"));
+  const auto add = [&h](uint64_t v) { h = mix64(h ^ v); };
+  const auto add_double = [&add](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    add(bits);
+  };
+  if (spec.kind == Kind::kTheory) {
+    const TheoryParams p = theory_params(spec, spec.conditions[t.condition]);
+    for (double v : {p.mu, p.lambda_over_rv, p.sensing_range_m}) add_double(v);
+    add(static_cast<uint64_t>(p.targets_in_box));
+    add(static_cast<uint64_t>(p.finds));
+    add(p.max_flights);
+    add(t.seed);
+    return h;
+  }
+  const config::RunConfig run = sim::resolve_run_config(scenario_file.string(), trial_overrides(spec, t));
+  add(config::run_hash(run));  // the scenario's text, its settings and every override
+  // What the loader derives from it: the strategy's controller, alpha auto, FL's mean step.
+  const agents::ControllerParams c = config::controller_for(run);
+  for (double v : {c.steps.alpha, c.steps.mu, c.steps.fixed_step_m, c.steps.length_unit_m,
+                   c.steps.max_step_m, c.steps.power_law_min, c.steps.power_law_max})
+    add_double(v);
+  add(static_cast<uint64_t>(c.steps.mantegna_n));
+  add(static_cast<uint64_t>(c.steps.generator));
+  for (double v : {run.scenario.arena.width_m, run.scenario.arena.height_m, run.scenario.max_time_s,
+                   run.scenario.dt_s})
+    add_double(v);
+  return h;
 }
 
 }  // namespace levyswarm::experiment

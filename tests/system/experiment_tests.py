@@ -188,6 +188,40 @@ def test_bad_file_is_one_line(r, tmp):
     return 1
 
 
+def test_stale_trials_refused(r, tmp):
+    """A trial of other code stops a resume in one line naming both fingerprints; --rerun-stale reruns it."""
+    out = os.path.join(tmp, "s")
+    r.run(["experiment", TINY, "--out", out, "-j", "2", "-q"])
+    names = trial_files(out)
+    with open(os.path.join(out, "trials", names[0])) as f:
+        t = json.load(f)
+    ours = t["code"]["fingerprint"]
+    check(re.fullmatch(r"[0-9a-f]{12}(\+dirty)?|unknown", ours), f"fingerprint {ours!r}")
+    check(re.fullmatch(r"[0-9a-f]{16}", t["scenario_hash"]), f"scenario_hash {t['scenario_hash']!r}")
+    t["code"]["fingerprint"], t["code"]["commit"] = "0123456789ab", "feedfacecafe"
+    with open(os.path.join(out, "trials", names[0]), "w") as f:
+        json.dump(t, f)
+    rc, _, err = r.run(["experiment", TINY, "--out", out, "-q"], expect_rc=None)
+    lines = [l for l in err.splitlines() if l.strip()]
+    check(rc != 0 and len(lines) == 1, f"expected one line and a failure, got exit {rc}: {err!r}")
+    check("0123456789ab (commit feedfacecafe)" in lines[0] and f"this binary is {ours}" in lines[0]
+          and "--rerun-stale" in lines[0], lines[0])
+    r.run(["experiment", TINY, "--out", out, "-q", "--rerun-stale"])
+    with open(os.path.join(out, "trials", names[0])) as f:
+        check(json.load(f)["code"]["fingerprint"] == ours, "rerun with this binary's fingerprint")
+    md = report_md(r, out)
+    check(f"12 made by code {ours}" in md, md[:2000])
+    return 1
+
+
+def test_fig8_matches_docs(r, tmp):
+    """fig8 from an empty folder: its generated tables equal docs/experiments.md's (stamp aside)."""
+    rc, _, err = r.run(["reproduce", "--only", "fig8", "--out", os.path.join(tmp, "r"), "--check-docs", "-q"],
+                       timeout=600, expect_rc=None)
+    check(rc == 0, f"exit {rc}: {err[-3000:]}")
+    return 360
+
+
 TESTS = {name[5:]: fn for name, fn in globals().items() if name.startswith("test_")}
 
 

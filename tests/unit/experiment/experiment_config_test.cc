@@ -65,6 +65,24 @@ TEST(ExperimentConfig, EveryShippedFileLoads) {
   EXPECT_EQ(enumerate_trials(t)[0].key, "lr10-mu1.10-s1");
 }
 
+TEST(ExperimentConfig, TheAnalysisIsDeclaredInTheFile) {
+  const ExperimentSpec s = load_experiment(kDir / "fig8.yaml");
+  EXPECT_TRUE(s.analysis.declared);
+  EXPECT_DOUBLE_EQ(s.analysis.alpha, 0.05);
+  EXPECT_DOUBLE_EQ(s.analysis.equivalence_margin, 0.15);
+  EXPECT_EQ(s.analysis.resamples, 10000);
+  EXPECT_EQ(s.analysis.seed, 1u);
+  const std::string base = "name: x\nscenario: ../paper.yaml\n";
+  const ExperimentSpec none = parse_experiment(base, kDir / "x.yaml");
+  EXPECT_FALSE(none.analysis.declared);
+  EXPECT_DOUBLE_EQ(none.analysis.equivalence_margin, 0) << "no margin, no equivalence claims";
+  const std::string e = error_of(base + "analysis:\n  equivalence_margin: 2\n");
+  EXPECT_NE(e.find("bad.yaml:4: analysis.equivalence_margin"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  EXPECT_NE(error_of(base + "analysis:\n  margin: 0.1\n").find("analysis"), std::string::npos);
+  EXPECT_NE(error_of(base + "analysis:\n  alpha: 0\n").find("analysis.alpha"), std::string::npos);
+}
+
 TEST(ExperimentConfig, ErrorsAreOneLineWithFileLineAndKey) {
   const std::string base = "name: x\nscenario: ../paper.yaml\n";
   EXPECT_NE(error_of(base + "trails: 20\n").find("bad.yaml:3: trails"), std::string::npos)
@@ -216,7 +234,7 @@ TEST(ExperimentConfig, FactorIdsStayReadableAndUnique) {
       << *ids.begin();
   // Values keep their type in the records: numbers, true/false, text, objects.
   const Condition& c = s.conditions.back();
-  const nlohmann::json f = nlohmann::json::parse(trial_record(s, enumerate_trials(s).back(), "{\"all_found\": true}"))["factors"];
+  const nlohmann::json f = nlohmann::json::parse(trial_record(s, enumerate_trials(s).back(), "{\"all_found\": true}", 0))["factors"];
   EXPECT_EQ(f["robots"], c.robots);
   EXPECT_TRUE(f["controller.max_turn_rate_radps"].is_number());
   EXPECT_TRUE(f["controller.pheromone.enabled"].is_boolean());

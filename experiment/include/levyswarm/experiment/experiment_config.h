@@ -42,6 +42,18 @@ struct Condition {
   double mu = 0;              ///< theory
 };
 
+/// How the report tests the experiment's comparisons, declared in its file (`analysis:`) before
+/// the trials run, so that no margin, level or seed is chosen after seeing the results.
+struct AnalysisSpec {
+  bool declared = false;             ///< the file has an analysis: section
+  double alpha = 0.05;               ///< family-wise error rate of each table (Holm)
+  /// Equivalence margin of a comparison A vs B, as a fraction of B's RMST (B: the later
+  /// strategy of the file's list; along x, the later condition). 0: no equivalence claims.
+  double equivalence_margin = 0;
+  int resamples = 10000;             ///< bootstrap resamples and Monte Carlo permutation draws
+  uint64_t seed = 1;                 ///< the generator of both (each comparison mixes its name)
+};
+
 /// The whole experiment, as read from its file.
 struct ExperimentSpec {
   std::string name;            ///< also the default output folder results/<name>
@@ -56,6 +68,7 @@ struct ExperimentSpec {
   /// are ordered with it varying fastest, so that neighbours along x are adjacent.
   std::string x_factor;
   std::vector<Condition> conditions;
+  AnalysisSpec analysis;
 
   // Swarm experiments.
   std::filesystem::path scenario_file;  ///< resolved against the experiment file's folder
@@ -99,5 +112,12 @@ sim::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t
 
 /// The theory params of a condition.
 TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c);
+
+/// Hash of one trial's resolved configuration: swarm, the scenario file it runs (its text with
+/// the condition's settings), every override (seed, robots, targets, strategy, time limit) and
+/// what the loader derives (the strategy's step parameters, alpha auto, FL's mean step, the
+/// arena, dt); theory, every param and the seed. Defaults compiled into the code are the code
+/// fingerprint's (source_fingerprint.h). Throws config::ConfigError.
+uint64_t resolved_hash(const ExperimentSpec& spec, const TrialSpec& t, const std::filesystem::path& scenario_file);
 
 }  // namespace levyswarm::experiment

@@ -18,10 +18,11 @@
 #include "levyswarm/sim/atomic_file.h"
 #include "experiment.h"
 #include "levyswarm/experiment/report.h"
+#include "levyswarm/experiment/source_fingerprint.h"
 
 namespace levyswarm::experiment {
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
+using Json = nlohmann::ordered_json;
 
 const std::vector<ReproduceItem>& reproduce_items() {
   static const std::vector<ReproduceItem> items = {
@@ -45,7 +46,7 @@ CLI::App* add_reproduce(CLI::App& app, ReproduceOptions& o) {
       "reproduce",
       "Run the paper's experiments and the sensitivity studies (config/experiments/), report "
       "each, and rewrite docs/images and the generated tables of docs/experiments.md, stamped "
-      "with the commit");
+      "with the code fingerprint and commit that made the trials");
   sub->add_option("--jobs,-j", o.jobs, "trials at a time")->check(CLI::Range(1, 256))->capture_default_str();
   sub->add_option("--out", o.out_dir, "results folder; one sub-folder per experiment (a rerun "
                                       "skips the trials already there)")
@@ -61,6 +62,11 @@ CLI::App* add_reproduce(CLI::App& app, ReproduceOptions& o) {
         return v;
       }()));
   sub->add_flag("--no-docs", [&o](int64_t) { o.docs = false; }, "leave docs/ as it is");
+  sub->add_flag("--check-docs", o.check_docs,
+                "leave docs/ as it is and exit 1 if a generated table of docs/experiments.md differs "
+                "from this run's (the stamp lines aside)");
+  sub->add_flag("--rerun-stale", o.rerun_stale,
+                "run again the trials made by other code or from another resolved scenario");
   sub->add_flag("-q,--quiet", o.quiet, "no progress on stderr");
   return sub;
 }
@@ -71,32 +77,6 @@ std::string read_text(const fs::path& p) {
   std::optional<std::string> text = sim::read_file(p);
   if (!text) throw std::runtime_error("cannot read " + p.string());
   return *text;
-}
-
-// "abc123def456" or "abc123def456+changes" (uncommitted changes to tracked files), or "unknown".
-std::string commit_of(const fs::path& source) {
-  auto run = [](const std::string& cmd) {
-    std::string out;
-    if (FILE* p = ::popen(cmd.c_str(), "r")) {
-      char buf[256];
-      while (std::fgets(buf, sizeof buf, p)) out += buf;
-      if (::pclose(p) != 0) return std::string();
-    }
-    return out;
-  };
-  const std::string dir = "'" + source.string() + "'";
-  std::string head = run("git -C " + dir + " rev-parse --short=12 HEAD 2>/dev/null");
-  if (head.empty()) return "unknown";
-  head.erase(head.find_last_not_of("\n") + 1);
-  const std::string changes = run("git -C " + dir + " status --porcelain --untracked-files=no 2>/dev/null");
-  return changes.empty() ? head : head + "+changes";
-}
-
-std::string label(const std::string& strategy) {
-  if (strategy == "levy+apf") return "L+P";
-  if (strategy == "levy") return "L";
-  if (strategy == "fixed") return "FL";
-  return strategy;
 }
 
 std::string seconds(const Json& v) {
@@ -145,46 +125,88 @@ std::vector<std::string> varying_factors(const Json& conditions) {
   return keys;
 }
 
-// The smallest paired difference a two-sided test at 5% finds with 80% power, in seconds: the
-// t-test's (z_0.975 + z_0.8) sd(d) / sqrt(n), widened by the Wilcoxon test's efficiency of
-// 3 / pi against it for normal data. Censored times enter at the limit, so it is a lower bound.
-double detectable_difference_s(const std::vector<double>& d) {
-  const auto n = static_cast<double>(d.size());
-  if (d.size() < 2) return std::nan("");
-  double mean = 0;
-  for (double x : d) mean += x / n;
-  double ss = 0;
-  for (double x : d) ss += (x - mean) * (x - mean);
-  const double sd = std::sqrt(ss / (n - 1));
-  if (!(sd > 0.0)) return std::nan("");  // all pairs equal (e.g. both censored): no estimate
-  return (1.959964 + 0.841621) * sd / std::sqrt(n) * std::sqrt(std::numbers::pi / 3.0);
+std::string family_line(const Json& s, const std::string& name, const std::string& file) {
+  for (const auto& f : s.value("families", Json::array())) {
+    if (f["name"] != name) continue;
+    const double margin = f["equivalence_margin"].get<double>();
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "_Family: the %d comparisons of this table, Holm at alpha = %g; %s (`analysis:` of %s)._",
+                  f["members"].get<int>(), f["alpha"].get<double>(),
+                  margin > 0 ? ("equivalence margin " + seconds(Json(100 * margin)) + "% of B's RMST").c_str()
+                             : "no equivalence margin",
+                  file.c_str());
+    return buf;
+  }
+  return "";
 }
 
-std::string swarm_block(const Json& s, const Json& trials) {
+// The condition's factor values as "robots 10, targets 8" (the varying keys' last parts).
+std::string condition_words(const Json& c, const std::vector<std::string>& keys) {
+  std::string out;
+  for (const auto& k : keys)
+    out += (out.empty() ? "" : ", ") + k.substr(k.rfind('.') + 1) + " " + factor_text(c["factors"].value(k, Json()));
+  return out;
+}
+
+// One paragraph under the tables that the prose can quote: how many trials were censored and
+// where, and every comparison whose verdict is not "inconclusive".
+std::string digest(const Json& s, const std::vector<std::string>& keys) {
+  int trials = 0;
+  int censored = 0;
+  std::string where;
+  for (const auto& c : s["conditions"])
+    for (const auto& [strategy, g] : c["groups"].items()) {
+      trials += g.value("n", 0);
+      const int k = g.value("censored", 0);
+      censored += k;
+      if (k > 0)
+        where += (where.empty() ? "" : "; ") + condition_words(c, keys) + " " + strategy_label(strategy) + " " +
+                 std::to_string(k) + "/" + std::to_string(g.value("n", 0));
+    }
+  int comparisons = 0;
+  std::string decided;
+  for (const auto& c : s["conditions"])
+    for (const auto& t : c["tests"]) {
+      ++comparisons;
+      const std::string v = t.value("verdict", "inconclusive");
+      if (v == "inconclusive") continue;
+      decided += (decided.empty() ? "" : "; ") + condition_words(c, keys) + ", " + strategy_label(t["a"]) + " vs " +
+                 strategy_label(t["b"]) + ": " + v;
+    }
+  std::string out = "**Censored:** " + std::to_string(censored) + " of " + std::to_string(trials) + " trials" +
+                    (where.empty() ? "." : " (" + where + ").");
+  if (comparisons > 0)
+    out += " **Not inconclusive:** " + (decided.empty() ? std::string("none") : decided) + " (of " +
+           std::to_string(comparisons) + " comparisons; every other verdict is inconclusive).";
+  return out;
+}
+
+// The docs' tables of a swarm experiment, every number from its summary.json: per condition
+// and strategy; the strategies within each condition; the neighbours along x.
+std::string swarm_block(const Json& s) {
   const Json& conditions = s["conditions"];
   std::vector<std::string> keys = varying_factors(conditions);
   if (keys.empty()) keys.push_back(s.value("x", std::string("condition")));
+  const std::string x = s.value("x", std::string());
   std::vector<std::string> strategies = s["strategies"].get<std::vector<std::string>>();
-  // (condition, strategy) -> seed -> time
-  std::map<std::pair<std::string, std::string>, std::map<uint64_t, double>> times;
-  for (const auto& t : trials)
-    times[{t["condition"].get<std::string>(), t["strategy"].get<std::string>()}][t["seed"].get<uint64_t>()] =
-        t["value"].get<double>();
+  const std::string file = "config/experiments/" + s["experiment"].get<std::string>() + ".yaml";
+  std::map<std::string, Json> by_id;
+  for (const auto& c : conditions) by_id[c["id"]] = c;
 
   std::ostringstream o;
-  auto head = [&](const std::vector<std::string>& cols) {
+  auto head = [&](const std::vector<std::string>& lead, const std::vector<std::string>& cols) {
     o << "|";
-    for (const auto& k : keys) o << " " << k << " |";
+    for (const auto& k : lead) o << " " << k << " |";
     for (const auto& c : cols) o << " " << c << " |";
     o << "\n|";
-    for (std::size_t i = 0; i < keys.size() + cols.size(); ++i) o << "---|";
+    for (std::size_t i = 0; i < lead.size() + cols.size(); ++i) o << "---|";
     o << "\n";
   };
   auto row_start = [&](const Json& c) {
     o << "|";
     for (const auto& k : keys) o << " " << factor_text(c["factors"].value(k, Json())) << " |";
   };
-  head({"strategy", "finished", "KM median [95% CI] s", "RMST [95% CI] s", "mean s"});
+  head(keys, {"strategy", "finished", "KM median [95% CI] s", "RMST [95% CI] s", "mean s"});
   for (const auto& c : conditions)
     for (const auto& st : strategies) {
       const Json& g = c["groups"].value(st, Json::object());
@@ -192,34 +214,67 @@ std::string swarm_block(const Json& s, const Json& trials) {
       const int n = g.value("n", 0);
       const int censored = g.value("censored", 0);
       row_start(c);
-      o << " " << label(st) << " | " << n - censored << "/" << n << " | "
+      o << " " << strategy_label(st) << " | " << n - censored << "/" << n << " | "
         << seconds(g.value("km_median_s", Json())) << " " << interval(g.value("km_median_ci_s", Json()))
         << " | " << seconds(g.value("rmst_s", Json())) << " " << interval(g.value("rmst_ci_s", Json()))
         << " | " << seconds(g.value("mean", Json())) << " |\n";
     }
   bool any_pair = false;
   for (const auto& c : conditions) any_pair = any_pair || !c["tests"].empty();
-  if (!any_pair) return o.str();
-  o << "\n";
-  head({"comparison", "first faster in", "median difference s", "Wilcoxon p", "log-rank p",
-        "detectable at 80% power s"});
+  if (any_pair) {
+    o << "\n" << family_line(s, "strategies", file) << "\n\n";
+    head(keys, {"comparison", "first faster in", "RMST A - B [95% CI] s", "p", "Holm p", "margin s",
+                "TOST Holm p", "verdict"});
+    for (const auto& c : conditions)
+      for (const auto& t : c["tests"]) {
+        row_start(c);
+        o << " " << strategy_label(t["a"]) << " vs " << strategy_label(t["b"]) << " | ";
+        if (t.contains("a_lower_in")) o << t["a_lower_in"].get<int>() << "/" << t.value("pairs", 0);
+        else o << "-";
+        const Json& e = t["equivalence"];
+        o << " | " << rmst_difference_text(t, "%.0f") << " | " << p_value(t.value("p", Json())) << " | "
+          << p_value(t.value("p_holm", Json())) << " | " << margin_text(t, "%.0f") << " | "
+          << (e.value("tested", false) ? p_value(e.value("p_holm", Json())) : std::string("-")) << " | "
+          << t["verdict"].get<std::string>() << " |\n";
+      }
+  }
+  o << "\n" << digest(s, keys) << "\n";
+  const Json& trends = s.value("trends", Json::array());
+  if (trends.empty()) return o.str();
+  std::vector<std::string> others;
+  for (const auto& k : keys)
+    if (k != x) others.push_back(k);
+  o << "\n" << family_line(s, "trends", file) << "\n\n";
+  std::vector<std::string> lead = {"strategy"};
+  lead.insert(lead.end(), others.begin(), others.end());
+  head(lead, {"A: " + x, "B: " + x, "test", "RMST A - B [95% CI] s", "p", "Holm p", "verdict"});
+  for (const auto& t : trends) {
+    const Json& fa = by_id[t["a"]]["factors"];
+    const Json& fb = by_id[t["b"]]["factors"];
+    o << "| " << strategy_label(t["strategy"]) << " |";
+    for (const auto& k : others) o << " " << factor_text(fa.value(k, Json())) << " |";
+    o << " " << factor_text(fa.value(x, Json())) << " | " << factor_text(fb.value(x, Json())) << " | "
+      << (t.value("test", "") == "mann-whitney-u" ? "unpaired" : "paired") << " | "
+      << rmst_difference_text(t, "%.0f") << " | " << p_value(t.value("p", Json())) << " | "
+      << p_value(t.value("p_holm", Json())) << " | " << t["verdict"].get<std::string>() << " |\n";
+  }
+  std::string decided;
+  for (const auto& t : trends) {
+    const std::string v = t.value("verdict", "inconclusive");
+    if (v == "inconclusive") continue;
+    decided += (decided.empty() ? "" : "; ") + strategy_label(t["strategy"]) + " " +
+               factor_text(by_id[t["a"]]["factors"].value(x, Json())) + " vs " +
+               factor_text(by_id[t["b"]]["factors"].value(x, Json())) + ": " + v;
+  }
+  o << "\n**Along " << x << ", not inconclusive:** " << (decided.empty() ? std::string("none") : decided)
+    << " (of " << trends.size() << " comparisons).\n";
+  bool widened = false;
+  for (const auto& t : trends) widened = widened || t.value("ci_widened", false);
   for (const auto& c : conditions)
-    for (const auto& t : c["tests"]) {
-      const std::string a = t["a"], b = t["b"], id = c["id"];
-      std::vector<double> d;
-      const auto& ta = times[{id, a}];
-      const auto& tb = times[{id, b}];
-      for (const auto& [seed, v] : ta)
-        if (auto it = tb.find(seed); it != tb.end()) d.push_back(v - it->second);
-      const double mdd = detectable_difference_s(d);
-      row_start(c);
-      o << " " << label(a) << " vs " << label(b) << " | ";
-      if (t.contains("a_lower_in")) o << t["a_lower_in"].get<int>() << "/" << t.value("pairs", 0);
-      else o << "-";
-      o << " | " << seconds(t.value("median_difference", Json())) << " | " << p_value(t.value("p", Json()))
-        << " | " << p_value(t.value("logrank_p", Json())) << " | "
-        << (std::isfinite(mdd) ? seconds(mdd) : "-") << " |\n";
-    }
+    for (const auto& t : c["tests"]) widened = widened || t.value("ci_widened", false);
+  if (widened)
+    o << "\n(^: every resample gave the same difference; the interval is the arms' RMST intervals' "
+         "difference instead.)\n";
   return o.str();
 }
 
@@ -243,24 +298,6 @@ std::string theory_block(const Json& s) {
   return o.str();
 }
 
-// Every trial of DIR as {condition, strategy, seed, value}: the search time (the limit if
-// censored) or the theory's eta x lambda.
-Json load_trials(const fs::path& dir) {
-  Json out = Json::array();
-  const fs::path trials = trials_dir(dir);
-  if (!fs::exists(trials)) return out;
-  for (const auto& e : fs::directory_iterator(trials)) {
-    if (e.path().extension() != ".json") continue;
-    const Json j = Json::parse(read_text(e.path()));
-    if (!j.contains("strategy") || !j.contains("run")) continue;
-    out.push_back({{"condition", j["condition"]},
-                   {"strategy", j["strategy"]},
-                   {"seed", j["seed"]},
-                   {"value", j["run"].value("search_time_s", 0.0)}});
-  }
-  return out;
-}
-
 // Finished trials in DIR (swarm or theory).
 std::size_t count_trials(const fs::path& dir) {
   const fs::path trials = trials_dir(dir);
@@ -276,11 +313,40 @@ void copy_atomically(const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
-std::string generated_block(const Json& summary, const Json& trials, const std::string& stamp) {
+std::string generated_block(const Json& summary, const std::string& stamp) {
   std::string body = "\n" + stamp + "\n\n";
-  body += summary.value("kind", std::string()) == "theory" ? theory_block(summary)
-                                                           : swarm_block(summary, trials);
+  body += summary.value("kind", std::string()) == "theory" ? theory_block(summary) : swarm_block(summary);
   return body;
+}
+
+namespace {
+
+// The lines of a generated block but its stamp (which names the date and the run's timing).
+std::vector<std::string> unstamped_lines(const std::string& body) {
+  std::vector<std::string> out;
+  std::istringstream in(body);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("_Generated by", 0) != 0) out.push_back(line);
+  return out;
+}
+
+}  // namespace
+
+std::string block_difference(const std::string& text, const std::string& name, const std::string& body) {
+  const std::string open = "<!-- reproduce:" + name + " -->";
+  const std::string close = "<!-- /reproduce:" + name + " -->";
+  const auto a = text.find(open);
+  const auto b = text.find(close);
+  if (a == std::string::npos || b == std::string::npos || b < a) return "no block " + open + " ... " + close;
+  const std::vector<std::string> doc = unstamped_lines(text.substr(a + open.size(), b - a - open.size()));
+  const std::vector<std::string> fresh = unstamped_lines(body);
+  for (std::size_t i = 0; i < std::max(doc.size(), fresh.size()); ++i) {
+    const std::string d = i < doc.size() ? doc[i] : "(nothing)";
+    const std::string f = i < fresh.size() ? fresh[i] : "(nothing)";
+    if (d != f) return "the " + name + " block differs from a fresh run at its line " + std::to_string(i + 1) +
+                       ": docs '" + d + "', fresh '" + f + "'";
+  }
+  return "";
 }
 
 std::string replace_block(const std::string& text, const std::string& name, const std::string& body) {
@@ -293,117 +359,154 @@ std::string replace_block(const std::string& text, const std::string& name, cons
   return text.substr(0, a + open.size()) + body + text.substr(b);
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One experiment of the reproduction, run and reported.
+struct Done {
+  std::string name;
+  double wall_s = 0;
+  std::size_t trials = 0;
+  std::size_t ran = 0;    // trials run now (the others were in the results folder already)
+  std::string extra;      // the extra script's Markdown
+};
+
+// Runs an experiment (resuming), reports it and runs its extra script; exit code in `code`.
+int run_item(const ReproduceItem& item, const fs::path& source, const ReproduceOptions& options,
+             const std::atomic<bool>& stop, Done& done) {
+  const fs::path dir = fs::path(options.out_dir) / item.name;
+  ExperimentOptions eo;
+  eo.file = (source / "config" / "experiments" / (item.name + ".yaml")).string();
+  eo.out_dir = dir.string();
+  eo.jobs = options.jobs;
+  eo.quiet = options.quiet;
+  eo.rerun_stale = options.rerun_stale;
+  const auto t0 = Clock::now();
+  const std::size_t before = count_trials(dir);
+  const int code = run_experiment_command(eo, stop);
+  if (code == bus::kExitInterrupted || stop) return bus::kExitInterrupted;
+  if (code != 0) {
+    std::fprintf(stderr, "reproduce: %s failed (exit %d); its finished trials are kept in %s\n",
+                 item.name.c_str(), code, dir.c_str());
+    return bus::kExitFailure;
+  }
+  ReportOptions ro;
+  ro.dir = dir.string();
+  ro.quiet = true;  // the report's tables go to its files and docs/, not the terminal
+  if (const int rc = run_report_command(ro); rc != 0) {
+    std::fprintf(stderr, "reproduce: the report of %s failed (exit %d)\n", item.name.c_str(), rc);
+    return bus::kExitFailure;
+  }
+  if (!item.extra_script.empty()) {
+    const fs::path out = dir / "figures" / ("extra-" + item.extra_image);
+    const std::string cmd = "/usr/bin/python3 '" + (source / "experiment" / "scripts" / item.extra_script).string() +
+                            "' '" + dir.string() + "' '" + out.string() + "'";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (!p) throw std::runtime_error("cannot run " + item.extra_script);
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, p)) done.extra += buf;
+    if (::pclose(p) != 0) {
+      std::fprintf(stderr, "reproduce: %s of %s failed\n", item.extra_script.c_str(), item.name.c_str());
+      return bus::kExitFailure;
+    }
+  }
+  done.name = item.name;
+  done.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  done.trials = count_trials(dir);
+  done.ran = done.trials - std::min(before, done.trials);
+  return bus::kExitOk;
+}
+
+const ReproduceItem& item_named(const std::string& name) {
+  return *std::find_if(reproduce_items().begin(), reproduce_items().end(),
+                       [&](const auto& i) { return i.name == name; });
+}
+
+// The generated block of a finished experiment, under a stamp naming the code that made its
+// trials (the summary's provenance), not the binary that prints them.
+std::string block_of(const Done& d, const ReproduceOptions& options) {
+  const fs::path dir = fs::path(options.out_dir) / d.name;
+  const Json summary = Json::parse(read_text(dir / "summary.json"));
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  char timing[256];
+  if (d.ran == d.trials)
+    std::snprintf(timing, sizeof timing, "all run now, in %.0f s", d.wall_s);
+  else
+    std::snprintf(timing, sizeof timing, "%zu of them run now (the others were in %s already)", d.ran, dir.c_str());
+  const std::string stamp = "_Generated by `levyswarm reproduce --jobs " + std::to_string(options.jobs) + "` on " +
+                            date + " from " + std::to_string(d.trials) + " trials: " + provenance_text(summary) +
+                            "; " + timing + "._";
+  std::string body = generated_block(summary, stamp);
+  if (!d.extra.empty()) body += "\n" + d.extra;
+  return body;
+}
+
+// Copies an experiment's figures to docs/images/.
+void copy_figures(const Done& d, const fs::path& source, const ReproduceOptions& options) {
+  const fs::path dir = fs::path(options.out_dir) / d.name;
+  const ReproduceItem& item = item_named(d.name);
+  for (const auto& e : fs::directory_iterator(dir / "figures")) {
+    if (e.path().extension() != ".png") continue;
+    std::string name = e.path().filename().string();
+    if (name.rfind("extra-", 0) == 0) {
+      copy_atomically(e.path(), source / "docs" / "images" / name.substr(6));
+      continue;
+    }
+    if (!item.image_prefix.empty() && name.rfind(d.name, 0) == 0)
+      name = item.image_prefix + name.substr(d.name.size());
+    copy_atomically(e.path(), source / "docs" / "images" / name);
+  }
+}
+
+}  // namespace
+
 int run_reproduce_command(const ReproduceOptions& options, const std::atomic<bool>& stop) {
-  using Clock = std::chrono::steady_clock;
   const fs::path source = options.source_dir.empty() ? fs::path(LEVYSWARM_SOURCE_DIR) : fs::path(options.source_dir);
   if (!fs::exists(source / "config" / "experiments"))
     throw std::runtime_error(source.string() + " is not a levyswarm source tree (no config/experiments)");
   std::vector<ReproduceItem> items;
   for (const auto& i : reproduce_items())
     if (options.only.empty() || std::count(options.only.begin(), options.only.end(), i.name)) items.push_back(i);
-  const std::string commit = commit_of(source);
   const auto start = Clock::now();
-  struct Done {
-    std::string name;
-    double wall_s;
-    std::size_t trials;
-    std::size_t ran;    ///< trials run now (the others were in the results folder already)
-    std::string extra;  ///< the extra script's Markdown
-  };
   std::vector<Done> done;
   for (std::size_t k = 0; k < items.size(); ++k) {
-    const ReproduceItem& item = items[k];
     if (!options.quiet)
-      std::fprintf(stderr, "reproduce: [%zu/%zu] %s: %s\n", k + 1, items.size(), item.name.c_str(),
-                   item.what.c_str());
-    const fs::path dir = fs::path(options.out_dir) / item.name;
-    ExperimentOptions eo;
-    eo.file = (source / "config" / "experiments" / (item.name + ".yaml")).string();
-    eo.out_dir = dir.string();
-    eo.jobs = options.jobs;
-    eo.quiet = options.quiet;
-    const auto t0 = Clock::now();
-    const std::size_t before = count_trials(dir);
-    const int code = run_experiment_command(eo, stop);
-    if (code == bus::kExitInterrupted || stop) return bus::kExitInterrupted;
-    if (code != 0) {
-      std::fprintf(stderr, "reproduce: %s failed (exit %d); its finished trials are kept in %s\n",
-                   item.name.c_str(), code, dir.c_str());
-      return bus::kExitFailure;
-    }
-    ReportOptions ro;
-    ro.dir = dir.string();
-    ro.quiet = true;  // the report's tables go to its files and docs/, not the terminal
-    if (const int rc = run_report_command(ro); rc != 0) {
-      std::fprintf(stderr, "reproduce: the report of %s failed (exit %d)\n", item.name.c_str(), rc);
-      return bus::kExitFailure;
-    }
-    std::string extra;
-    if (!item.extra_script.empty()) {
-      const fs::path out = dir / "figures" / ("extra-" + item.extra_image);
-      const std::string cmd = "/usr/bin/python3 '" + (source / "experiment" / "scripts" / item.extra_script).string() +
-                              "' '" + dir.string() + "' '" + out.string() + "'";
-      FILE* p = ::popen(cmd.c_str(), "r");
-      if (!p) throw std::runtime_error("cannot run " + item.extra_script);
-      char buf[4096];
-      while (std::fgets(buf, sizeof buf, p)) extra += buf;
-      if (::pclose(p) != 0) {
-        std::fprintf(stderr, "reproduce: %s of %s failed\n", item.extra_script.c_str(), item.name.c_str());
-        return bus::kExitFailure;
-      }
-    }
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    const std::size_t after = count_trials(dir);
-    done.push_back({item.name, wall, after, after - std::min(before, after), extra});
+      std::fprintf(stderr, "reproduce: [%zu/%zu] %s: %s\n", k + 1, items.size(), items[k].name.c_str(),
+                   items[k].what.c_str());
+    Done d;
+    if (const int code = run_item(items[k], source, options, stop, d); code != bus::kExitOk) return code;
+    done.push_back(d);
   }
   const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
 
-  if (options.docs) {
-    const fs::path doc = source / "docs" / "experiments.md";
-    std::string text = read_text(doc);
-    char date[32];
-    const std::time_t now = std::time(nullptr);
-    std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-    for (const auto& d : done) {
-      const fs::path dir = fs::path(options.out_dir) / d.name;
-      const ReproduceItem& item = *std::find_if(reproduce_items().begin(), reproduce_items().end(),
-                                                [&](const auto& i) { return i.name == d.name; });
-      for (const auto& e : fs::directory_iterator(dir / "figures")) {
-        if (e.path().extension() != ".png") continue;
-        std::string name = e.path().filename().string();
-        if (name.rfind("extra-", 0) == 0) {
-          copy_atomically(e.path(), source / "docs" / "images" / name.substr(6));
-          continue;
-        }
-        if (!item.image_prefix.empty() && name.rfind(d.name, 0) == 0)
-          name = item.image_prefix + name.substr(d.name.size());
-        copy_atomically(e.path(), source / "docs" / "images" / name);
+  const fs::path doc = source / "docs" / "experiments.md";
+  std::string text = read_text(doc);
+  int differing = 0;
+  for (const auto& d : done) {
+    const std::string body = block_of(d, options);
+    if (options.check_docs) {
+      if (const std::string diff = block_difference(text, d.name, body); !diff.empty()) {
+        std::fprintf(stderr, "reproduce: %s: %s\n", doc.c_str(), diff.c_str());
+        ++differing;
       }
-      char stamp[512];
-      if (d.ran == d.trials)
-        std::snprintf(stamp, sizeof stamp,
-                      "_Generated by `levyswarm reproduce --jobs %d` from commit %s on %s: %zu "
-                      "trials in %.0f s._",
-                      options.jobs, commit.c_str(), date, d.trials, d.wall_s);
-      else
-        std::snprintf(stamp, sizeof stamp,
-                      "_Generated by `levyswarm reproduce --jobs %d` from commit %s on %s: %zu "
-                      "trials, %zu of them run now (the others were in %s already)._",
-                      options.jobs, commit.c_str(), date, d.trials, d.ran, dir.c_str());
-      const Json summary = Json::parse(read_text(dir / "summary.json"));
-      std::string body = generated_block(summary, load_trials(dir), stamp);
-      if (!d.extra.empty()) body += "\n" + d.extra;
+    } else if (options.docs) {
+      copy_figures(d, source, options);
       text = replace_block(text, d.name, body);
     }
-    sim::write_file_atomically(doc, text);
   }
+  if (options.docs && !options.check_docs) sim::write_file_atomically(doc, text);
   if (!options.quiet) {
-    std::fprintf(stderr, "reproduce: %zu experiments in %.0f s (commit %s):", done.size(), total_s,
-                 commit.c_str());
+    std::fprintf(stderr, "reproduce: %zu experiments in %.0f s (code %s, commit %s):", done.size(), total_s,
+                 code_fingerprint().fingerprint.c_str(), code_fingerprint().commit.c_str());
     for (const auto& d : done) std::fprintf(stderr, " %s %.0f s;", d.name.c_str(), d.wall_s);
-    std::fprintf(stderr, "%s\n", options.docs ? " docs/ rewritten" : "");
+    std::fprintf(stderr, "%s\n", options.check_docs ? (differing ? " docs/ differ" : " docs/ match")
+                                 : options.docs     ? " docs/ rewritten"
+                                                    : "");
   }
-  return bus::kExitOk;
+  return differing ? bus::kExitFailure : bus::kExitOk;
 }
 
 }  // namespace levyswarm::experiment

@@ -60,6 +60,7 @@ def underwater_figure(results):
             lines.append(f"| {r} | {LABEL[s]} | {len(v)} | {np.mean(v):.2f} | "
                          f"{sum(1 for x in v if x == 6)} | {np.median(first[(r, s)]):.0f} |")
     lines.append("")
+    rows = []
     for r in robots:
         for x, y in (("levy+apf", "levy"), ("levy", "fixed"), ("levy+apf", "fixed")):
             if (r, x) not in found or (r, y) not in found:
@@ -69,8 +70,16 @@ def underwater_figure(results):
             dy = [found[(r, y)][k] for k in seeds]
             diff = [p - q for p, q in zip(dx, dy)]
             p = stats.wilcoxon(dx, dy).pvalue if any(diff) else 1.0
-            lines.append(f"- {r} AUVs, {LABEL[x]} vs {LABEL[y]}: mean difference "
-                         f"{np.mean(diff):+.2f} targets, paired Wilcoxon p = {p:.3f} (n = {len(seeds)})")
+            rows.append((r, x, y, np.mean(diff), p, len(seeds)))
+    # These comparisons are one family: Holm's step-down correction over their p.
+    holm = holm_adjust([row[4] for row in rows])
+    if rows:
+        lines.append(f"Targets found by the limit, paired Wilcoxon signed-rank test of the counts (not "
+                     f"times: nothing censored), the {len(rows)} comparisons one family, Holm-corrected:")
+        lines.append("")
+    for (r, x, y, mean, p, n), h in zip(rows, holm):
+        lines.append(f"- {r} AUVs, {LABEL[x]} vs {LABEL[y]}: mean difference "
+                     f"{mean:+.2f} targets, p = {p:.3f}, Holm p = {h:.3f} (n = {n})")
     scale = figure_axes.scale_for(robots)
     for ax in (a, b):
         ax.set_xlabel("AUVs")
@@ -83,6 +92,17 @@ def underwater_figure(results):
     b.set_title("time to the first find", fontsize=10)
     fig.tight_layout()
     return fig, lines
+
+
+def holm_adjust(p):
+    """Holm's step-down adjusted p-values, in the order given."""
+    order = sorted(range(len(p)), key=lambda i: p[i])
+    out = [1.0] * len(p)
+    running = 0.0
+    for j, i in enumerate(order):
+        running = max(running, min(1.0, (len(p) - j) * p[i]))
+        out[i] = running
+    return out
 
 
 def main(results, out_file):

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@
 #include "levyswarm/experiment/experiment_theory.h"
 #include "levyswarm/agents/auto_exponent.h"
 #include "levyswarm/sim/process_flags.h"
+#include "levyswarm/experiment/comparison.h"
 #include "levyswarm/experiment/stats.h"
 
 #ifndef LEVYSWARM_SCRIPTS_DIR
@@ -35,9 +37,8 @@ namespace {
 
 constexpr const char* kCensoringNote =
     "A censored trial (the time limit reached before every target was found) enters the mean, "
-    "median, sd and t CI at its time limit, so where censored > 0 these are lower bounds. Rank "
-    "tests see censored trials as ties at the limit, which is exact for a common limit: every "
-    "censored time exceeds every observed one. The survival statistics treat censoring properly.";
+    "median, sd and t CI at its time limit, so where censored > 0 these are lower bounds. The "
+    "survival statistics and every test treat censoring properly (see the tests note).";
 
 constexpr const char* kSurvivalNote =
     "Survival statistics (event: the search finished; S(t): fraction of trials still searching "
@@ -45,9 +46,10 @@ constexpr const char* kSurvivalNote =
     "Brookmeyer-Crowley on the cloglog scale (as statsmodels' quantile_ci), null = not reached "
     "(too few trials finished; [null, null]: no interval). RMST = restricted mean search time, "
     "the area under S from 0 to the time limit tau (= the mean of min(T, tau)), with Klein & "
-    "Moeschberger's Greenwood-type SE and a normal 95% CI cut at 0 and tau. Log-rank: two-sided "
-    "chi-square test with 1 dof of equal finishing rates; it treats the two strategies' trials "
-    "as independent samples (it ignores the pairing by seed).";
+    "Moeschberger's Greenwood-type SE and a normal 95% CI cut at 0 and tau; where no trial "
+    "finished, the CI runs from tau x 0.025^(1/n) (the exact binomial bound on S(tau)) to tau. "
+    "Log-rank (secondary, uncorrected): two-sided chi-square test with 1 dof of equal "
+    "finishing rates; it treats the two strategies' trials as independent samples.";
 
 constexpr const char* kCiCutNote =
     "* The t interval of the mean reached below 0, which a time or an efficiency cannot: its "
@@ -55,12 +57,21 @@ constexpr const char* kCiCutNote =
     "KM median's interval, on the cloglog scale, and the RMST's are the ones to read).";
 
 constexpr const char* kTestNote =
-    "Two-sided tests. Paired (the same seeds, hence the same obstacles, targets and starts): "
-    "Wilcoxon signed-rank, zero differences dropped (Wilcoxon's method), average ranks for ties, "
-    "p from the exact permutation distribution given the ranks (n <= 50). Unpaired: "
-    "Mann-Whitney U, average ranks, exact permutation p (n1 + n2 <= 80), else normal with tie "
-    "and continuity correction. Log-rank p: see the survival note. p-values are not corrected "
-    "for multiple comparisons.";
+    "Primary effect: the RMST difference A - B (negative: A is faster). Paired (the same seeds, "
+    "hence the same obstacles, targets and starts): a paired bootstrap 95% percentile CI "
+    "(pairs resampled, seeded by the experiment file's analysis: seed) and a two-sided "
+    "permutation p that swaps the two trials of a pair (all 2^m sign flips of the pair "
+    "differences of min(T, tau), exact), censoring-aware because a censored trial's min(T, "
+    "tau) is tau; equivalence by TOST (paired t on the same differences) against the declared "
+    "margin, a fraction of B's RMST. Unpaired (different layouts, or missing trials): an "
+    "unpaired bootstrap CI and Mann-Whitney's p. Each table is a family: Holm over its p, and "
+    "over its TOST p. Verdicts: 'X faster (Holm p = ...)' where Holm p < alpha, else "
+    "'equivalent within +/- m s' where the Holm-corrected TOST p < alpha, else 'inconclusive'.";
+
+constexpr const char* kTheoryTestNote =
+    "Two-sided rank tests of eta x lambda (no censoring: a trial stops after a number of finds). "
+    "Paired (the same seeds share the target field): Wilcoxon signed-rank, zero differences "
+    "dropped, average ranks, exact permutation p (n <= 50). Holm over the neighbouring pairs.";
 
 struct Trial {
   uint64_t seed = 0;
@@ -331,20 +342,43 @@ bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets) {
   return false;
 }
 
-std::string summarize_dir(const fs::path& dir) {
-  const Json manifest = read_json(dir / "experiment.json");
-  const bool swarm = manifest.value("kind", "swarm") == "swarm";
-  const std::string x = manifest.value("x", "robots");
-  std::vector<std::string> strategies;
-  if (swarm) {
-    strategies = manifest["strategies"].get<std::vector<std::string>>();
-  } else {
-    strategies = {""};
-  }
+namespace {
 
-  // condition id -> strategy -> trials
-  std::map<std::string, std::map<std::string, std::vector<Trial>>> groups;
-  int unknown = 0;
+// How the comparisons are tested: the experiment file's analysis: section, as the manifest
+// records it (an older manifest without one: no equivalence claims).
+struct Analysis {
+  double alpha = 0.05;
+  double margin = 0;  // fraction of B's RMST
+  bool declared = false;
+  stats::ResampleSpec resample;
+};
+
+Analysis analysis_of(const Json& manifest) {
+  Analysis a;
+  if (!manifest.contains("analysis")) return a;
+  const Json& j = manifest["analysis"];
+  a.declared = j.value("declared", false);
+  a.alpha = j.value("alpha", 0.05);
+  a.margin = j.value("equivalence_margin", 0.0);
+  a.resample.resamples = j.value("bootstrap_resamples", 10000);
+  a.resample.seed = j.value("seed", uint64_t{1});
+  return a;
+}
+
+// condition id -> strategy -> trials
+using Groups = std::map<std::string, std::map<std::string, std::vector<Trial>>>;
+
+struct LoadedTrials {
+  Groups groups;
+  Json provenance;  // the code that made the trials
+  int unknown_conditions = 0;
+};
+
+// Every trial file of DIR, grouped, and the fingerprints and commits that made them.
+LoadedTrials load_trials(const fs::path& dir, const Json& manifest, bool swarm) {
+  LoadedTrials out;
+  std::map<std::tuple<std::string, std::string, bool, std::string>, int> makers;
+  int without = 0;
   if (fs::exists(dir / "trials"))
     for (const auto& e : fs::directory_iterator(dir / "trials")) {
       if (e.path().extension() != ".json") continue;
@@ -355,13 +389,148 @@ std::string summarize_dir(const fs::path& dir) {
       tr.censored = t.value("censored", false);
       tr.value = swarm ? run.value("search_time_s", 0.0) : run.value("eta_lambda", 0.0);
       tr.wall_time_s = run.value("wall_time_s", 0.0);
-      groups[t.value("condition", "")][t.value("strategy", "")].push_back(tr);
+      out.groups[t.value("condition", "")][t.value("strategy", "")].push_back(tr);
+      if (t.contains("code") && t["code"].is_object()) {
+        const Json& c = t["code"];
+        ++makers[{c.value("fingerprint", "unknown"), c.value("commit", "unknown"), c.value("dirty", false),
+                  c.value("build", "")}];
+      } else {
+        ++without;
+      }
     }
+  // A fixed order of each group's trials: by seed (directory order is the file system's).
+  for (auto& [id, by_strategy] : out.groups)
+    for (auto& [s, trials] : by_strategy)
+      std::sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) { return a.seed < b.seed; });
   std::set<std::string> known;
   for (const auto& c : manifest["conditions"]) known.insert(c["id"].get<std::string>());
-  for (const auto& [id, g] : groups)
-    if (!known.count(id)) ++unknown;
+  for (const auto& [id, g] : out.groups)
+    if (!known.count(id)) ++out.unknown_conditions;
+  Json code = Json::array();
+  for (const auto& [key, n] : makers)
+    code.push_back({{"fingerprint", std::get<0>(key)}, {"commit", std::get<1>(key)},
+                    {"dirty", std::get<2>(key)}, {"build", std::get<3>(key)}, {"trials", n}});
+  out.provenance["code"] = code;
+  out.provenance["trials_without_fingerprint"] = without;
+  return out;
+}
 
+stats::Arm arm_of(const std::vector<Trial>& trials) {
+  stats::Arm a;
+  for (const auto& t : trials) {
+    a.time.push_back(t.value);
+    a.finished.push_back(!t.censored);
+  }
+  return a;
+}
+
+// Whether two groups hold the same seeds (then, in a paired design, trial i of each pairs).
+bool same_seeds(const std::vector<Trial>& a, const std::vector<Trial>& b) {
+  if (a.size() != b.size() || a.empty()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].seed != b[i].seed) return false;
+  return true;
+}
+
+// The RMST comparison of two groups of search times (docs/experiments.md, "Statistics"): paired
+// by seed, the paired RMST difference with its bootstrap CI, the sign-flip permutation p and
+// TOST against the declared margin; unpaired, the RMST difference with its bootstrap CI and
+// Mann-Whitney's p (exact for a common limit: every censored time exceeds every finish).
+Json rmst_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, bool paired_design,
+                     double tau, const Analysis& an, const std::string& name) {
+  Json j;
+  if (a.empty() || b.empty()) {
+    j["test"] = "none";
+    j["why"] = "a group holds no trial";
+    j["p"] = 1.0;
+    j["equivalence"] = {{"tested", false}, {"why_not", "a group holds no trial"}, {"p", 1.0}};
+    return j;
+  }
+  const stats::Arm xa = arm_of(a);
+  const stats::Arm xb = arm_of(b);
+  if (paired_design && same_seeds(a, b)) {
+    const stats::PairedRmst r = stats::paired_rmst(xa, xb, tau, an.resample, name);
+    j["test"] = "paired-rmst-permutation";
+    j["pairs"] = r.pairs;
+    j["a_lower_in"] = r.a_faster;
+    j["b_lower_in"] = r.b_faster;
+    j["rmst_a_s"] = r.rmst_a;
+    j["rmst_b_s"] = r.rmst_b;
+    j["rmst_difference_s"] = r.difference;
+    j["rmst_difference_ci_s"] = Json::array({r.ci_low, r.ci_high});
+    j["ci_widened"] = r.ci_widened;
+    j["exact"] = r.exact;
+    j["p"] = r.p;
+    std::vector<double> d = r.pair_differences;
+    j["median_difference"] = stats::summarize(d).median;
+    const double margin = an.margin * r.rmst_b;
+    stats::Equivalence e;
+    const bool a_finishes = std::count(xa.finished.begin(), xa.finished.end(), true) > 0;
+    const bool b_finishes = std::count(xb.finished.begin(), xb.finished.end(), true) > 0;
+    if (!r.censoring_at_horizon) {
+      e.why_not = "a trial was censored before the horizon: its min(T, tau) is unknown";
+    } else if (!a_finishes || !b_finishes) {
+      e.why_not = "no trial of a group finished: its times are the limit, not search times";
+    } else {
+      e = stats::tost_paired(d, margin);
+    }
+    j["equivalence"] = {{"margin_s", margin}, {"tested", e.tested}, {"p", e.p}};
+    if (e.tested) {
+      j["equivalence"]["t_lower"] = e.t_lower;
+      j["equivalence"]["t_upper"] = e.t_upper;
+      j["equivalence"]["dof"] = e.dof;
+    } else {
+      j["equivalence"]["why_not"] = e.why_not;
+    }
+  } else {
+    const stats::UnpairedRmst r = stats::unpaired_rmst(xa, xb, tau, an.resample, name);
+    std::vector<double> va;
+    std::vector<double> vb;
+    for (const auto& t : a) va.push_back(t.value);
+    for (const auto& t : b) vb.push_back(t.value);
+    j = test_json(stats::mann_whitney_u(va, vb));
+    j["rmst_a_s"] = r.rmst_a;
+    j["rmst_b_s"] = r.rmst_b;
+    j["rmst_difference_s"] = r.difference;
+    j["rmst_difference_ci_s"] = Json::array({r.ci_low, r.ci_high});
+    j["ci_widened"] = r.ci_widened;
+    j["median_difference"] = stats::summarize(va).median - stats::summarize(vb).median;
+    j["equivalence"] = {{"tested", false}, {"why_not", "unpaired: equivalence is tested on pairs"}, {"p", 1.0}};
+  }
+  return j;
+}
+
+// A family of comparisons: Holm over their p, and over their equivalence p (untested ones count
+// as p = 1: the family is every comparison of its table), then each one's verdict. names: the
+// words for A and B of each comparison.
+void decide_family(const std::vector<Json*>& family, const std::vector<std::pair<std::string, std::string>>& names,
+                   const Analysis& an) {
+  std::vector<double> p;
+  std::vector<double> pe;
+  for (const Json* t : family) {
+    p.push_back((*t)["p"].get<double>());
+    pe.push_back((*t)["equivalence"].value("p", 1.0));
+  }
+  const std::vector<double> holm = stats::holm_adjust(p);
+  const std::vector<double> holm_e = stats::holm_adjust(pe);
+  for (std::size_t i = 0; i < family.size(); ++i) {
+    Json& t = *family[i];
+    t["p_holm"] = holm[i];
+    t["equivalence"]["p_holm"] = holm_e[i];
+    const double diff = t.value("rmst_difference_s", 0.0);
+    const std::string& faster = diff < 0 ? names[i].first : names[i].second;
+    t["verdict"] = stats::verdict(faster, holm[i], t["equivalence"].value("tested", false), holm_e[i],
+                                  t["equivalence"].value("margin_s", 0.0), an.alpha);
+  }
+}
+
+Json family_json(const std::string& name, std::size_t members, const std::string& what, const Analysis& an) {
+  return {{"name", name}, {"members", members}, {"what", what}, {"correction", "Holm"},
+          {"alpha", an.alpha}, {"equivalence_margin", an.margin}, {"analysis_declared", an.declared}};
+}
+
+// The summary's head: what the experiment is and how to read its numbers.
+Json summary_head(const Json& manifest, bool swarm, const std::string& x, const std::vector<std::string>& strategies) {
   Json out;
   out["experiment"] = manifest["name"];
   out["description"] = manifest.value("description", "");
@@ -376,76 +545,69 @@ std::string summarize_dir(const fs::path& dir) {
   if (!swarm) out["theory_params"] = manifest["theory"];
   out["censoring"] = kCensoringNote;
   if (swarm) out["survival_note"] = kSurvivalNote;
-  out["tests_note"] = kTestNote;
-  if (unknown) out["unknown_conditions_ignored"] = unknown;
+  out["tests_note"] = swarm ? kTestNote : kTheoryTestNote;
+  return out;
+}
 
-  double wall_total = 0;
-  int trials_total = 0;
-  int censored_total = 0;
-  Json conditions = Json::array();
-  const XAxis axis = x_axis(manifest["conditions"], x);
-  out["varying_factors"] = varying_factors(manifest["conditions"]);
-  out["x_categorical"] = axis.categorical;
-  if (axis.categorical) {
-    Json labels = Json::array();
-    for (const auto& v : axis.levels) labels.push_back(factor_text(v));
-    out["x_labels"] = labels;  // the tick labels at x_value 0, 1, ...
-  }
-  for (const auto& c : manifest["conditions"]) {
-    const std::string id = c["id"];
-    const Json& factors = c["factors"];
-    Json jc;
-    jc["id"] = id;
-    jc["factors"] = factors;
-    double alpha_res = std::nan("");
-    if (swarm && factors.contains("alpha")) {
-      alpha_res = resolved_alpha(dir, id, manifest, factors);
-      jc["alpha_resolved"] = alpha_res;
-    }
-    jc["x_value"] = x_value(factors, x, axis, alpha_res);
-    if (axis.categorical) jc["x_label"] = factor_text(factors[x]);
-    if (!swarm) {
-      const double ratio = factors["lambda_over_rv"];
-      jc["mean_field_eta_lambda"] =
-          mean_field_eta(factors["mu"], ratio, 1.0) * ratio;  // eta x lambda with r_v = 1
-    }
-    Json jg;
-    for (const auto& s : strategies) {
-      const auto& trials = groups[id][s];
-      std::vector<double> v;
-      int censored = 0;
-      for (const auto& t : trials) {
-        v.push_back(t.value);
-        censored += t.censored;
-        wall_total += t.wall_time_s;
-      }
-      trials_total += static_cast<int>(trials.size());
-      censored_total += censored;
-      // Search times and eta x lambda are >= 0: so is the low end of their mean's interval.
-      Json g = summary_json(stats::summarize(v, 0.95, 0.0));
-      g["censored"] = censored;
-      g["expected"] = manifest["trials"];
-      if (swarm) add_survival(g, trials, manifest["max_time_s"].get<double>());
-      jg[s.empty() ? "theory" : s] = g;
-    }
-    jc["groups"] = jg;
-    Json tests = Json::array();
-    for (std::size_t i = 0; i < strategies.size(); ++i)
-      for (std::size_t k = i + 1; k < strategies.size(); ++k) {
-        Json t = compare(groups[id][strategies[i]], groups[id][strategies[k]], true);
-        t["a"] = strategies[i];
-        t["b"] = strategies[k];
-        if (swarm) add_log_rank(t, groups[id][strategies[i]], groups[id][strategies[k]]);
-        tests.push_back(t);
-      }
-    jc["tests"] = tests;
-    conditions.push_back(jc);
-  }
+// The per-group statistics of one condition, and the totals they add to.
+struct Totals {
+  double wall_s = 0;
+  int trials = 0;
+  int censored = 0;
+};
 
-  // Along x, for each strategy: within each run of conditions that share every other factor
-  // (x varies fastest), the neighbours; all pairs where x is categorical (no order).
-  // Paired by seed unless x changes the layout a seed produces (x_pairing).
+Json condition_groups(const Groups& groups, const std::string& id, const std::vector<std::string>& strategies,
+                      const Json& manifest, bool swarm, Totals& totals) {
+  Json jg;
+  for (const auto& s : strategies) {
+    std::vector<Trial> trials;
+    if (groups.count(id) && groups.at(id).count(s)) trials = groups.at(id).at(s);
+    std::vector<double> v;
+    int censored = 0;
+    for (const auto& t : trials) {
+      v.push_back(t.value);
+      censored += t.censored;
+      totals.wall_s += t.wall_time_s;
+    }
+    totals.trials += static_cast<int>(trials.size());
+    totals.censored += censored;
+    // Search times and eta x lambda are >= 0: so is the low end of their mean's interval.
+    Json g = summary_json(stats::summarize(v, 0.95, 0.0));
+    g["censored"] = censored;
+    g["expected"] = manifest["trials"];
+    if (swarm) add_survival(g, trials, manifest["max_time_s"].get<double>());
+    jg[s.empty() ? "theory" : s] = g;
+  }
+  return jg;
+}
+
+// Every pair of strategies in a condition: the RMST comparison (swarm) or the rank test (theory).
+Json strategy_tests(Groups& groups, const std::string& experiment, const std::string& id,
+                    const std::vector<std::string>& strategies, const Json& manifest, bool swarm,
+                    const Analysis& an) {
+  Json tests = Json::array();
+  for (std::size_t i = 0; i < strategies.size(); ++i)
+    for (std::size_t k = i + 1; k < strategies.size(); ++k) {
+      const auto& ga = groups[id][strategies[i]];
+      const auto& gb = groups[id][strategies[k]];
+      Json t = swarm ? rmst_comparison(ga, gb, true, manifest["max_time_s"].get<double>(), an,
+                                       experiment + " " + id + " " + strategies[i] + " vs " + strategies[k])
+                     : compare(ga, gb, true);
+      t["a"] = strategies[i];
+      t["b"] = strategies[k];
+      if (swarm) add_log_rank(t, ga, gb);
+      tests.push_back(t);
+    }
+  return tests;
+}
+
+// Along x, for each strategy: within each run of conditions that share every other factor
+// (x varies fastest), the neighbours; all pairs where x is categorical (no order). Paired by
+// seed unless x changes the layout a seed produces (x_pairing). Sets out["trend_pairing"].
+Json trend_tests(const fs::path& dir, Groups& groups, const Json& manifest, const XAxis& axis,
+                 const std::vector<std::string>& strategies, bool swarm, const Analysis& an, Json& out) {
   Json trends = Json::array();
+  const std::string x = manifest.value("x", "robots");
   const auto& mc = manifest["conditions"];
   // Only the targets' sensing range needs the scenario: does it keep robots clear of targets?
   const bool needs_scenario = changes_seed_layout(x, true) != changes_seed_layout(x, false);
@@ -469,7 +631,12 @@ std::string summarize_dir(const fs::path& dir) {
         const Pairing pairing = x_pairing(x, robots_clear(mc[i]) || robots_clear(mc[k]));
         pairing_texts.insert(pairing.why);
         for (const auto& s : strategies) {
-          Json t = compare(groups[mc[i]["id"]][s], groups[mc[k]["id"]][s], pairing.paired);
+          const auto& ga = groups[mc[i]["id"]][s];
+          const auto& gb = groups[mc[k]["id"]][s];
+          Json t = swarm ? rmst_comparison(ga, gb, pairing.paired, manifest["max_time_s"].get<double>(), an,
+                                           manifest["name"].get<std::string>() + " " + s + " " +
+                                               mc[i]["id"].get<std::string>() + " vs " + mc[k]["id"].get<std::string>())
+                         : compare(ga, gb, pairing.paired);
           t["strategy"] = s.empty() ? "theory" : s;
           t["a"] = mc[i]["id"];
           t["b"] = mc[k]["id"];
@@ -483,71 +650,167 @@ std::string summarize_dir(const fs::path& dir) {
     std::string note;
     for (const auto& text : pairing_texts) note += (note.empty() ? "" : "; ") + text;
     if (pairing_texts.size() > 1) note = "per trend (paired_design): " + note;
-    out["trend_pairing"] = note + ". A paired comparison falls back to Mann-Whitney where the "
+    out["trend_pairing"] = note + ". A paired comparison falls back to an unpaired one where the "
                                   "seeds differ (missing trials).";
   }
-  out["conditions"] = conditions;
-  out["trends"] = trends;
+  return trends;
+}
 
-  if (!swarm) {
-    // Per lambda/r_v: the simulated optimum against eqs. 4-5.
-    Json theory = Json::array();
-    std::map<double, std::vector<std::size_t>> by_ratio;
-    for (std::size_t i = 0; i < conditions.size(); ++i)
-      by_ratio[conditions[i]["factors"]["lambda_over_rv"].get<double>()].push_back(i);
-    for (const auto& [ratio, idx] : by_ratio) {
-      std::size_t best = idx.front();
-      double best_eta = -1;
-      for (std::size_t i : idx) {
-        const double e = conditions[i]["groups"]["theory"]["mean"];
-        if (conditions[i]["groups"]["theory"]["n"].get<int>() > 0 && e > best_eta) {
-          best_eta = e;
-          best = i;
-        }
-      }
-      const double mu_opt = agents::unclamped_optimal_mu(ratio);
-      Json jt;
-      jt["lambda_over_rv"] = ratio;
-      jt["predicted_mu_opt"] = mu_opt;
-      jt["best_mu_on_grid"] = conditions[best]["factors"]["mu"];
-      jt["best_eta_lambda"] = best_eta;
-      // Vertex of the parabola through log(eta) at the best grid point and its neighbours.
-      const auto pos = std::find(idx.begin(), idx.end(), best) - idx.begin();
-      if (pos > 0 && pos + 1 < static_cast<long>(idx.size())) {
-        const double x0 = conditions[idx[pos - 1]]["factors"]["mu"];
-        const double x1 = conditions[best]["factors"]["mu"];
-        const double x2 = conditions[idx[pos + 1]]["factors"]["mu"];
-        const double y0 = std::log(conditions[idx[pos - 1]]["groups"]["theory"]["mean"].get<double>());
-        const double y1 = std::log(best_eta);
-        const double y2 = std::log(conditions[idx[pos + 1]]["groups"]["theory"]["mean"].get<double>());
-        const double den = (x0 - x1) * (x0 - x2) * (x1 - x2);
-        const double a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
-        const double b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
-        if (a < 0) jt["fitted_mu_opt"] = -b / (2 * a);
-      }
-      // The grid point nearest the prediction, tested against the best one (paired: same seeds
-      // share the target field).
-      std::size_t near = idx.front();
-      for (std::size_t i : idx)
-        if (std::fabs(conditions[i]["factors"]["mu"].get<double>() - mu_opt) <
-            std::fabs(conditions[near]["factors"]["mu"].get<double>() - mu_opt))
-          near = i;
-      jt["grid_mu_nearest_prediction"] = conditions[near]["factors"]["mu"];
-      if (near != best) {
-        Json t = compare(groups[conditions[best]["id"]][""], groups[conditions[near]["id"]][""], true);
-        t["a"] = conditions[best]["id"];
-        t["b"] = conditions[near]["id"];
-        jt["best_vs_predicted"] = t;
-      }
-      theory.push_back(jt);
+// Holm and the verdicts of the swarm's two families (strategies within conditions; neighbours
+// along x); Holm alone for the theory's trends (eta is no search time: no verdict words).
+void decide(Json& out, const Analysis& an, bool swarm) {
+  const std::string x = out["x"];
+  std::vector<Json*> within;
+  std::vector<std::pair<std::string, std::string>> within_names;
+  for (auto& c : out["conditions"])
+    for (auto& t : c["tests"]) {
+      within.push_back(&t);
+      within_names.emplace_back(strategy_label(t["a"]), strategy_label(t["b"]));
     }
-    out["theory"] = theory;
+  std::map<std::string, Json> by_id;
+  for (const auto& c : out["conditions"]) by_id[c["id"]] = c;
+  std::vector<Json*> along;
+  std::vector<std::pair<std::string, std::string>> along_names;
+  for (auto& t : out["trends"]) {
+    along.push_back(&t);
+    const auto name = [&](const Json& id) {
+      const Json& f = by_id[id.get<std::string>()]["factors"];
+      return x.substr(x.rfind('.') + 1) + " " + (f.contains(x) ? factor_text(f[x]) : id.get<std::string>());
+    };
+    along_names.emplace_back(name(t["a"]), name(t["b"]));
   }
-  Json totals;
-  totals["trials"] = trials_total;
-  totals["censored"] = censored_total;
-  out["totals"] = totals;
-  out["wall_time_s_sum"] = wall_total;  // summed over trials (not elapsed); not in report.md
+  Json families = Json::array();
+  if (swarm) {
+    decide_family(within, within_names, an);
+    families.push_back(family_json("strategies", within.size(),
+                                   "every pair of strategies in every condition of this experiment (one table)", an));
+    decide_family(along, along_names, an);
+    families.push_back(family_json("trends", along.size(), "every pair of neighbouring conditions along " + x +
+                                   ", per strategy (one table)", an));
+  } else {
+    std::vector<double> p;
+    for (const Json* t : along) p.push_back((*t)["p"].get<double>());
+    const std::vector<double> holm = stats::holm_adjust(p);
+    for (std::size_t i = 0; i < along.size(); ++i) (*along[i])["p_holm"] = holm[i];
+    families.push_back(family_json("trends", along.size(), "every pair of neighbouring mu, per lambda/r_v", an));
+  }
+  out["families"] = families;
+}
+
+// Per lambda/r_v: the simulated optimum against eqs. 4-5.
+Json theory_optimum(const Json& conditions, Groups& groups) {
+  Json theory = Json::array();
+  std::map<double, std::vector<std::size_t>> by_ratio;
+  for (std::size_t i = 0; i < conditions.size(); ++i)
+    by_ratio[conditions[i]["factors"]["lambda_over_rv"].get<double>()].push_back(i);
+  for (const auto& [ratio, idx] : by_ratio) {
+    std::size_t best = idx.front();
+    double best_eta = -1;
+    for (std::size_t i : idx) {
+      const double e = conditions[i]["groups"]["theory"]["mean"];
+      if (conditions[i]["groups"]["theory"]["n"].get<int>() > 0 && e > best_eta) {
+        best_eta = e;
+        best = i;
+      }
+    }
+    const double mu_opt = agents::unclamped_optimal_mu(ratio);
+    Json jt;
+    jt["lambda_over_rv"] = ratio;
+    jt["predicted_mu_opt"] = mu_opt;
+    jt["best_mu_on_grid"] = conditions[best]["factors"]["mu"];
+    jt["best_eta_lambda"] = best_eta;
+    // Vertex of the parabola through log(eta) at the best grid point and its neighbours.
+    const auto pos = std::find(idx.begin(), idx.end(), best) - idx.begin();
+    if (pos > 0 && pos + 1 < static_cast<long>(idx.size())) {
+      const double x0 = conditions[idx[pos - 1]]["factors"]["mu"];
+      const double x1 = conditions[best]["factors"]["mu"];
+      const double x2 = conditions[idx[pos + 1]]["factors"]["mu"];
+      const double y0 = std::log(conditions[idx[pos - 1]]["groups"]["theory"]["mean"].get<double>());
+      const double y1 = std::log(best_eta);
+      const double y2 = std::log(conditions[idx[pos + 1]]["groups"]["theory"]["mean"].get<double>());
+      const double den = (x0 - x1) * (x0 - x2) * (x1 - x2);
+      const double a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den;
+      const double b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den;
+      if (a < 0) jt["fitted_mu_opt"] = -b / (2 * a);
+    }
+    // The grid point nearest the prediction, tested against the best one (paired: same seeds
+    // share the target field).
+    std::size_t near = idx.front();
+    for (std::size_t i : idx)
+      if (std::fabs(conditions[i]["factors"]["mu"].get<double>() - mu_opt) <
+          std::fabs(conditions[near]["factors"]["mu"].get<double>() - mu_opt))
+        near = i;
+    jt["grid_mu_nearest_prediction"] = conditions[near]["factors"]["mu"];
+    if (near != best) {
+      Json t = compare(groups[conditions[best]["id"]][""], groups[conditions[near]["id"]][""], true);
+      t["a"] = conditions[best]["id"];
+      t["b"] = conditions[near]["id"];
+      jt["best_vs_predicted"] = t;
+    }
+    theory.push_back(jt);
+  }
+  return theory;
+}
+
+}  // namespace
+
+std::string strategy_label(const std::string& strategy) {
+  if (strategy == "levy+apf") return "L+P";
+  if (strategy == "levy") return "L";
+  if (strategy == "fixed") return "FL";
+  return strategy;
+}
+
+std::string summarize_dir(const fs::path& dir) {
+  const Json manifest = read_json(dir / "experiment.json");
+  const bool swarm = manifest.value("kind", "swarm") == "swarm";
+  const std::string x = manifest.value("x", "robots");
+  const std::vector<std::string> strategies =
+      swarm ? manifest["strategies"].get<std::vector<std::string>>() : std::vector<std::string>{""};
+  const Analysis an = analysis_of(manifest);
+  LoadedTrials loaded = load_trials(dir, manifest, swarm);
+  Groups& groups = loaded.groups;
+
+  Json out = summary_head(manifest, swarm, x, strategies);
+  out["provenance"] = loaded.provenance;
+  if (loaded.unknown_conditions) out["unknown_conditions_ignored"] = loaded.unknown_conditions;
+  const XAxis axis = x_axis(manifest["conditions"], x);
+  out["varying_factors"] = varying_factors(manifest["conditions"]);
+  out["x_categorical"] = axis.categorical;
+  if (axis.categorical) {
+    Json labels = Json::array();
+    for (const auto& v : axis.levels) labels.push_back(factor_text(v));
+    out["x_labels"] = labels;  // the tick labels at x_value 0, 1, ...
+  }
+  Totals totals;
+  Json conditions = Json::array();
+  for (const auto& c : manifest["conditions"]) {
+    const std::string id = c["id"];
+    const Json& factors = c["factors"];
+    Json jc;
+    jc["id"] = id;
+    jc["factors"] = factors;
+    double alpha_res = std::nan("");
+    if (swarm && factors.contains("alpha")) {
+      alpha_res = resolved_alpha(dir, id, manifest, factors);
+      jc["alpha_resolved"] = alpha_res;
+    }
+    jc["x_value"] = x_value(factors, x, axis, alpha_res);
+    if (axis.categorical) jc["x_label"] = factor_text(factors[x]);
+    if (!swarm) {
+      const double ratio = factors["lambda_over_rv"];
+      jc["mean_field_eta_lambda"] = mean_field_eta(factors["mu"], ratio, 1.0) * ratio;  // r_v = 1
+    }
+    jc["groups"] = condition_groups(groups, id, strategies, manifest, swarm, totals);
+    jc["tests"] = strategy_tests(groups, manifest["name"], id, strategies, manifest, swarm, an);
+    conditions.push_back(jc);
+  }
+  out["conditions"] = conditions;
+  out["trends"] = trend_tests(dir, groups, manifest, axis, strategies, swarm, an, out);
+  decide(out, an, swarm);
+  if (!swarm) out["theory"] = theory_optimum(out["conditions"], groups);
+  out["totals"] = {{"trials", totals.trials}, {"censored", totals.censored}};
+  out["wall_time_s_sum"] = totals.wall_s;  // summed over trials (not elapsed); not in report.md
   return sim::json_text(out, 2) + "\n";
 }
 
@@ -621,7 +884,41 @@ struct ConditionColumns {
   }
 };
 
+std::string test_name(const Json& t) {
+  const std::string name = t.value("test", "");
+  if (name == "paired-rmst-permutation") return t.value("exact", false) ? "paired RMST, exact" : "paired RMST";
+  if (name == "wilcoxon-signed-rank") return "Wilcoxon";
+  if (name == "mann-whitney-u") return "Mann-Whitney";
+  return name;
+}
+
 }  // namespace
+
+std::string rmst_difference_text(const Json& t, const char* format) {
+  if (!t.contains("rmst_difference_s")) return "-";
+  const Json& ci = t["rmst_difference_ci_s"];
+  return fmt(format, t["rmst_difference_s"].get<double>()) + " [" + fmt(format, ci[0].get<double>()) + ", " +
+         fmt(format, ci[1].get<double>()) + "]" + (t.value("ci_widened", false) ? "^" : "");
+}
+
+std::string margin_text(const Json& t, const char* format) {
+  const Json& e = t.value("equivalence", Json::object());
+  if (!e.contains("margin_s") || !(e["margin_s"].get<double>() > 0)) return "-";
+  return fmt(format, e["margin_s"].get<double>());
+}
+
+std::string provenance_text(const Json& summary) {
+  const Json& p = summary.value("provenance", Json::object());
+  std::string out;
+  for (const auto& c : p.value("code", Json::array())) {
+    out += (out.empty() ? "" : "; ") + std::to_string(c["trials"].get<int>()) + " made by code " +
+           c["fingerprint"].get<std::string>() + " (commit " + c["commit"].get<std::string>() + ")";
+  }
+  const int without = p.value("trials_without_fingerprint", 0);
+  if (without > 0)
+    out += (out.empty() ? "" : "; ") + std::to_string(without) + " by code that recorded no fingerprint";
+  return out.empty() ? "none" : out;
+}
 
 std::string markdown_report(const std::string& summary_text) {
   const Json s = Json::parse(summary_text);
@@ -638,6 +935,14 @@ std::string markdown_report(const std::string& summary_text) {
   if (swarm) md << "**Censoring.** " << s["censoring"].get<std::string>() << "\n\n";
   if (swarm) md << "**Survival.** " << s["survival_note"].get<std::string>() << "\n\n";
   md << "**Tests.** " << s["tests_note"].get<std::string>() << "\n\n";
+  md << "**Provenance.** Trials " << provenance_text(s) << ".\n\n";
+  for (const auto& fam : s.value("families", Json::array()))
+    md << "**Family '" << fam["name"].get<std::string>() << "'** (" << fam["members"] << " comparisons): "
+       << fam["what"].get<std::string>() << "; Holm at alpha " << fam["alpha"] << "; equivalence margin "
+       << (fam["equivalence_margin"].get<double>() > 0 ? fmt("%g", 100 * fam["equivalence_margin"].get<double>()) +
+                                                             "% of B's RMST"
+                                                       : std::string("none declared"))
+       << (fam["analysis_declared"].get<bool>() ? "" : " (no analysis: section in the experiment file)") << ".\n\n";
 
   const std::string unit = swarm ? " (s)" : "";
   md << "## Per condition\n\n";
@@ -671,21 +976,21 @@ std::string markdown_report(const std::string& summary_text) {
   if (any_cut) md << "\n" << kCiCutNote << "\n";
   if (swarm) {
     md << "\n## Strategies compared within each condition\n\n";
-    md << columns.header() << "| A | B | test | n | statistic | A lower in | median A - B (s) | p | log-rank p |\n";
-    md << columns.rule() << "|---|---|---|---|---|---|---|---|---|\n";
+    md << columns.header()
+       << "| A | B | test | n | A faster in | RMST A - B [95% CI] (s) | p | Holm p | margin (s) | TOST Holm p "
+          "| verdict | log-rank p (secondary) |\n";
+    md << columns.rule() << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : s["conditions"])
       for (const auto& t : c["tests"]) {
-        md << columns.cells(c) << "| " << t["a"].get<std::string>() << " | "
-           << t["b"].get<std::string>() << " | "
-           << (t["test"] == "wilcoxon-signed-rank" ? "Wilcoxon" : "Mann-Whitney") << " | "
-           << t["n"].get<int>() << " | " << fmt("%.1f", t["statistic"]) << " | ";
-        if (t.contains("a_lower_in")) {
-          md << t["a_lower_in"].get<int>() << "/" << t["pairs"].get<int>();
-        } else {
-          md << "-";
-        }
-        md << " | " << fmt("%.1f", t["median_difference"]) << " | " << p_text(t["p"]) << " | "
-           << p_text(t["logrank_p"]) << " |\n";
+        md << columns.cells(c) << "| " << t["a"].get<std::string>() << " | " << t["b"].get<std::string>()
+           << " | " << test_name(t) << " | " << t.value("pairs", t.value("n", 0)) << " | "
+           << (t.contains("a_lower_in") ? std::to_string(t["a_lower_in"].get<int>()) + "/" +
+                                              std::to_string(t["pairs"].get<int>())
+                                        : std::string("-"))
+           << " | " << rmst_difference_text(t, "%.1f") << " | " << p_text(t["p"]) << " | "
+           << p_text(t["p_holm"]) << " | " << margin_text(t, "%.1f") << " | "
+           << (t["equivalence"].value("tested", false) ? p_text(t["equivalence"]["p_holm"]) : std::string("-"))
+           << " | " << t["verdict"].get<std::string>() << " | " << p_text(t["logrank_p"]) << " |\n";
       }
   }
   // A trend's conditions share every factor but x: those columns once, then x of A and of B.
@@ -711,7 +1016,11 @@ std::string markdown_report(const std::string& summary_text) {
   } else {
     head.insert(head.end(), {"A", "B"});
   }
-  head.insert(head.end(), {"test", "n", "median A - B", "p"});
+  if (swarm) {
+    head.insert(head.end(), {"test", "n", "RMST A - B [95% CI] (s)", "p", "Holm p", "verdict"});
+  } else {
+    head.insert(head.end(), {"test", "n", "median A - B", "p", "Holm p"});
+  }
   md << table_row(head) << table_rule(head.size());
   for (const auto& t : s["trends"]) {
     std::vector<std::string> row;
@@ -723,8 +1032,14 @@ std::string markdown_report(const std::string& summary_text) {
     } else {
       row.insert(row.end(), {t["a"].get<std::string>(), t["b"].get<std::string>()});
     }
-    row.insert(row.end(), {t["test"] == "wilcoxon-signed-rank" ? "Wilcoxon" : "Mann-Whitney",
-                           std::to_string(t["n"].get<int>()), fmt(f, t["median_difference"]), p_text(t["p"])});
+    if (swarm) {
+      row.insert(row.end(), {test_name(t), std::to_string(t.value("pairs", t.value("n", 0))),
+                             rmst_difference_text(t, "%.1f"), p_text(t["p"]), p_text(t["p_holm"]),
+                             t["verdict"].get<std::string>()});
+    } else {
+      row.insert(row.end(), {test_name(t), std::to_string(t["n"].get<int>()), fmt(f, t["median_difference"]),
+                             p_text(t["p"]), p_text(t["p_holm"])});
+    }
     md << table_row(row);
   }
   if (!swarm) {

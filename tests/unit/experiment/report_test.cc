@@ -54,9 +54,9 @@ TEST(Report, CensoredTrialsAreCountedAtTheirLimitAndShown) {
   EXPECT_EQ(s["conditions"][0]["groups"]["levy+apf"]["censored"], 0);
   EXPECT_EQ(s["totals"]["censored"], 2);
   const auto& test = s["conditions"][0]["tests"][0];
-  EXPECT_EQ(test["test"], "wilcoxon-signed-rank");
+  EXPECT_EQ(test["test"], "paired-rmst-permutation");
   EXPECT_EQ(test["a_lower_in"], 4);
-  EXPECT_NEAR(test["p"].get<double>(), 2.0 / 16.0, 1e-12);  // 4 of 4 pairs, exact
+  EXPECT_NEAR(test["p"].get<double>(), 2.0 / 16.0, 1e-12);  // 2 of the 16 sign flips reach |sum| 150
   const std::string md = markdown_report(summarize_dir(dir));
   EXPECT_NE(md.find("censored (counted at the limit)"), std::string::npos);
   EXPECT_NE(md.find("| r2-t1 | fixed | 4 | 62.5 | 67.5 |"), std::string::npos) << md;
@@ -80,7 +80,8 @@ TEST(Report, TheMeansIntervalIsCutAtZeroAndSaysSo) {
   EXPECT_NE(md.find("| [0.0*, "), std::string::npos) << md;
   EXPECT_NE(md.find("its low end is cut at 0"), std::string::npos) << md;
   EXPECT_NE(md.find("| [4.5, 45.5] |"), std::string::npos) << "levy+apf's, unmarked: " << md;
-  EXPECT_EQ(md.find("[-"), std::string::npos) << "no negative bound anywhere: " << md;
+  const std::string per_condition = md.substr(0, md.find("## Strategies compared"));
+  EXPECT_EQ(per_condition.find("[-"), std::string::npos) << "no negative bound of a time: " << md;
   fs::remove_all(dir);
 }
 
@@ -134,14 +135,40 @@ TEST(Report, SurvivalStatisticsPerGroupAndLogRankPerPair) {
   const auto& test = s["conditions"][0]["tests"][0];
   EXPECT_NEAR(test["logrank_p"].get<double>(), 0.17869896226004, 1e-12);
   EXPECT_NEAR(test["logrank_chi2"].get<double>(), 1.8084110060119254, 1e-12);
-  EXPECT_NEAR(test["p"].get<double>(), 2.0 / 16.0, 1e-12) << "the Wilcoxon p stays";
+  EXPECT_NEAR(test["p"].get<double>(), 2.0 / 16.0, 1e-12) << "the paired permutation p";
   const std::string md = markdown_report(summarize_dir(dir));
   EXPECT_NE(md.find("| 30.0 [10.0, 40.0] | 25.0 ["), std::string::npos) << md;
   EXPECT_NE(md.find("| n.r. [15.0, n.r.] | 62.5 ["), std::string::npos) << md;
-  EXPECT_NE(md.find("| 0.1250 | 0.1787 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.1250 | 0.1250 | - | - | inconclusive | 0.1787 |"), std::string::npos) << md;
   fs::remove_all(dir);
 }
 
+TEST(Report, EachTableIsAFamilyWithHolmAndVerdicts) {
+  const fs::path dir = make_dir();
+  // The analysis: section as the runner records it: a 15% margin.
+  write(dir / "experiment.json", R"({"name":"t","description":"d","kind":"swarm","trials":4,
+    "first_seed":1,"x":"targets","strategies":["levy+apf","fixed"],"max_time_s":100,
+    "analysis":{"declared":true,"alpha":0.05,"equivalence_margin":0.15,"bootstrap_resamples":2000,"seed":3},
+    "conditions":[{"id":"r2-t1","factors":{"robots":2,"targets":1}},
+                  {"id":"r2-t2","factors":{"robots":2,"targets":2}}]})");
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  ASSERT_EQ(s["families"].size(), 2u);
+  EXPECT_EQ(s["families"][0]["name"], "strategies");
+  EXPECT_EQ(s["families"][0]["members"], 2) << "one pair in each of two conditions";
+  EXPECT_EQ(s["families"][1]["name"], "trends");
+  const auto& t = s["conditions"][0]["tests"][0];
+  EXPECT_NEAR(t["p_holm"].get<double>(), 2 * 0.125, 1e-12) << "r2-t2 has no trials: its p of 1 counts";
+  EXPECT_NEAR(t["equivalence"]["margin_s"].get<double>(), 0.15 * 62.5, 1e-9) << "15% of B's RMST";
+  EXPECT_TRUE(t["equivalence"]["tested"].get<bool>());
+  EXPECT_EQ(t["verdict"], "inconclusive");
+  EXPECT_NEAR(t["rmst_difference_s"].get<double>(), 25 - 62.5, 1e-12);
+  EXPECT_EQ(s["conditions"][1]["tests"][0]["test"], "none");
+  EXPECT_EQ(s["provenance"]["trials_without_fingerprint"], 8);
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("**Family 'strategies'** (2 comparisons)"), std::string::npos) << md;
+  EXPECT_NE(md.find("8 by code that recorded no fingerprint"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
 
 // A swarm results folder of these conditions (id, factors), x, strategies and 4 seeds; every
 // (condition, seed) gets its own time, no trial censored. `scenario`: the manifest's
@@ -272,7 +299,7 @@ std::set<std::string> trend_tests(const std::string& key, const nlohmann::json& 
 }
 
 TEST(Report, TrendsArePairedBySeedUnlessXChangesTheLayout) {
-  const std::set<std::string> wilcoxon = {"wilcoxon-signed-rank"};
+  const std::set<std::string> wilcoxon = {"paired-rmst-permutation"};
   const std::set<std::string> mann_whitney = {"mann-whitney-u"};
   EXPECT_EQ(trend_tests("controller.potential_field.k_rep", 0.5, 2, "", true), wilcoxon);
   EXPECT_EQ(trend_tests("controller.pheromone.model", "avoid", "off", "", true), wilcoxon);
@@ -292,10 +319,10 @@ TEST(Report, TablesHaveAColumnPerVaryingFactor) {
   // Condition 4 (avoid, 3 m): levy+apf takes 10 + 7 x 4 + 3 x seed, seeds 1-4: mean 45.5.
   EXPECT_NE(md.find("| avoid | 3 | levy+apf | 4 | 45.5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| model | pheromone_radius_m | A | B | test |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| disperse | 1.5 | levy+apf | fixed | Wilcoxon |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| disperse | 1.5 | levy+apf | fixed | paired RMST, exact |"), std::string::npos) << md;
   // Trends: the shared factors once, then x of A and of B; each pair 7 s apart per step.
   EXPECT_NE(md.find("| strategy | pheromone_radius_m | A: model | B: model | test |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| fixed | 3 | disperse | off | Wilcoxon | 4 | -14.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| fixed | 3 | disperse | off | paired RMST, exact | 4 | -14.0 ["), std::string::npos) << md;
   EXPECT_EQ(md.find("m_avoid-r3"), std::string::npos) << "factor columns instead of ids";
   fs::remove_all(dir);
 

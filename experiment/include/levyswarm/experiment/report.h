@@ -6,6 +6,7 @@
 #include <string>
 
 #include <CLI/App.hpp>
+#include <nlohmann/json.hpp>
 
 namespace levyswarm::experiment {
 
@@ -25,11 +26,25 @@ CLI::App* add_report(CLI::App& app, ReportOptions& options);
 /// gives the same layout, and they are paired by seed.
 bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets);
 
+/// A strategy's short name in tables and verdicts: L+P, L, FL (others as they are).
+std::string strategy_label(const std::string& strategy);
+
 /// The summary of DIR as JSON text (pure function of the trial files and the manifest).
 std::string summarize_dir(const std::filesystem::path& dir);
 
 /// The Markdown report of a summary (the JSON text summarize_dir returns).
 std::string markdown_report(const std::string& summary_json);
+
+/// "d [low, high]" of a comparison's RMST difference in the summary (`format` for each number,
+/// e.g. "%.0f"), "^" after a widened interval; "-" without one.
+std::string rmst_difference_text(const nlohmann::ordered_json& comparison, const char* format);
+
+/// A comparison's equivalence margin (s) in `format`, or "-" where none was declared.
+std::string margin_text(const nlohmann::ordered_json& comparison, const char* format);
+
+/// Which code made a summary's trials: "360 made by code F (commit C)", one such part per
+/// fingerprint, "; "-separated; "none" without trials.
+std::string provenance_text(const nlohmann::ordered_json& summary);
 
 /// Writes DIR/summary.json, DIR/report.md and (if wanted) the figures; returns the exit code.
 int run_report_command(const ReportOptions& options);

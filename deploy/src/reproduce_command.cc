@@ -132,7 +132,8 @@ std::string family_line(const Json& s, const std::string& name, const std::strin
     char buf[512];
     std::snprintf(buf, sizeof buf, "_Family: the %d comparisons of this table, Holm at alpha = %g; %s (`analysis:` of %s)._",
                   f["members"].get<int>(), f["alpha"].get<double>(),
-                  margin > 0 ? ("equivalence margin " + seconds(Json(100 * margin)) + "% of B's RMST").c_str()
+                  margin > 0 ? ("equivalence margin " + seconds(Json(100 * margin)) +
+                                "% of B's RMST, tested on paired comparisons").c_str()
                              : "no equivalence margin",
                   file.c_str());
     return buf;
@@ -140,11 +141,20 @@ std::string family_line(const Json& s, const std::string& name, const std::strin
   return "";
 }
 
-// The condition's factor values as "robots 10, targets 8" (the varying keys' last parts).
-std::string condition_words(const Json& c, const std::vector<std::string>& keys) {
+// A key's last part, or the whole key where another of `all` ends alike.
+std::string short_key(const std::string& key, const std::vector<std::string>& all) {
+  const auto last = [](const std::string& k) { return k.substr(k.rfind('.') + 1); };
+  for (const auto& other : all)
+    if (other != key && last(other) == last(key)) return key;
+  return last(key);
+}
+
+// The condition's factor values as "robots 10, targets 8".
+std::string condition_words(const Json& c, const std::vector<std::string>& keys,
+                            const std::vector<std::string>& all) {
   std::string out;
   for (const auto& k : keys)
-    out += (out.empty() ? "" : ", ") + k.substr(k.rfind('.') + 1) + " " + factor_text(c["factors"].value(k, Json()));
+    out += (out.empty() ? "" : ", ") + short_key(k, all) + " " + factor_text(c["factors"].value(k, Json()));
   return out;
 }
 
@@ -160,7 +170,7 @@ std::string digest(const Json& s, const std::vector<std::string>& keys) {
       const int k = g.value("censored", 0);
       censored += k;
       if (k > 0)
-        where += (where.empty() ? "" : "; ") + condition_words(c, keys) + " " + strategy_label(strategy) + " " +
+        where += (where.empty() ? "" : "; ") + condition_words(c, keys, keys) + " " + strategy_label(strategy) + " " +
                  std::to_string(k) + "/" + std::to_string(g.value("n", 0));
     }
   int comparisons = 0;
@@ -170,7 +180,7 @@ std::string digest(const Json& s, const std::vector<std::string>& keys) {
       ++comparisons;
       const std::string v = t.value("verdict", "inconclusive");
       if (v == "inconclusive") continue;
-      decided += (decided.empty() ? "" : "; ") + condition_words(c, keys) + ", " + strategy_label(t["a"]) + " vs " +
+      decided += (decided.empty() ? "" : "; ") + condition_words(c, keys, keys) + ", " + strategy_label(t["a"]) + " vs " +
                  strategy_label(t["b"]) + ": " + v;
     }
   std::string out = "**Censored:** " + std::to_string(censored) + " of " + std::to_string(trials) + " trials" +
@@ -262,8 +272,9 @@ std::string swarm_block(const Json& s) {
   for (const auto& t : trends) {
     const std::string v = t.value("verdict", "inconclusive");
     if (v == "inconclusive") continue;
-    decided += (decided.empty() ? "" : "; ") + strategy_label(t["strategy"]) + " " +
-               factor_text(by_id[t["a"]]["factors"].value(x, Json())) + " vs " +
+    const std::string shared = condition_words(by_id[t["a"]], others, keys);
+    decided += (decided.empty() ? "" : "; ") + strategy_label(t["strategy"]) + (shared.empty() ? "" : " (" + shared + ")") +
+               " " + factor_text(by_id[t["a"]]["factors"].value(x, Json())) + " vs " +
                factor_text(by_id[t["b"]]["factors"].value(x, Json())) + ": " + v;
   }
   o << "\n**Along " << x << ", not inconclusive:** " << (decided.empty() ? std::string("none") : decided)

@@ -266,7 +266,10 @@ std::string p_text(double p) {
 
 std::string verdict(const std::string& faster, double holm_p, bool equivalence_tested,
                     double holm_p_equivalence, double margin_s, double alpha) {
-  if (holm_p < alpha) return faster + " faster (Holm p = " + p_text(holm_p) + ")";
+  if (holm_p < alpha) {
+    const std::string p = p_text(holm_p);
+    return faster + " faster (Holm p " + (p[0] == '<' ? p.substr(0, 1) + " " + p.substr(1) : "= " + p) + ")";
+  }
   if (equivalence_tested && holm_p_equivalence < alpha) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "equivalent within +/- %.0f s", margin_s);

@@ -896,9 +896,15 @@ std::string test_name(const Json& t) {
 
 std::string rmst_difference_text(const Json& t, const char* format) {
   if (!t.contains("rmst_difference_s")) return "-";
+  // A value that rounds to zero prints as 0, never as -0.
+  const auto number = [format](const Json& v) {
+    std::string text = fmt(format, v.get<double>());
+    if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
+    return text;
+  };
   const Json& ci = t["rmst_difference_ci_s"];
-  return fmt(format, t["rmst_difference_s"].get<double>()) + " [" + fmt(format, ci[0].get<double>()) + ", " +
-         fmt(format, ci[1].get<double>()) + "]" + (t.value("ci_widened", false) ? "^" : "");
+  return number(t["rmst_difference_s"]) + " [" + number(ci[0]) + ", " + number(ci[1]) + "]" +
+         (t.value("ci_widened", false) ? "^" : "");
 }
 
 std::string margin_text(const Json& t, const char* format) {

@@ -116,7 +116,7 @@ TEST(Comparison, VerdictsComeFromOneVocabulary) {
   EXPECT_EQ(verdict("FL", 0.2, true, 0.01, 35.4, 0.05), "equivalent within +/- 35 s");
   EXPECT_EQ(verdict("FL", 0.2, false, 0.01, 35, 0.05), "inconclusive") << "untested equivalence";
   EXPECT_EQ(verdict("L", 0.2, true, 0.2, 35, 0.05), "inconclusive");
-  EXPECT_EQ(verdict("L", 0.0004, true, 0.2, 35, 0.05), "L faster (Holm p = <0.001)");
+  EXPECT_EQ(verdict("L", 0.0004, true, 0.2, 35, 0.05), "L faster (Holm p < 0.001)");
 }
 
 }  // namespace

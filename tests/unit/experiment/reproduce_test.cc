@@ -65,7 +65,7 @@ TEST(Reproduce, SwarmTablesShowTheVaryingFactorsKmRmstAndTheVerdicts) {
   EXPECT_NE(md.find("| 0.5 | L+P vs FL | 2/3 | -12 [-30, 5] | 0.012 | 0.025 | 14 | 0.40 | L+P faster (Holm p = 0.025) |"),
             std::string::npos) << md;
   EXPECT_NE(md.find("_Family: the 2 comparisons of this table, Holm at alpha = 0.05; equivalence margin 15% of "
-                    "B's RMST (`analysis:` of config/experiments/field.yaml)._"),
+                    "B's RMST, tested on paired comparisons (`analysis:` of config/experiments/field.yaml)._"),
             std::string::npos) << md;
   EXPECT_NE(md.find("| L+P | 0.5 | 2 | paired | 3 [-1, 1]^ | 0.50 | 1.00 | inconclusive |"), std::string::npos) << md;
 }

@@ -90,7 +90,7 @@ Equivalence tost_paired(const std::vector<double>& differences, double margin);
 std::vector<double> holm_adjust(const std::vector<double>& p);
 
 /// The verdict of one comparison from its Holm-adjusted p-values at family-wise level alpha:
-/// "<faster> faster (Holm p = P)" if the difference is significant, else "equivalent within
+/// "<faster> faster (Holm p = P)" (or "Holm p < 0.001") if the difference is significant, else "equivalent within
 /// +/- M s" if the equivalence is, else "inconclusive". `faster` names the faster arm.
 std::string verdict(const std::string& faster, double holm_p, bool equivalence_tested,
                     double holm_p_equivalence, double margin_s, double alpha);

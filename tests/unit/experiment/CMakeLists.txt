@@ -30,3 +30,8 @@ add_test(NAME comparison_scipy_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/comparison_scipy_test.py
                  $<TARGET_FILE:comparison_dump>)
 set_tests_properties(comparison_scipy_test PROPERTIES LABELS unit TIMEOUT 120)
+# The code fingerprint of every trial record, on scratch git repositories (and none: "unknown").
+add_test(NAME source_fingerprint_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/source_fingerprint_test.py
+                 ${PROJECT_SOURCE_DIR}/experiment/cmake/source_fingerprint.cmake)
+set_tests_properties(source_fingerprint_test PROPERTIES LABELS unit TIMEOUT 120)

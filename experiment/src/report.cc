@@ -1074,8 +1074,9 @@ CLI::App* add_report(CLI::App& app, ReportOptions& o) {
       "report",
       "Statistics of an experiment's results folder: DIR/summary.json, DIR/report.md (a table "
       "per condition and strategy with n, mean, median, sd, 95% CI and censored count, Kaplan-Meier "
-      "median and restricted mean with their CIs; paired Wilcoxon or Mann-Whitney and log-rank "
-      "tests) and figures (PNG and SVG) in DIR/figures/.");
+      "median and restricted mean with their CIs; per comparison the paired RMST difference "
+      "with a paired bootstrap CI, a permutation test, TOST against the declared margin, Holm's "
+      "correction per table and the verdict) and figures (PNG and SVG) in DIR/figures/.");
   sub->add_option("dir", o.dir, "results folder of `levyswarm experiment`")->required()->check(CLI::ExistingDirectory);
   sub->add_flag("--no-figures", [&o](std::int64_t) { o.figures = false; }, "skip the figures (no python)");
   sub->add_flag("-q,--quiet", o.quiet, "print nothing but errors");

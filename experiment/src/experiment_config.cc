@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <set>
@@ -70,12 +71,14 @@ std::vector<int> read_int_list(Section& s, std::string_view key, int lo, int hi)
 std::vector<std::string> read_strategies(Section& s) {
   std::vector<std::string> out;
   YAML::Node list = s.raw("strategies");
-  if (!list) return {"levy+apf", "levy", "fixed"};
-  const char* allowed = "a list of levy+apf | levy | fixed";
-  if (!list.IsSequence() || list.size() == 0) s.fail("strategies", std::string("expected ") + allowed);
+  const auto names = agents::strategy_names();
+  if (!list) return {names.begin(), names.end()};
+  std::string allowed = "a list of";
+  for (std::size_t i = 0; i < names.size(); ++i) allowed += (i ? " | " : " ") + std::string(names[i]);
+  if (!list.IsSequence() || list.size() == 0) s.fail("strategies", "expected " + allowed);
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string v = list[i].IsScalar() ? list[i].Scalar() : "";
-    if (v != "levy+apf" && v != "levy" && v != "fixed")
+    if (std::find(names.begin(), names.end(), v) == names.end())
       s.fail("strategies", "item " + std::to_string(i) + ": expected " + allowed + ", got '" + v + "'");
     for (const auto& seen : out)
       if (seen == v) s.fail("strategies", "'" + v + "' is listed twice");
@@ -453,6 +456,17 @@ void read_theory(Section& root, ExperimentSpec& spec) {
     }
 }
 
+void read_analysis(Section& root, AnalysisSpec& a) {
+  if (!root.has("analysis")) return;
+  Section s = root.child("analysis");
+  a.declared = true;
+  s.read("alpha", a.alpha, left_open(0.0, 0.5));
+  s.read("equivalence_margin", a.equivalence_margin, closed(0.0, 1.0));
+  s.read("bootstrap_resamples", a.resamples, closed(100, 10000000));
+  s.read("seed", a.seed);
+  s.finish();
+}
+
 }  // namespace
 
 ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::path& file) {
@@ -475,6 +489,7 @@ ExperimentSpec parse_experiment(std::string_view yaml, const std::filesystem::pa
   spec.kind = kind == "swarm" ? Kind::kSwarm : Kind::kTheory;
   root.read("trials", spec.trials, closed(1, 100000));
   root.read("first_seed", spec.first_seed);
+  read_analysis(root, spec.analysis);
   if (spec.kind == Kind::kSwarm) {
     read_swarm(root, spec);
   } else {
@@ -543,6 +558,38 @@ TheoryParams theory_params(const ExperimentSpec& spec, const Condition& c) {
   p.mu = c.mu;
   p.lambda_over_rv = c.lambda_over_rv;
   return p;
+}
+
+uint64_t resolved_hash(const ExperimentSpec& spec, const TrialSpec& t, const std::filesystem::path& scenario_file) {
+  uint64_t h = mix64(hash_name(spec.kind == Kind::kSwarm ? "swarm" : "theory"));
+  const auto add = [&h](uint64_t v) { h = mix64(h ^ v); };
+  const auto add_double = [&add](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    add(bits);
+  };
+  if (spec.kind == Kind::kTheory) {
+    const TheoryParams p = theory_params(spec, spec.conditions[t.condition]);
+    for (double v : {p.mu, p.lambda_over_rv, p.sensing_range_m}) add_double(v);
+    add(static_cast<uint64_t>(p.targets_in_box));
+    add(static_cast<uint64_t>(p.finds));
+    add(p.max_flights);
+    add(t.seed);
+    return h;
+  }
+  const config::RunConfig run = config::resolve_run_config(scenario_file.string(), trial_overrides(spec, t));
+  add(config::run_hash(run));  // the scenario's text, its settings and every override
+  // What the loader derives from it: the strategy's controller, alpha auto, FL's mean step.
+  const agents::ControllerParams c = config::controller_for(run);
+  for (double v : {c.steps.alpha, c.steps.mu, c.steps.fixed_step_m, c.steps.length_unit_m,
+                   c.steps.max_step_m, c.steps.power_law_min, c.steps.power_law_max})
+    add_double(v);
+  add(static_cast<uint64_t>(c.steps.mantegna_n));
+  add(static_cast<uint64_t>(c.steps.generator));
+  for (double v : {run.scenario.arena.width_m, run.scenario.arena.height_m, run.scenario.max_time_s,
+                   run.scenario.dt_s})
+    add_double(v);
+  return h;
 }
 
 }  // namespace levyswarm::experiment

@@ -37,7 +37,7 @@ bool decode(std::string_view bytes, Msg& msg) {
 }
 
 ObstacleView obstacle_view(const levyswarm_msgs::msg::Obstacle& o) {
-  return {o.shape(), o.x(), o.y(), o.yaw(), o.half_x(), o.half_y(), o.radius()};
+  return {o.shape(), o.x(), o.y(), o.yaw(), o.half_x(), o.half_y(), o.radius(), o.height()};
 }
 
 nlohmann::json obstacle_json(const ObstacleView& o) {
@@ -134,6 +134,7 @@ void ViewModel::feed(std::string_view ros_name, std::string_view cdr) {
     scene_.robot_radius_m = m.robot_radius();
     scene_.sensing_range_m = m.sensing_range();
     scene_.max_time_s = m.max_time();
+    scene_.depth_m = m.depth();
     for (const auto& w : m.walls()) scene_.walls.push_back(obstacle_view(w));
     for (const auto& o : m.obstacles()) scene_.obstacles.push_back(obstacle_view(o));
     ++scene_version_;
@@ -201,6 +202,11 @@ std::string ViewModel::trails_json() const {
     for (const auto& [x, y] : trail) pts.push_back({mm(x), mm(y)});
   }
   return j.dump();
+}
+
+ViewSnapshot ViewModel::snapshot() const {
+  std::lock_guard lock(mutex_);
+  return {scene_, targets_, bodies_, modes_, step_, time_s_, scene_version_};
 }
 
 uint64_t ViewModel::frame_version() const {

@@ -264,6 +264,7 @@ levyswarm_msgs::msg::Obstacle obstacle_msg(const world::Obstacle& o) {
   m.half_x(o.half_x_m);
   m.half_y(o.half_y_m);
   m.radius(o.radius_m);
+  m.height(o.height_m);
   return m;
 }
 
@@ -281,6 +282,7 @@ levyswarm_msgs::msg::Arena arena_msg(const world::Scenario& sc) {
   m.max_time(sc.config.max_time_s);
   for (const auto& w : sc.walls) m.walls().push_back(obstacle_msg(w));
   for (const auto& o : sc.obstacles) m.obstacles().push_back(obstacle_msg(o));
+  m.depth(sc.config.underwater.enabled ? sc.config.underwater.depth_m : 0.0);
   return m;
 }
 

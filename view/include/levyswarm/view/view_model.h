@@ -16,12 +16,14 @@ namespace levyswarm::view {
 struct ObstacleView {
   int shape = 0;  ///< 0 box, 1 cylinder
   double x_m = 0, y_m = 0, yaw_rad = 0, half_x_m = 0, half_y_m = 0, radius_m = 0;
+  double height_m = 0;  ///< underwater: a rock's height above the seabed; 0 planar
 };
 
 struct SceneView {
   bool known = false;
   uint64_t seed = 0;
   double width_m = 0, height_m = 0, robot_radius_m = 0, sensing_range_m = 0, max_time_s = 0;
+  double depth_m = 0;  ///< underwater: water depth (seabed at z = -depth_m); 0 planar
   std::vector<ObstacleView> walls, obstacles;
 };
 
@@ -37,6 +39,17 @@ struct TargetView {
 struct BodyView {
   int32_t id = 0;
   double x_m = 0, y_m = 0, z_m = 0, yaw_rad = 0;
+};
+
+/// A copy of what the model holds at one moment (for the Foxglove scene).
+struct ViewSnapshot {
+  SceneView scene;
+  std::vector<TargetView> targets;
+  std::vector<BodyView> bodies;
+  std::map<int32_t, uint8_t> modes;  ///< robot id -> agents::Mode
+  uint64_t step = 0;
+  double time_s = 0;  ///< simulated, s
+  uint64_t scene_version = 0;  ///< grows whenever the scene (arena) changes
 };
 
 /// A robot's trail: a point whenever it has moved this far since the last one, m ...
@@ -62,6 +75,7 @@ class ViewModel {
   /// Every robot's trail so far ({"type":"trails","step":k,"robots":{"3":[[x,y],...]}}, m), for
   /// a page that connects late: it draws the trails from before it was opened.
   std::string trails_json() const;
+  ViewSnapshot snapshot() const;
   /// Grows with every message that changed what is drawn.
   uint64_t frame_version() const;
   double sim_time_s() const;

@@ -29,3 +29,22 @@ add_library(levyswarm_view STATIC src/view_service.cc ${view_files})
 add_library(levyswarm::view ALIAS levyswarm_view)
 target_link_libraries(levyswarm_view PUBLIC levyswarm::view_model levyswarm::web_server levyswarm::record_node)
 levyswarm_warnings(levyswarm_view)
+
+# Foxglove (issue 26): the protocol and the 3D scene (pure, no socket, no DDS), the WebSocket
+# server (C++17, like web_server.cc), and the service that binds them to a tap or a recording.
+add_library(levyswarm_foxglove_scene STATIC src/foxglove_protocol.cc src/foxglove_scene.cc)
+add_library(levyswarm::foxglove_scene ALIAS levyswarm_foxglove_scene)
+target_include_directories(levyswarm_foxglove_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(levyswarm_foxglove_scene PUBLIC levyswarm::view_model PRIVATE nlohmann_json::nlohmann_json)
+levyswarm_warnings(levyswarm_foxglove_scene)
+
+add_library(levyswarm_foxglove_server STATIC src/foxglove_server.cc)
+add_library(levyswarm::foxglove_server ALIAS levyswarm_foxglove_server)
+set_target_properties(levyswarm_foxglove_server PROPERTIES CXX_STANDARD 17)
+target_link_libraries(levyswarm_foxglove_server PUBLIC levyswarm::foxglove_scene PRIVATE Threads::Threads)
+levyswarm_warnings(levyswarm_foxglove_server)
+
+add_library(levyswarm_foxglove STATIC src/foxglove_service.cc)
+add_library(levyswarm::foxglove ALIAS levyswarm_foxglove)
+target_link_libraries(levyswarm_foxglove PUBLIC levyswarm::foxglove_server levyswarm::foxglove_scene levyswarm::record_node)
+levyswarm_warnings(levyswarm_foxglove)

@@ -54,12 +54,40 @@ void McapSink::on_message(const TapChannel& c, int64_t t, std::string_view bytes
   }
 }
 
+uint16_t McapSink::add_extra_channel(const std::string& topic, const std::string& message_encoding,
+                                     const std::string& schema_name, const std::string& schema_encoding,
+                                     const std::string& schema) {
+  if (!error_.empty()) return 0;
+  try {
+    const uint16_t schema_id = writer_.add_schema(schema_name, schema_encoding, schema);
+    const uint16_t id = writer_.add_channel(schema_id, topic, message_encoding, {});
+    extra_sequences_[id] = 0;
+    return id;
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return 0;
+  }
+}
+
+void McapSink::write_extra(uint16_t id, int64_t t, std::string_view bytes) {
+  const auto it = extra_sequences_.find(id);
+  if (!error_.empty() || it == extra_sequences_.end()) return;
+  try {
+    writer_.write(id, it->second++, static_cast<uint64_t>(t), static_cast<uint64_t>(t), bytes);
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
 void McapSink::close() {
   if (!error_.empty()) throw std::runtime_error(error_);
   writer_.close();
 }
 
-BusTap::BusTap(bus::BusOptions bo, std::vector<TapSink*> sinks) : sinks_(std::move(sinks)) {
+BusTap::BusTap(bus::BusOptions bo, std::vector<TapSink*> sinks) : BusTap(std::move(bo), std::move(sinks), false) {}
+
+BusTap::BusTap(bus::BusOptions bo, std::vector<TapSink*> sinks, bool hold_arena)
+    : sinks_(std::move(sinks)), arena_held_(hold_arena) {
   if (bo.name.empty()) bo.name = "tap";
   bo.discovery_listener = this;
   bo.super_client = true;  // a tap has no endpoints of its own to be told about
@@ -110,6 +138,7 @@ bool BusTap::ready_to_subscribe(const std::string& topic) {
   if (topic == bus::kBeaconsTopic)
     return (known(bus::kClaimsTopic) && known(bus::kClaimAcksTopic)) || waited(start_);
   if (topic != bus::kArenaTopic) return true;
+  if (arena_held_) return false;
   const bool rest_known = known(bus::kGroundTruthTopic) && known(bus::kClockTopic) && known(bus::kBeaconsTopic) &&
                           known(bus::kClaimsTopic) && known(bus::kClaimAcksTopic);
   if (!rest_known) return waited(start_);

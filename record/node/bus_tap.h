@@ -57,9 +57,17 @@ class McapSink : public TapSink {
   /// Finishes the file (summary, fsync, rename); throws the first write error, if any.
   void close();
   uint64_t messages() const { return writer_.message_count(); }
+  /// A channel that is not on the bus (the Foxglove scene, built by another sink of the same
+  /// tap): its own schema and message encoding; returns the id for write_extra. Call it from a
+  /// sink's callback, as the tap calls sinks one at a time.
+  uint16_t add_extra_channel(const std::string& topic, const std::string& message_encoding,
+                             const std::string& schema_name, const std::string& schema_encoding,
+                             const std::string& schema);
+  void write_extra(uint16_t channel_id, int64_t log_time_ns, std::string_view bytes);
 
  private:
   McapWriter writer_;
+  std::map<uint16_t, uint32_t> extra_sequences_;
   std::map<std::string, uint16_t> schema_ids_;
   std::vector<uint16_t> channel_ids_;  // by TapChannel::index
   std::vector<uint32_t> sequences_;
@@ -73,6 +81,10 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   /// Joins the bus (bus.name defaults to "tap") and feeds sinks (which must outlive the tap).
   /// Throws bus::BusError with one line.
   BusTap(bus::BusOptions bus, std::vector<TapSink*> sinks);
+  /// hold_arena: rt/swarm/arena is not subscribed until release_arena(), so that a world
+  /// started with --observers waits for it (e.g. until a Foxglove client has connected).
+  BusTap(bus::BusOptions bus, std::vector<TapSink*> sinks, bool hold_arena);
+  void release_arena() { arena_held_ = false; }
   ~BusTap() override;
   BusTap(const BusTap&) = delete;
   BusTap& operator=(const BusTap&) = delete;
@@ -123,6 +135,7 @@ class BusTap : public eprosima::fastdds::dds::DomainParticipantListener {
   std::atomic<bool> stop_{false};
   std::atomic<bool> swarm_finished_{false};
   std::atomic<bool> beacons_heard_{false};  // a beacon state has arrived
+  std::atomic<bool> arena_held_{false};
   std::thread thread_;
 };
 

@@ -21,3 +21,4 @@ endfunction()
 
 levyswarm_add_fuzz(config_loader SOURCES config_loader_fuzz.cc LIBS levyswarm::config)
 levyswarm_add_fuzz(sample_check SOURCES sample_check_fuzz.cc LIBS levyswarm::bus)
+levyswarm_add_fuzz(foxglove_session SOURCES foxglove_session_fuzz.cc LIBS levyswarm::foxglove_scene nlohmann_json::nlohmann_json)

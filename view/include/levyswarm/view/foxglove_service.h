@@ -1,0 +1,62 @@
+#pragma once
+// Foxglove's side of a run: a tap sink that puts every bus topic on a Foxglove server (its ROS 2
+// schema, the CDR bytes as the bus carries them) beside the 3D scene and the clock; the same for
+// a recording; and a tap sink that adds the scene to an MCAP recording.
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "bus_tap.h"
+#include "levyswarm/record/mcap_reader.h"
+#include "levyswarm/view/foxglove_scene.h"
+#include "levyswarm/view/foxglove_server.h"
+
+namespace levyswarm::view::foxglove {
+
+/// "rt/swarm/ground_truth" -> "/swarm/ground_truth" (the ROS 2 name, as `ros2 topic list` and
+/// foxglove_bridge show it); a name without the "rt/" prefix as it is.
+std::string ros_topic_name(std::string_view dds_topic);
+
+/// Live: every topic the tap finds, the scene and the clock.
+class BridgeSink : public record::TapSink {
+ public:
+  explicit BridgeSink(Server& server);
+  void on_channel(const record::TapChannel& channel) override;
+  void on_message(const record::TapChannel& channel, int64_t log_time_ns, std::string_view bytes) override;
+
+ private:
+  Server& server_;
+  uint32_t scene_channel_ = 0, transforms_channel_ = 0;
+  SceneStream scene_;
+  std::map<int, uint32_t> channels_;  // TapChannel::index -> channel id
+  int64_t clock_ns_ = -1;
+};
+
+struct PlaybackRate {
+  double rate = 1.0;  ///< simulated seconds per wall second (> 0)
+};
+
+/// A recording on the server: its channels (with their recorded schemas), then its messages paced
+/// by their log times, from the first client's connection; the scene is built from the recorded
+/// topics if the file holds none. Returns at the end (or at stop).
+void serve_recording(const record::McapReader& reader, Server& server, const PlaybackRate& rate,
+                     const std::atomic<bool>& stop);
+
+/// Adds the scene and the transforms to a recording, as channels of their own.
+class SceneRecordSink : public record::TapSink {
+ public:
+  explicit SceneRecordSink(record::McapSink& mcap);
+  void on_channel(const record::TapChannel&) override {}
+  void on_message(const record::TapChannel& channel, int64_t log_time_ns, std::string_view bytes) override;
+
+ private:
+  record::McapSink& mcap_;
+  uint16_t scene_channel_ = 0, transforms_channel_ = 0;
+  SceneStream scene_;
+};
+
+}  // namespace levyswarm::view::foxglove

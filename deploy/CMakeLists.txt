@@ -1,6 +1,7 @@
 # Subcommands are small libraries so that tests can call them without spawning a process.
 add_library(levyswarm_cli STATIC
   src/discovery_command.cc
+  src/foxglove_command.cc
   src/keys_command.cc
   src/launcher.cc
   src/observe_command.cc
@@ -11,7 +12,7 @@ add_library(levyswarm::cli ALIAS levyswarm_cli)
 target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_cli
   PUBLIC levyswarm::sim levyswarm::process levyswarm::bus CLI11::CLI11
-  PRIVATE nlohmann_json::nlohmann_json levyswarm::view)
+  PRIVATE nlohmann_json::nlohmann_json levyswarm::view levyswarm::foxglove)
 target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 levyswarm_warnings(levyswarm_cli)
 

@@ -13,6 +13,7 @@
 
 #include "discovery_command.h"
 #include "experiment.h"
+#include "foxglove_command.h"
 #include "observe_command.h"
 #include "keys_command.h"
 #include "levyswarm/bus/exit_codes.h"
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   CLI::App* discovery_cmd = levyswarm::cli::add_discovery_server(app, discovery);
   levyswarm::cli::ViewOptions view;
   CLI::App* view_cmd = levyswarm::cli::add_view(app, view);
+  levyswarm::cli::FoxgloveOptions foxglove;
+  CLI::App* foxglove_cmd = levyswarm::cli::add_foxglove(app, foxglove);
   levyswarm::cli::ReplayCommandOptions replay;
   CLI::App* replay_cmd = levyswarm::cli::add_replay(app, replay);
   levyswarm::cli::KeysOptions keys;
@@ -70,6 +73,7 @@ int main(int argc, char** argv) {
     if (*reproduce_cmd) return levyswarm::experiment::run_reproduce_command(reproduce, stop);
     if (*discovery_cmd) return levyswarm::cli::run_discovery_server(discovery, stop);
     if (*view_cmd) return levyswarm::cli::run_view_command(view, stop);
+    if (*foxglove_cmd) return levyswarm::cli::run_foxglove_command(foxglove, stop);
     if (*replay_cmd) return levyswarm::cli::run_replay_command(replay, stop);
     if (*keys_cmd) return levyswarm::cli::run_keys_command(*keys_cmd, keys);
   } catch (const levyswarm::config::ConfigError& e) {  // a bad scenario, experiment or --set

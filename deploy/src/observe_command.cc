@@ -18,6 +18,7 @@
 #include "levyswarm/record/mcap_reader.h"
 #include "levyswarm/sim/command_line.h"
 #include "levyswarm/sim/process_flags.h"
+#include "levyswarm/view/foxglove_service.h"
 #include "levyswarm/view/view_service.h"
 #include "recording_file.h"
 
@@ -169,6 +170,7 @@ int run_replay_command(const ReplayCommandOptions& o, const std::atomic<bool>& s
 struct RunObserver::Impl {
   view::ViewModel model;
   std::unique_ptr<record::McapSink> mcap;
+  std::unique_ptr<view::foxglove::SceneRecordSink> scene;  // Foxglove's 3D scene in the recording
   std::unique_ptr<view::ViewSink> view_sink;
   std::unique_ptr<record::BusTap> tap;
   std::unique_ptr<view::ViewPublisher> publisher;
@@ -180,6 +182,8 @@ RunObserver::RunObserver(const ObserverOptions& o, bus::BusOptions bo, bool quie
   if (!o.record_file.empty()) {
     impl_->mcap = std::make_unique<record::McapSink>(o.record_file);
     sinks.push_back(impl_->mcap.get());
+    impl_->scene = std::make_unique<view::foxglove::SceneRecordSink>(*impl_->mcap);
+    sinks.push_back(impl_->scene.get());
   }
   if (o.view) {
     impl_->view_sink = std::make_unique<view::ViewSink>(impl_->model);

@@ -65,7 +65,11 @@ async function main() {
                     schema: schema ? schema.name : null, schema_encoding: schema ? schema.encoding : null,
                     metadata: Object.fromEntries(ch.metadata), count: 0, decoded: 0, zero_log_times: 0 };
     out.channels[ch.topic] = entry;
-    if (schema && schema.encoding === "ros2idl" && ch.messageEncoding === "cdr") {
+    // The Foxglove scene's channels (issue 26): JSON messages with a JSON schema.
+    if (schema && schema.encoding === "jsonschema" && ch.messageEncoding === "json") {
+      const text = new TextDecoder();
+      decoders.set(id, { readMessage: data => JSON.parse(text.decode(data)) });
+    } else if (schema && schema.encoding === "ros2idl" && ch.messageEncoding === "cdr") {
       try {
         const defs = parseRos2idl(new TextDecoder().decode(schema.data));
         decoders.set(id, new MessageReader(defs));
@@ -99,7 +103,9 @@ async function main() {
   out.indexed.in_log_time_order = ordered;
   // Large per-robot payloads are not needed by the test: keep the output small.
   for (const e of Object.values(out.channels)) {
-    if (e.topic.startsWith("rt/robot_") && !e.topic.endsWith("/state")) { delete e.first; delete e.last; }
+    if ((e.topic.startsWith("rt/robot_") && !e.topic.endsWith("/state")) || e.topic.startsWith("/swarm/")) {
+      delete e.first; delete e.last;
+    }
   }
   process.stdout.write(JSON.stringify(out) + "\n");
 }

@@ -22,7 +22,8 @@ set(levyswarm_system_tests
   barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+48 are used.
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+52 are used (base+49 .. base+52:
+# foxglove.cmake).
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})
@@ -38,6 +39,7 @@ set_tests_properties(system.interrupt_stops_everything system.missed_deadline_ho
 include(netns.cmake)
 include(experiment.cmake)
 include(observe.cmake)
+include(foxglove.cmake)
 include(security.cmake)
 include(exit_codes.cmake)
 # Real robots on the bus (hw_bridge): asebaplayground's Thymios, and a MAVLink vehicle emulator

@@ -52,8 +52,10 @@ def check_readable(report, what):
     check(i["summary_offsets"] >= 4, f"{what}: summary offsets {i['summary_offsets']}")
     check(report["errors"] == [], f"{what}: {report['errors'][:5]}")
     for topic, c in report["channels"].items():
-        check(c["message_encoding"] == "cdr", f"{what}: {topic} encoding {c['message_encoding']}")
-        check(c["schema_encoding"] == "ros2idl", f"{what}: {topic} schema {c['schema_encoding']}")
+        # Foxglove's 3D scene beside the bus's topics (issue 26): JSON with a JSON schema.
+        scene = topic in ("/swarm/scene", "/swarm/transforms")
+        check(c["message_encoding"] == ("json" if scene else "cdr"), f"{what}: {topic} encoding {c['message_encoding']}")
+        check(c["schema_encoding"] == ("jsonschema" if scene else "ros2idl"), f"{what}: {topic} schema {c['schema_encoding']}")
         check(c["decoded"] == c["count"], f"{what}: {topic}: {c['decoded']} of {c['count']} decoded")
 
 

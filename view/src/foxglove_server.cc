@@ -45,6 +45,8 @@ struct Server::Impl {
   std::map<Handle, Client, std::owner_less<Handle>> clients;
   std::set<Handle, std::owner_less<Handle>> refused;  // offered no subprotocol we speak
   std::map<uint32_t, Channel> channels;
+  // Held while the subscribe callback runs, and to change it: its owner may unset it and go.
+  std::mutex callback_mutex;
   std::function<void(uint32_t, const std::function<void(uint64_t, std::string_view)>&)> subscribed;
   std::size_t connections = 0;
   std::size_t dropped = 0;
@@ -150,9 +152,10 @@ Server::Server(const ServerOptions& o) : impl_(std::make_unique<Impl>()) {
       for (const auto& st : statuses) i.send_text(h, st);
       for (const auto& [id, ch] : i.channels)
         if (c.session.subscription_of(id) && !before.count(id)) added.push_back(id);
-      if (!i.subscribed) return;
     }
     // What a new subscriber needs at once (the scene so far), sent to it alone.
+    std::lock_guard<std::mutex> callback_lock(i.callback_mutex);
+    if (!i.subscribed) return;
     for (const uint32_t ch : added) {
       const auto send = [this, h, ch](uint64_t t, std::string_view payload) {
         Impl& j = *impl_;
@@ -225,13 +228,20 @@ void Server::publish_time(uint64_t time_ns) {
 
 void Server::on_subscribe(
     std::function<void(uint32_t, const std::function<void(uint64_t, std::string_view)>&)> f) {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::lock_guard<std::mutex> lock(impl_->callback_mutex);
   impl_->subscribed = std::move(f);
 }
 
 std::size_t Server::clients() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->clients.size();
+}
+
+std::size_t Server::subscriptions() const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::size_t n = 0;
+  for (const auto& [h, c] : impl_->clients) n += c.session.subscriptions();
+  return n;
 }
 
 std::size_t Server::connections() const {

@@ -22,18 +22,41 @@ Channel transforms_channel() {
           std::string(frame_transform_schema()), "jsonschema"};
 }
 
-// A new subscriber to the scene gets the whole scene at once, not at the next second.
-void greet_scene_subscribers(Server& server, uint32_t scene_id, const SceneStream& scene) {
-  server.on_subscribe([&server, scene_id, &scene](uint32_t ch, const auto& send) {
-    (void)server;
-    if (ch != scene_id) return;
-    int64_t t = 0;
-    const std::string json = scene.current(t);
-    if (!json.empty()) send(static_cast<uint64_t>(t), json);
-  });
+}  // namespace
+
+void Latched::mark(uint32_t c) {
+  std::lock_guard lock(mutex_);
+  last_.emplace(c, std::pair<uint64_t, std::string>{0, {}});
 }
 
-}  // namespace
+bool Latched::latched(uint32_t c) const {
+  std::lock_guard lock(mutex_);
+  return last_.count(c) > 0;
+}
+
+void Latched::keep(uint32_t c, uint64_t t, std::string_view bytes) {
+  std::lock_guard lock(mutex_);
+  auto it = last_.find(c);
+  if (it != last_.end()) it->second = {t, std::string(bytes)};
+}
+
+void Latched::greet(uint32_t c, const std::function<void(uint64_t, std::string_view)>& send) const {
+  // The scene so far: its arena is not sent again for up to a simulated second.
+  if (c == scene_channel_ && scene_) {
+    int64_t t = 0;
+    const std::string json = scene_->current(t);
+    if (!json.empty()) send(static_cast<uint64_t>(t), json);
+    return;
+  }
+  std::pair<uint64_t, std::string> m;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = last_.find(c);
+    if (it == last_.end() || it->second.second.empty()) return;
+    m = it->second;
+  }
+  send(m.first, m.second);
+}
 
 std::string ros_topic_name(std::string_view t) {
   if (t.rfind("rt/", 0) == 0) return "/" + std::string(t.substr(3));
@@ -46,8 +69,11 @@ BridgeSink::BridgeSink(Server& server)
       }) {
   scene_channel_ = server_.add_channel(scene_channel());
   transforms_channel_ = server_.add_channel(transforms_channel());
-  greet_scene_subscribers(server_, scene_channel_, scene_);
+  latched_.set_scene(scene_channel_, &scene_);
+  server_.on_subscribe([this](uint32_t c, const auto& send) { latched_.greet(c, send); });
 }
+
+BridgeSink::~BridgeSink() { server_.on_subscribe(nullptr); }
 
 void BridgeSink::on_channel(const record::TapChannel& c) {
   Channel ch;
@@ -60,7 +86,9 @@ void BridgeSink::on_channel(const record::TapChannel& c) {
   } else {
     ch.schema_name = c.ros_name.empty() ? c.dds_type : c.ros_name;  // a type not in idl/: no schema
   }
-  channels_[c.index] = server_.add_channel(std::move(ch));
+  const uint32_t id = server_.add_channel(std::move(ch));
+  if (c.transient_local) latched_.mark(id);
+  channels_[c.index] = id;
 }
 
 void BridgeSink::on_message(const record::TapChannel& c, int64_t t, std::string_view bytes) {
@@ -71,6 +99,7 @@ void BridgeSink::on_message(const record::TapChannel& c, int64_t t, std::string_
     clock_ns_ = t;
     server_.publish_time(static_cast<uint64_t>(t));
   }
+  if (c.transient_local) latched_.keep(it->second, static_cast<uint64_t>(t), bytes);
   server_.publish(it->second, static_cast<uint64_t>(t), bytes);
   scene_.feed(c.ros_name, t, bytes);
 }
@@ -78,6 +107,7 @@ void BridgeSink::on_message(const record::TapChannel& c, int64_t t, std::string_
 void serve_recording(const record::McapReader& reader, Server& server, const PlaybackRate& o,
                      const std::atomic<bool>& stop) {
   if (!(o.rate > 0)) throw std::runtime_error("playback rate must be > 0");
+  Latched latched;
   std::map<uint16_t, uint32_t> ids;           // MCAP channel -> server channel
   std::map<uint16_t, std::string> ros_names;  // MCAP channel -> schema name, for the scene
   bool has_scene = false;
@@ -94,6 +124,9 @@ void serve_recording(const record::McapReader& reader, Server& server, const Pla
       if (ch.message_encoding == "cdr") ros_names[id] = s->second.name;
     }
     ids[id] = server.add_channel(std::move(c));
+    const auto d = ch.metadata.find("durability");
+    // A recorded scene too: a late subscriber gets its last update at once.
+    if ((d != ch.metadata.end() && d->second == "transient_local") || ch.topic == kSceneTopic) latched.mark(ids[id]);
   }
   std::unique_ptr<SceneStream> scene;
   uint32_t scene_id = 0, tf_id = 0;
@@ -103,10 +136,17 @@ void serve_recording(const record::McapReader& reader, Server& server, const Pla
     scene = std::make_unique<SceneStream>([&](const SceneStream::Out& out) {
       server.publish(out.scene ? scene_id : tf_id, static_cast<uint64_t>(out.time_ns), out.json);
     });
-    greet_scene_subscribers(server, scene_id, *scene);
+    latched.set_scene(scene_id, scene.get());
   }
-  // From its start for the first client, not from wherever it got to before anyone looked.
-  while (!stop && server.connections() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  server.on_subscribe([&latched](uint32_t c, const auto& send) { latched.greet(c, send); });
+  struct Unset {
+    Server& s;
+    ~Unset() { s.on_subscribe(nullptr); }
+  } unset{server};
+  // From its start for the first client, not from wherever it got to before anyone looked: once
+  // it has subscribed (a client subscribes to its channels in one burst after the advertise).
+  while (!stop && server.subscriptions() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto start = Clock::now();
   const uint64_t t0 = reader.statistics().message_start_ns;
   uint64_t clock = 0;
@@ -122,12 +162,15 @@ void serve_recording(const record::McapReader& reader, Server& server, const Pla
       clock = m.log_time_ns;
       server.publish_time(clock);
     }
-    server.publish(ids[m.channel_id], m.log_time_ns, m.data);
+    const uint32_t id = ids[m.channel_id];
+    if (latched.latched(id)) latched.keep(id, m.log_time_ns, m.data);
+    server.publish(id, m.log_time_ns, m.data);
     if (scene) {
       const auto r = ros_names.find(m.channel_id);
       if (r != ros_names.end()) scene->feed(r->second, static_cast<int64_t>(m.log_time_ns), m.data);
     }
   }
+  while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
 }
 
 SceneRecordSink::SceneRecordSink(record::McapSink& mcap)

@@ -43,10 +43,13 @@ class Server {
   /// The clock: a Time message to every client.
   void publish_time(uint64_t time_ns);
   /// Called on the server's thread when a client subscribes to a channel, with a function that
-  /// sends one message to that client alone (e.g. the whole scene so far).
+  /// sends one message to that client alone (e.g. the whole scene so far). Setting another (or
+  /// none) waits for a call under way to end.
   void on_subscribe(std::function<void(uint32_t channel_id, const std::function<void(uint64_t, std::string_view)>& send)> f);
 
   std::size_t clients() const;
+  /// Subscriptions of all clients now.
+  std::size_t subscriptions() const;
   /// Clients that have connected since the server started (also those that left or were dropped).
   std::size_t connections() const;
   /// Clients dropped for falling behind.

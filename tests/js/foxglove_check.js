@@ -103,14 +103,24 @@ function runClient(subprotocol) {
         if (out.errors.length < 20) out.errors.push(`${e.topic}: message does not decode: ${err.message}`);
         return;
       }
-      if (e.topic === "/swarm/scene") {
-        for (const ent of v.entities) {
-          if (!ent.id.startsWith("robot_")) continue;
-          const a = ent.arrows[0].pose;
-          out.scene_poses.push([ent.timestamp.sec * 1e9 + ent.timestamp.nsec, Number(ent.id.slice(6)),
-                                a.position.x, a.position.y, a.position.z, yawOf(a.orientation)]);
+      if (e.topic === "/swarm/transforms") {
+        // A robot's pose in the scene: its frame robot_<id> in world, where its entity is drawn.
+        if (v.parent_frame_id !== "world" || !v.child_frame_id.startsWith("robot_")) {
+          out.errors.push(`transform ${v.parent_frame_id} -> ${v.child_frame_id}`);
+          return;
         }
-        if (v.entities.some(x => x.id === "arena")) e.with_arena = (e.with_arena || 0) + 1;
+        out.scene_poses.push([v.timestamp.sec * 1e9 + v.timestamp.nsec, Number(v.child_frame_id.slice(6)),
+                              v.translation.x, v.translation.y, v.translation.z, yawOf(v.rotation)]);
+      } else if (e.topic === "/swarm/scene") {
+        for (const ent of v.entities) {
+          if (ent.id === "arena") e.with_arena = (e.with_arena || 0) + 1;
+          if (!ent.id.startsWith("robot_")) continue;
+          e.robot_entities = (e.robot_entities || 0) + 1;
+          const p = ent.cylinders[0].pose.position;
+          // In its own frame, following it, drawn at the frame's origin.
+          if (ent.frame_id !== ent.id || !ent.frame_locked || Math.hypot(p.x, p.y) > 1e-9)
+            out.errors.push(`robot entity ${ent.id} in frame ${ent.frame_id}, locked ${ent.frame_locked}, at ${p.x}, ${p.y}`);
+        }
       } else if (e.topic === "/swarm/status") {
         e.last = plain(v);
         if (v.phase === 2 || v.phase === 3) { out.finished = true; setTimeout(finish, 1000); }

@@ -97,9 +97,13 @@ def check_client(c, truth, robots, what, from_recording=False):
     check(ch["/swarm/ground_truth"]["schema_name"] == "levyswarm_msgs/msg/GroundTruth", f"{who}: ground truth schema")
     gt = ch["/swarm/ground_truth"]
     check(gt["count"] > 100, f"{who}: only {gt['count']} ground truths")
-    check(ch["/swarm/scene"]["count"] >= gt["count"] * 0.98, f"{who}: {ch['/swarm/scene']['count']} scenes for {gt['count']} ground truths")
-    check(ch["/swarm/transforms"]["count"] >= robots * ch["/swarm/scene"]["count"] * 0.98, f"{who}: transforms")
-    check(ch["/swarm/scene"].get("with_arena", 0) >= 1, f"{who}: the arena never came")
+    # A transform per robot and step; the entities when they change, and all once a simulated second.
+    seconds = (gt["last_ns"] - gt["first_ns"]) // 1_000_000_000
+    check(ch["/swarm/transforms"]["count"] == robots * gt["count"],
+          f"{who}: {ch['/swarm/transforms']['count']} transforms for {gt['count']} ground truths")
+    # (once a simulated second: every 32 steps of 32 ms)
+    check(ch["/swarm/scene"].get("with_arena", 0) >= seconds / 1.024 - 1, f"{who}: the arena came {ch['/swarm/scene'].get('with_arena')} times in {seconds} s")
+    check(ch["/swarm/scene"].get("robot_entities", 0) >= robots * (seconds / 1.024 - 1), f"{who}: robot entities {ch['/swarm/scene']}")
     # The sim clock: monotonic, from the run's steps, and no message stamped after it.
     t = c["time"]
     check(t["count"] > 100 and t["monotonic"], f"{who}: time {t}")
@@ -119,7 +123,8 @@ def check_client(c, truth, robots, what, from_recording=False):
         dyaw = abs(math.atan2(math.sin(yaw - tyaw), math.cos(yaw - tyaw)))
         worst = max(worst, abs(x - tx), abs(y - ty), dyaw)
     check(compared >= len(poses) - 2 * robots, f"{who}: {compared} of {len(poses)} scene poses have a trajectory row")
-    check(worst < 2e-5, f"{who}: a scene pose is {worst} off the trajectory")
+    # The scene is rounded to 0.1 mm (and 1e-6 of a quaternion), the trajectory to 0.01 mm.
+    check(worst < 1.5e-4, f"{who}: a scene pose is {worst} off the trajectory")
     return len(poses)
 
 
@@ -135,7 +140,7 @@ def test_foxglove_serves_a_live_run(r):
         # multicast when none is bound yet).
         ds = f"127.0.0.1:{7400 + 250 * r.domain + 2}"
         server = Server(r, ["--domain", str(r.domain), "--discovery-server", ds, "--wait-for-client",
-                            "--max-backlog", "2"])
+                            "--max-backlog", "1"])
         # The run waits for the server's reader of the arena, which waits for the first client.
         run = r.start([r.exe("levyswarm"), "run", *trial(120), "-q", "--domain", str(r.domain),
                        "--observers", "1", "--pace", "10", "--trajectory", traj])
@@ -198,10 +203,13 @@ def test_foxglove_serves_a_recording(r):
                           "--record", rec, "--trajectory", traj], timeout=300)
         m = mcap_check(r, rec)
         check_readable(m, "run --record")
-        sc = m["channels"].get("/swarm/scene")
-        check(sc and sc["count"] == res["steps"] and sc["decoded"] == sc["count"],
-              f"recorded scene: {sc and sc['count']} for {res['steps']} steps")
-        check(m["channels"]["/swarm/transforms"]["count"] == 4 * res["steps"], "recorded transforms")
+        # The recorded scene: the entities at least once a simulated second, a transform per robot
+        # and step.
+        sc, tf = m["channels"].get("/swarm/scene"), m["channels"].get("/swarm/transforms")
+        check(sc and sc["count"] >= res["sim_time_s"] / 1.024 - 1 and sc["decoded"] == sc["count"],
+              f"recorded scene: {sc and sc['count']} updates in {res['sim_time_s']} s")
+        check(tf and tf["count"] == 4 * res["steps"] and tf["decoded"] == tf["count"],
+              f"recorded transforms: {tf and tf['count']} for {res['steps']} steps")
         server = Server(r, [rec, "--rate", "20"])
         rep = client_check(r, server.url, [])
         rc, serr = server.stop()
@@ -238,7 +246,7 @@ def test_foxglove_underwater_scene(r):
         check(len(rocks) == 12, f"{len(rocks)} rocks, config/underwater.yaml has 12")
         for k in rocks:
             bottom = k["pose"]["position"]["z"] - k["size"]["z"] / 2
-            check(abs(bottom + 10) < 1e-9 and 0.5 <= k["size"]["z"] <= 2.5, f"rock {k}")
+            check(abs(bottom + 10) < 2e-4 and 0.5 <= k["size"]["z"] <= 2.5, f"rock {k}")  # 0.1 mm rounding
         depths = [p[2] for p in s["robots"]]
         check(len(depths) == 3 and all(-10 < z < -0.5 for z in depths), f"AUV depths {depths}")
         return 4
@@ -255,14 +263,14 @@ const fs = require("fs");
   const readable = { size: async () => BigInt(buf.length),
                      read: async (o, n) => buf.subarray(Number(o), Number(o + n)) };
   const reader = await McapIndexedReader.Initialize({ readable });
-  const id = [...reader.channelsById.values()].find(c => c.topic === "/swarm/scene").id;
-  let arena = null, robots = [];
-  for await (const m of reader.readMessages({ topics: ["/swarm/scene"] })) {
+  let arena = null;
+  const robots = new Map();
+  for await (const m of reader.readMessages({ topics: ["/swarm/scene", "/swarm/transforms"] })) {
     const u = JSON.parse(new TextDecoder().decode(m.data));
-    for (const e of u.entities) if (e.id === "arena") arena = e;
-    robots = u.entities.filter(e => e.id.startsWith("robot_")).map(e => [e.id, 0, e.cylinders[0].pose.position.z]);
+    if (u.entities) { for (const e of u.entities) if (e.id === "arena") arena = e; }
+    else robots.set(u.child_frame_id, [u.child_frame_id, 0, u.translation.z]);
   }
-  process.stdout.write(JSON.stringify({ arena, robots, channel: id }) + "\n");
+  process.stdout.write(JSON.stringify({ arena, robots: [...robots.values()] }) + "\n");
 })();
 """
 

@@ -15,13 +15,18 @@ json time_json(int64_t ns) {
   return {{"sec", ns / 1000000000}, {"nsec", ns % 1000000000}};
 }
 
-json vec(double x, double y, double z) { return {{"x", x}, {"y", y}, {"z", z}}; }
+// A tenth of a millimetre and a millionth of a quaternion's unit are more than the 3D panel
+// shows, and keep a scene (one per step, in every recording) a third of its full-precision size.
+double r4(double v) { return std::round(v * 1e4) / 1e4; }
+double r6(double v) { return std::round(v * 1e6) / 1e6; }
+
+json vec(double x, double y, double z) { return {{"x", r4(x)}, {"y", r4(y)}, {"z", r4(z)}}; }
 
 // A rotation about z by yaw, then (pitch_rad) about the new y: a quaternion.
 json quat(double yaw, double pitch = 0) {
   const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2);
   const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
-  return {{"x", -sy * sp}, {"y", cy * sp}, {"z", sy * cp}, {"w", cy * cp}};
+  return {{"x", r6(-sy * sp)}, {"y", r6(cy * sp)}, {"z", r6(sy * cp)}, {"w", r6(cy * cp)}};
 }
 
 json pose(double x, double y, double z, double yaw = 0, double pitch = 0) {
@@ -35,7 +40,7 @@ json cube(json p, double sx, double sy, double sz, const Rgba& c) {
 }
 
 json cylinder(json p, double dx, double dy, double dz, const Rgba& c) {
-  return {{"pose", std::move(p)}, {"size", vec(dx, dy, dz)}, {"bottom_scale", 1.0}, {"top_scale", 1.0},
+  return {{"pose", std::move(p)}, {"size", vec(dx, dy, dz)}, {"bottom_scale", 1}, {"top_scale", 1},
           {"color", colour(c)}};
 }
 
@@ -109,24 +114,27 @@ json arena_entity(const SceneView& sc, int64_t stamp_ns) {
   return e;
 }
 
+// A robot in its own frame (x forward), which the transforms move: the entity is sent again only
+// when it looks different (its mode), not at every step.
 json robot_entity(const BodyView& b, int mode, const SceneView& sc, int64_t stamp_ns) {
   json e = entity("robot_" + std::to_string(b.id), stamp_ns);
+  e["frame_id"] = "robot_" + std::to_string(b.id);
+  e["frame_locked"] = true;
   const double r = sc.robot_radius_m > 0 ? sc.robot_radius_m : 0.15;
   const Rgba c = mode_colour(mode);
+  const bool auv = sc.depth_m > 0;
   e["metadata"].push_back(meta("mode", mode < 0 ? "" : std::string(mode_name(static_cast<uint8_t>(mode)))));
-  if (sc.depth_m > 0) {
-    // An AUV: a hull along its heading (a cylinder's axis is its z: pitched onto x).
-    e["cylinders"].push_back(cylinder(pose(b.x_m, b.y_m, b.z_m, b.yaw_rad, M_PI / 2), 0.6 * r, 0.6 * r, 2 * r, c));
-  } else {
-    e["cylinders"].push_back(cylinder(pose(b.x_m, b.y_m, b.z_m + 0.05), 2 * r, 2 * r, 0.1, c));
-  }
-  e["arrows"].push_back({{"pose", pose(b.x_m, b.y_m, b.z_m + (sc.depth_m > 0 ? 0.0 : 0.12), b.yaw_rad)},
-                         {"shaft_length", 1.5 * r},
-                         {"shaft_diameter", 0.2 * r},
-                         {"head_length", 0.6 * r},
-                         {"head_diameter", 0.5 * r},
+  if (auv)  // a hull along x (a cylinder's axis is its z: pitched onto x)
+    e["cylinders"].push_back(cylinder(pose(0, 0, 0, 0, M_PI / 2), 0.6 * r, 0.6 * r, 2 * r, c));
+  else
+    e["cylinders"].push_back(cylinder(pose(0, 0, 0.05), 2 * r, 2 * r, 0.1, c));
+  e["arrows"].push_back({{"pose", pose(0, 0, auv ? 0.0 : 0.12)},
+                         {"shaft_length", r4(1.5 * r)},
+                         {"shaft_diameter", r4(0.2 * r)},
+                         {"head_length", r4(0.6 * r)},
+                         {"head_diameter", r4(0.5 * r)},
                          {"color", colour(c)}});
-  e["texts"].push_back(text(pose(b.x_m, b.y_m, b.z_m + 2.5 * r), std::to_string(b.id), 0.25, kLabel));
+  e["texts"].push_back(text(pose(0, 0, 2.5 * r), std::to_string(b.id), 0.25, kLabel));
   return e;
 }
 
@@ -159,15 +167,18 @@ Rgba mode_colour(int mode) {
   }
 }
 
-std::string scene_update_json(const ViewSnapshot& s, int64_t stamp_ns, bool with_arena) {
+std::string scene_update_json(const ViewSnapshot& s, int64_t stamp_ns, const SceneParts& parts) {
   if (!s.scene.known) return {};
   json entities = json::array();
-  if (with_arena) entities.push_back(arena_entity(s.scene, stamp_ns));
-  for (const auto& t : s.targets) entities.push_back(target_entity(t, s.scene, stamp_ns));
+  if (parts.arena) entities.push_back(arena_entity(s.scene, stamp_ns));
+  if (parts.targets)
+    for (const auto& t : s.targets) entities.push_back(target_entity(t, s.scene, stamp_ns));
   for (const auto& b : s.bodies) {
+    if (!parts.all_robots && !parts.robots.count(b.id)) continue;
     const auto it = s.modes.find(b.id);
     entities.push_back(robot_entity(b, it == s.modes.end() ? -1 : it->second, s.scene, stamp_ns));
   }
+  if (entities.empty()) return {};
   return json{{"deletions", json::array()}, {"entities", std::move(entities)}}.dump();
 }
 
@@ -187,20 +198,37 @@ void SceneStream::feed(std::string_view ros_name, int64_t t, std::string_view cd
   model_.feed(ros_name, cdr);
   if (ros_name != "levyswarm_msgs/msg/GroundTruth") return;
   const ViewSnapshot s = model_.snapshot();
+  // The transforms first (a robot's entity is drawn where its frame is), arena or not.
+  for (auto& tf : frame_transforms_json(s, t)) emit_({false, t, std::move(tf)});
   if (!s.scene.known) return;
-  bool with_arena = false;
+  SceneParts parts;
   {
     std::lock_guard lock(mutex_);
     const uint64_t v = s.scene_version;
-    with_arena = v != arena_version_ || t - arena_sent_ns_ >= 1000000000 || t < arena_sent_ns_;
-    if (with_arena) {
+    parts.arena = v != arena_version_ || t - arena_sent_ns_ >= 1000000000 || t < arena_sent_ns_;
+    if (parts.arena) {
       arena_version_ = v;
       arena_sent_ns_ = t;
     }
+    // The targets when they change (a find), and with the arena.
+    std::string targets;
+    for (const auto& b : s.targets)
+      targets += std::to_string(b.id) + (b.found ? "f" : "u") + std::to_string(b.found_by) + ",";
+    parts.targets = parts.arena || targets != targets_sent_;
+    targets_sent_ = std::move(targets);
+    // A robot when it is new or its mode changed, and every robot with the arena.
+    parts.all_robots = parts.arena;
+    for (const auto& b : s.bodies) {
+      const auto m = s.modes.find(b.id);
+      const int mode = m == s.modes.end() ? -1 : m->second;
+      const auto sent = modes_sent_.find(b.id);
+      if (sent == modes_sent_.end() || sent->second != mode) parts.robots.insert(b.id);
+      modes_sent_[b.id] = mode;
+    }
     last_ns_ = t;
   }
-  emit_({true, t, scene_update_json(s, t, with_arena)});
-  for (auto& tf : frame_transforms_json(s, t)) emit_({false, t, std::move(tf)});
+  std::string scene = scene_update_json(s, t, parts);
+  if (!scene.empty()) emit_({true, t, std::move(scene)});
 }
 
 std::string SceneStream::current(int64_t& t) const {
@@ -208,7 +236,9 @@ std::string SceneStream::current(int64_t& t) const {
     std::lock_guard lock(mutex_);
     t = last_ns_;
   }
-  return scene_update_json(model_.snapshot(), t, true);
+  SceneParts all;
+  all.arena = all.targets = all.all_robots = true;
+  return scene_update_json(model_.snapshot(), t, all);
 }
 
 // Written for the fields above, after the definitions in foxglove/schemas (MIT).

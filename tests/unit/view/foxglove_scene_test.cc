@@ -106,35 +106,56 @@ struct Collected {
   }
 };
 
-TEST(FoxgloveScene, NothingBeforeTheArenaThenOneUpdatePerGroundTruth) {
+TEST(FoxgloveScene, TransformsPerGroundTruthEntitiesOnceTheArenaIsKnownAndWhenTheyChange) {
   Collected c;
   c.dut.feed("levyswarm_msgs/msg/GroundTruth", 32000000, encode(truth(1, 0, 0)));
-  EXPECT_TRUE(c.out.empty());
+  ASSERT_EQ(c.out.size(), 2u);  // no scene before the arena, the transforms regardless
+  EXPECT_FALSE(c.out[0].scene || c.out[1].scene);
+  c.out.clear();
   c.dut.feed("levyswarm_msgs/msg/Arena", 0, encode(arena(0)));
   c.dut.feed("levyswarm_msgs/msg/BeaconStates", 32000000, encode(beacons()));
   EXPECT_TRUE(c.out.empty());  // only a ground truth emits
-  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 64000000, encode(truth(2, 0.7, 0)));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 64000000, encode(truth(2, 0, 0)));
   c.dut.feed("levyswarm_msgs/msg/GroundTruth", 96000000, encode(truth(3, 0.7, 0)));
-  const auto scenes = c.scenes();
-  ASSERT_EQ(scenes.size(), 2u);
-  EXPECT_EQ(c.out.size(), 2u * 3);  // each with two transforms
-  // The arena with the first, not with the next (it has not changed and a second has not passed).
-  EXPECT_NE(find_entity(scenes[0], "arena"), nullptr);
-  EXPECT_EQ(find_entity(scenes[1], "arena"), nullptr);
-  const json* r1 = find_entity(scenes[1], "robot_1");
+  // Step 2: two transforms, then every entity; step 3: the transforms only (nothing else changed).
+  ASSERT_EQ(c.out.size(), 2u + 1 + 2);
+  EXPECT_FALSE(c.out[0].scene);
+  EXPECT_TRUE(c.out[2].scene);
+  EXPECT_FALSE(c.out[3].scene || c.out[4].scene);
+  const auto scene = json::parse(c.out[2].json);
+  EXPECT_NE(find_entity(scene, "arena"), nullptr);
+  EXPECT_NE(find_entity(scene, "target_0"), nullptr);
+  const json* r1 = find_entity(scene, "robot_1");
   ASSERT_NE(r1, nullptr);
   EXPECT_EQ((*r1)["timestamp"]["sec"], 0);
-  EXPECT_EQ((*r1)["timestamp"]["nsec"], 96000000);
-  EXPECT_EQ((*r1)["frame_id"], "world");
-  const auto& body = (*r1)["cylinders"][0]["pose"]["position"];
-  EXPECT_DOUBLE_EQ(body["x"].get<double>(), 2.03);
-  EXPECT_DOUBLE_EQ(body["y"].get<double>(), 2.0);
-  EXPECT_NEAR(yaw_of((*r1)["arrows"][0]["pose"]["orientation"]), 0.7, 1e-12);
+  EXPECT_EQ((*r1)["timestamp"]["nsec"], 64000000);
+  // In its own frame, which the transforms move.
+  EXPECT_EQ((*r1)["frame_id"], "robot_1");
+  EXPECT_EQ((*r1)["frame_locked"], true);
+  EXPECT_DOUBLE_EQ((*r1)["cylinders"][0]["pose"]["position"]["x"].get<double>(), 0.0);
   const auto tf = json::parse(c.out.back().json);
+  EXPECT_EQ(tf["timestamp"]["nsec"], 96000000);
   EXPECT_EQ(tf["parent_frame_id"], "world");
   EXPECT_EQ(tf["child_frame_id"], "robot_1");
-  EXPECT_DOUBLE_EQ(tf["translation"]["x"].get<double>(), 2.03);
-  EXPECT_NEAR(yaw_of(tf["rotation"]), 0.7, 1e-12);
+  EXPECT_NEAR(tf["translation"]["x"].get<double>(), 2.03, 1e-12);
+  EXPECT_DOUBLE_EQ(tf["translation"]["y"].get<double>(), 2.0);
+  EXPECT_NEAR(yaw_of(tf["rotation"]), 0.7, 1e-5);
+}
+
+TEST(FoxgloveScene, ARobotAgainWhenItsModeChanges) {
+  Collected c;
+  c.dut.feed("levyswarm_msgs/msg/Arena", 0, encode(arena(0)));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 0, encode(truth(0, 0, 0)));
+  levyswarm_msgs::msg::RobotState rs;
+  rs.robot_id(1);
+  rs.mode(3);
+  c.dut.feed("levyswarm_msgs/msg/RobotState", 0, encode(rs));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 32000000, encode(truth(1, 0, 0)));
+  const auto s = c.scenes();
+  ASSERT_EQ(s.size(), 2u);
+  ASSERT_EQ(s[1]["entities"].size(), 1u);
+  EXPECT_EQ(s[1]["entities"][0]["id"], "robot_1");
+  EXPECT_EQ(s[1]["entities"][0]["metadata"][0]["value"], "catching target");
 }
 
 TEST(FoxgloveScene, ArenaAgainEverySimulatedSecondAndWhenItChanges) {
@@ -145,6 +166,8 @@ TEST(FoxgloveScene, ArenaAgainEverySimulatedSecondAndWhenItChanges) {
   int with_arena = 0;
   for (const auto& s : c.scenes()) with_arena += find_entity(s, "arena") ? 1 : 0;
   EXPECT_EQ(with_arena, 2);  // t = 0 and t = 1.024 s
+  EXPECT_EQ(c.scenes().size(), 2u);
+  EXPECT_NE(find_entity(c.scenes().back(), "robot_0"), nullptr);  // every robot with the arena
   c.dut.feed("levyswarm_msgs/msg/Arena", 0, encode(arena(0)));
   c.dut.feed("levyswarm_msgs/msg/GroundTruth", 41 * 32000000, encode(truth(41, 0, 0)));
   EXPECT_NE(find_entity(c.scenes().back(), "arena"), nullptr);
@@ -153,6 +176,27 @@ TEST(FoxgloveScene, ArenaAgainEverySimulatedSecondAndWhenItChanges) {
   EXPECT_EQ(t, 41 * 32000000);
   EXPECT_NE(find_entity(now, "arena"), nullptr);
   EXPECT_NE(find_entity(now, "robot_0"), nullptr);
+}
+
+TEST(FoxgloveScene, TargetsAgainWhenOneIsFound) {
+  Collected c;
+  c.dut.feed("levyswarm_msgs/msg/Arena", 0, encode(arena(0)));
+  auto b = beacons();
+  b.targets()[1].found(false);
+  c.dut.feed("levyswarm_msgs/msg/BeaconStates", 0, encode(b));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 0, encode(truth(0, 0, 0)));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 32000000, encode(truth(1, 0, 0)));
+  b.targets()[1].found(true);
+  b.targets()[1].found_by(0);
+  c.dut.feed("levyswarm_msgs/msg/BeaconStates", 32000000, encode(b));
+  c.dut.feed("levyswarm_msgs/msg/GroundTruth", 64000000, encode(truth(2, 0, 0)));
+  const auto s = c.scenes();
+  ASSERT_EQ(s.size(), 2u);  // step 1 changed nothing
+  const json* t1 = find_entity(s[1], "target_1");
+  ASSERT_NE(t1, nullptr);
+  EXPECT_EQ((*t1)["metadata"][0]["value"], "true");
+  EXPECT_EQ(find_entity(s[1], "arena"), nullptr);
+  EXPECT_EQ(find_entity(s[1], "robot_0"), nullptr);
 }
 
 TEST(FoxgloveScene, PlanarTargetsAndPheromoneDiscs) {
@@ -201,9 +245,16 @@ TEST(FoxgloveScene, UnderwaterSeabedRocksSurfaceAndAuvsAtDepth) {
   EXPECT_NEAR(cubes[3]["pose"]["position"]["z"].get<double>(), -0.005, 1e-12);      // surface
   EXPECT_LT(cubes[3]["color"]["a"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ((*a)["cylinders"][0]["size"]["z"].get<double>(), 2.0);
+  // An AUV: its hull along its frame's x, the frame at its depth and heading.
   const json* r0 = find_entity(s, "robot_0");
-  EXPECT_DOUBLE_EQ((*r0)["cylinders"][0]["pose"]["position"]["z"].get<double>(), -3.5);
-  EXPECT_NEAR(yaw_of((*r0)["arrows"][0]["pose"]["orientation"]), 0.3, 1e-12);
+  EXPECT_EQ((*r0)["frame_id"], "robot_0");
+  const auto& hull = (*r0)["cylinders"][0]["pose"]["orientation"];
+  EXPECT_NEAR(hull["y"].get<double>(), std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(hull["w"].get<double>(), std::sqrt(0.5), 1e-6);
+  const auto tf = json::parse(c.out.at(0).json);
+  EXPECT_EQ(tf["child_frame_id"], "robot_0");
+  EXPECT_DOUBLE_EQ(tf["translation"]["z"].get<double>(), -3.5);
+  EXPECT_NEAR(yaw_of(tf["rotation"]), 0.3, 1e-5);
   // The pheromone of a found target is a sphere underwater (a 3D radius).
   const json* found = find_entity(s, "target_0");
   ASSERT_EQ((*found)["spheres"].size(), 2u);

@@ -8,14 +8,17 @@
 //   "arena"        walls and obstacles (planar: boxes and cylinders 0.25 m high on a floor);
 //                  underwater: the seabed at z = -depth, rocks standing on it, the walls as
 //                  glass panes from the seabed to the surface, the water surface at z = 0
-//   "robot_<id>"   body (planar: a disc; underwater: a hull along its heading), heading arrow
-//                  and label, coloured by its controller's mode
+//   "robot_<id>"   in its own frame robot_<id> (frame-locked, moved by the transforms): body
+//                  (planar: a disc; underwater: a hull along x), heading arrow and label,
+//                  coloured by its controller's mode
 //   "target_<id>"  a sphere, red while unfound, green once found, with the pheromone of its
 //                  repel radius (planar: a disc; underwater: a sphere) once found
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,10 +40,18 @@ inline constexpr double kPlanarObstacleHeightM = 0.25;
 std::string_view scene_update_schema();
 std::string_view frame_transform_schema();
 
-/// A SceneUpdate at stamp_ns (simulated ns) with the robots and targets of s, and the arena's
-/// entity too when with_arena (it changes only when the arena does; send it now and then, and to
-/// every new subscriber). Empty if the arena is not known yet.
-std::string scene_update_json(const ViewSnapshot& s, int64_t stamp_ns, bool with_arena);
+/// Which entities a SceneUpdate carries (entities stay in the 3D panel until replaced: each is
+/// sent when it changes, now and then, and to every new subscriber).
+struct SceneParts {
+  bool arena = false;
+  bool targets = false;
+  bool all_robots = false;
+  std::set<int32_t> robots;  ///< these robots' entities (all of them if all_robots)
+};
+
+/// A SceneUpdate at stamp_ns (simulated ns) with the parts of s asked for; empty if the arena is
+/// not known yet or nothing is asked for. Positions and sizes are rounded to 0.1 mm.
+std::string scene_update_json(const ViewSnapshot& s, int64_t stamp_ns, const SceneParts& parts);
 
 /// One FrameTransform per robot: world -> robot_<id>, at stamp_ns.
 std::vector<std::string> frame_transforms_json(const ViewSnapshot& s, int64_t stamp_ns);
@@ -52,9 +63,10 @@ struct Rgba {
 Rgba mode_colour(int mode);
 
 /// The scene as a stream: fed the bus's messages (raw CDR, by ROS type name, timed in simulated
-/// ns), it emits a SceneUpdate and the transforms at every ground truth, stamped with its time;
-/// the arena's entity with the first of them, whenever the arena changes, and once per
-/// simulated second (so that a late subscriber or a seek into a recording finds it soon).
+/// ns), it emits at every ground truth the robots' transforms, then a SceneUpdate of what changed,
+/// stamped with its time: every entity with the first, whenever the arena changes, and once per
+/// simulated second (so that a late subscriber or a seek into a recording finds them soon); the
+/// targets whenever one is found; a robot whenever its mode changes.
 /// Thread-safe; emit is called on the feeding thread.
 class SceneStream {
  public:
@@ -78,6 +90,8 @@ class SceneStream {
   uint64_t arena_version_ = ~uint64_t{0};
   int64_t arena_sent_ns_ = 0;
   int64_t last_ns_ = 0;
+  std::string targets_sent_;  // what the targets were when last sent (ids, found, by whom)
+  std::map<int32_t, int> modes_sent_;  // robot id -> the mode its entity was last sent with
 };
 
 }  // namespace levyswarm::view::foxglove

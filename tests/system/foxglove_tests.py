@@ -26,7 +26,8 @@ class Server:
     def __init__(self, r, args):
         self.p = r.start([r.exe("levyswarm"), "foxglove", *args, "--port", "0"])
         self.err = []
-        self.t = threading.Thread(target=lambda: self.err.extend(self.p.stderr), daemon=True)
+        self.when = []  # (wall time, line) of every stderr line
+        self.t = threading.Thread(target=self._read, daemon=True)
         self.t.start()
         self.port = None
         deadline = time.time() + 60
@@ -39,6 +40,11 @@ class Server:
             time.sleep(0.05)
         check(self.port, f"levyswarm foxglove printed no ws:// URL: {''.join(self.err)}")
         self.url = f"ws://127.0.0.1:{self.port}"
+
+    def _read(self):
+        for line in self.p.stderr:
+            self.when.append((time.time(), line))
+            self.err.append(line)
 
     def stop(self):
         """SIGINT, as Ctrl-C; returns (exit code, stderr)."""
@@ -125,7 +131,8 @@ def check_client(c, truth, robots, what, from_recording=False):
     check(compared >= len(poses) - 2 * robots, f"{who}: {compared} of {len(poses)} scene poses have a trajectory row")
     # The scene is rounded to 0.1 mm (and 1e-6 of a quaternion), the trajectory to 0.01 mm.
     check(worst < 1.5e-4, f"{who}: a scene pose is {worst} off the trajectory")
-    return len(poses)
+    print(f"{who}: {compared} robot poses of the scene within {worst:.1e} m/rad of the trajectory")
+    return 1
 
 
 def test_foxglove_serves_a_live_run(r):
@@ -148,6 +155,7 @@ def test_foxglove_serves_a_live_run(r):
         check(run.poll() is None, "the run did not wait for its observer")
         rep = client_check(r, server.url, ["--slow", "--bad"])
         out, err = run.communicate(timeout=300)
+        run_ended = time.time()
         check(run.returncode == 0, f"run exit {run.returncode}: {err[-2000:]}")
         res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
         emb = r.run_json([r.exe("levyswarm"), "run", *trial(120), "-q", "--embedded"])
@@ -172,6 +180,11 @@ def test_foxglove_serves_a_live_run(r):
         check(slow["paused"] and slow["closed"] is not None, f"the slow client was never dropped: {slow}; {serr}")
         named = re.search(rf"client 127\.0\.0\.1:{slow['local_port']} \(foxglove\.websocket\.v1\) is [0-9.]+ MiB behind: dropped", serr)
         check(named, f"the slow client (port {slow['local_port']}) is not named on stderr: {serr}")
+        # ... while the run went on: dropped before it ended.
+        dropped_at = [t for t, line in server.when if "behind: dropped" in line]
+        check(dropped_at and dropped_at[0] < run_ended,
+              f"the slow client was dropped {dropped_at[0] - run_ended if dropped_at else None} s after the run ended")
+        print(f"slow client dropped {run_ended - dropped_at[0]:.1f} s before the run ended")
         # Bad input: the protocol's status, and the server goes on.
         bad = rep["bad"]
         u = bad["unknown_subprotocol"]
@@ -187,7 +200,7 @@ def test_foxglove_serves_a_live_run(r):
         check(b["messages"] > 0, f"the connection that sent bad input got no scene after it: {b}")
         check(bad["oversized"]["closed"] in (1006, 1009), f"oversized frame: {bad['oversized']}")
         check("terminate" not in serr and "Segmentation" not in serr, f"server stderr: {serr}")
-        return n
+        return n + 4  # and the slow client, the bad input, the hash, the drop while running
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -222,7 +235,7 @@ def test_foxglove_serves_a_recording(r):
         # The first client to connect saw it from its start (the second may come a moment later).
         counts = sorted(c["channels"]["/swarm/ground_truth"]["count"] for c in rep["clients"])
         check(counts[-1] == res["steps"], f"ground truths served {counts} of {res['steps']}")
-        return n
+        return n + 2  # and the recorded scene and transforms
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -18,9 +18,10 @@ namespace levyswarm::view {
 
 namespace {
 
-// Decodes a payload (encapsulation header + CDR) into a generated message type.
+// Decodes a payload (encapsulation header + CDR) into a generated message type; exact: every
+// byte of it read, but for the alignment padding of its end (< 4).
 template <class Msg>
-bool decode(std::string_view bytes, Msg& msg) {
+bool decode(std::string_view bytes, Msg& msg, bool exact = false) {
   if (bytes.size() < 4) return false;
   try {
     eprosima::fastcdr::FastBuffer buffer(const_cast<char*>(bytes.data()), bytes.size());
@@ -28,11 +29,60 @@ bool decode(std::string_view bytes, Msg& msg) {
                                eprosima::fastcdr::Cdr::DDS_CDR);
     cdr.read_encapsulation();
     msg.deserialize(cdr);
-    return true;
+    return !exact || bytes.size() - cdr.getSerializedDataLength() < 4;
   } catch (const eprosima::fastcdr::exception::Exception&) {
     return false;
   } catch (const std::bad_alloc&) {
     return false;  // a corrupt sequence length
+  }
+}
+
+// The arena as it was written before its 3D fields (Arena.depth, Obstacle.height) were added, in
+// the recordings made until then: read field by field, exact, with depth and heights 0.
+bool decode_arena_before_3d(std::string_view bytes, levyswarm_msgs::msg::Arena& m) {
+  if (bytes.size() < 4) return false;
+  try {
+    eprosima::fastcdr::FastBuffer buffer(const_cast<char*>(bytes.data()), bytes.size());
+    eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                               eprosima::fastcdr::Cdr::DDS_CDR);
+    cdr.read_encapsulation();
+    m.header().deserialize(cdr);
+    uint64_t seed = 0;
+    double v[6] = {};
+    cdr >> seed;
+    for (double& d : v) cdr >> d;
+    m.seed(seed);
+    m.width(v[0]);
+    m.height(v[1]);
+    m.robot_radius(v[2]);
+    m.sensing_range(v[3]);
+    m.dt(v[4]);
+    m.max_time(v[5]);
+    for (auto* list : {&m.walls(), &m.obstacles()}) {
+      uint32_t n = 0;
+      cdr >> n;
+      if (n > bytes.size()) return false;  // a corrupt length
+      list->resize(n);
+      for (auto& o : *list) {
+        uint8_t shape = 0;
+        double f[6] = {};
+        cdr >> shape;
+        for (double& d : f) cdr >> d;
+        o.shape(shape);
+        o.x(f[0]);
+        o.y(f[1]);
+        o.yaw(f[2]);
+        o.half_x(f[3]);
+        o.half_y(f[4]);
+        o.radius(f[5]);
+      }
+    }
+    m.depth(0);
+    return bytes.size() - cdr.getSerializedDataLength() < 4;
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  } catch (const std::bad_alloc&) {
+    return false;
   }
 }
 
@@ -124,7 +174,7 @@ void ViewModel::feed(std::string_view ros_name, std::string_view cdr) {
     ++frame_version_;
   } else if (ros_name == "levyswarm_msgs/msg/Arena") {
     levyswarm_msgs::msg::Arena m;
-    if (!decode(cdr, m)) return reject();
+    if (!decode(cdr, m, true) && !decode_arena_before_3d(cdr, m = {})) return reject();
     std::lock_guard lock(mutex_);
     scene_ = {};
     scene_.known = true;

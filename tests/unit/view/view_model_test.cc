@@ -73,6 +73,44 @@ TEST(ViewModel, SceneComesFromTheArena) {
   EXPECT_EQ(s["obstacles"][0]["shape"], "cylinder");
 }
 
+// An arena as recorded before Arena.depth and Obstacle.height were added.
+TEST(ViewModel, ReadsTheArenaOfOlderRecordings) {
+  std::vector<char> buf(1 << 12);
+  eprosima::fastcdr::FastBuffer fb(buf.data(), buf.size());
+  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  cdr.serialize_encapsulation();
+  std_msgs::msg::Header header;
+  header.frame_id("world");
+  header.serialize(cdr);
+  cdr << uint64_t{7} << 20.0 << 10.0 << 0.15 << 1.0 << 0.032 << 60.0;
+  cdr << uint32_t{1} << uint8_t{0} << 10.0 << -0.05 << 0.0 << 10.1 << 0.05 << 0.0;  // a wall
+  cdr << uint32_t{2};
+  cdr << uint8_t{1} << 3.0 << 4.0 << 0.0 << 0.0 << 0.0 << 0.7;  // a cylinder
+  cdr << uint8_t{0} << 6.0 << 5.0 << 0.3 << 0.5 << 0.25 << 0.0;  // a box
+  ViewModel dut;
+  dut.feed("levyswarm_msgs/msg/Arena", std::string(buf.data(), cdr.getSerializedDataLength()));
+  EXPECT_EQ(dut.rejected(), 0u);
+  const auto s = dut.snapshot().scene;
+  ASSERT_TRUE(s.known);
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_DOUBLE_EQ(s.width_m, 20.0);
+  EXPECT_DOUBLE_EQ(s.max_time_s, 60.0);
+  EXPECT_DOUBLE_EQ(s.depth_m, 0.0);
+  ASSERT_EQ(s.walls.size(), 1u);
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].radius_m, 0.7);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].half_y_m, 0.25);
+  EXPECT_DOUBLE_EQ(s.obstacles[1].height_m, 0.0);
+  // Today's arena is read as it is, its 3D fields included.
+  levyswarm_msgs::msg::Arena a;
+  a.depth(10);
+  a.obstacles().resize(1);
+  a.obstacles()[0].height(1.5);
+  dut.feed("levyswarm_msgs/msg/Arena", encode(a));
+  EXPECT_DOUBLE_EQ(dut.snapshot().scene.depth_m, 10.0);
+  EXPECT_DOUBLE_EQ(dut.snapshot().scene.obstacles[0].height_m, 1.5);
+}
+
 TEST(ViewModel, APayloadThatDoesNotDecodeIsCountedAndChangesNothing) {
   ViewModel dut;
   const uint64_t before = dut.frame_version();

@@ -100,22 +100,16 @@ class Node {
 
   void on_acks(dds::DataReader* r) {
     std::lock_guard lock(mutex_);
-    levyswarm_msgs::msg::ClaimAck a;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (others_.from_other_run(info)) {
-        ++stats_.other_run;
-        continue;
-      }
-      auto it = by_id_.find(a.robot_id());
-      if (it == by_id_.end()) continue;
-      Brain& b = *it->second;
-      if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
-        b.cmd.write(*b.pending);
-        b.pending.reset();
-      }
-    }
+    stats_.other_run += session_->take<levyswarm_msgs::msg::ClaimAckPubSubType>(
+        r, [this](const levyswarm_msgs::msg::ClaimAck& a) {
+          auto it = by_id_.find(a.robot_id());
+          if (it == by_id_.end()) return;
+          Brain& b = *it->second;
+          if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
+            b.cmd.write(*b.pending);
+            b.pending.reset();
+          }
+        });
   }
 
   void on_status(dds::DataReader* r) {

@@ -161,6 +161,11 @@ int run_replay_command(const ReplayCommandOptions& o, const std::atomic<bool>& s
   std::fprintf(stderr, "levyswarm replay: %llu messages on %llu topics republished on domain %d\n",
                static_cast<unsigned long long>(s.messages), static_cast<unsigned long long>(s.channels),
                bo.domain);
+  if (s.skipped_messages)
+    std::fprintf(stderr, "levyswarm replay: %llu messages of %llu channels that are not bus topics (the 3D "
+                         "scene) not republished\n",
+                 static_cast<unsigned long long>(s.skipped_messages),
+                 static_cast<unsigned long long>(s.skipped_channels));
   return stop ? bus::kExitInterrupted : bus::kExitOk;
 } catch (const record::BadRecording& e) {
   std::fprintf(stderr, "levyswarm: %s\n", e.what());

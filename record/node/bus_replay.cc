@@ -84,7 +84,10 @@ ReplayStats replay(const McapReader& reader, bus::BusOptions bo, const ReplayOpt
   for (const auto& m : reader.messages()) {
     if (stop) break;
     auto it = writers.find(m.channel_id);
-    if (it == writers.end()) continue;
+    if (it == writers.end()) {
+      ++stats.skipped_messages;
+      continue;
+    }
     if (o.rate > 0 && m.log_time_ns > t0) {
       const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
                                    static_cast<double>(m.log_time_ns - t0) * 1e-9 / o.rate));

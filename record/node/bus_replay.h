@@ -20,7 +20,8 @@ struct ReplayOptions {
 struct ReplayStats {
   uint64_t messages = 0;
   uint64_t channels = 0;
-  uint64_t skipped_channels = 0;  ///< not "cdr", or no DDS type name
+  uint64_t skipped_channels = 0;  ///< not "cdr", or no DDS type name (the 3D scene's JSON)
+  uint64_t skipped_messages = 0;  ///< messages of those channels: not on the bus, not republished
 };
 
 /// Replays a recording (opened with open_recording); returns when done or when stop is set.

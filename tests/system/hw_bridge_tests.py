@@ -685,6 +685,10 @@ def test_thymio_calibration(r):
         playground, ports, _ = start_playground(exe, tmp)
         helpers.append(playground)
         AsebaObserver(ports[2]).close()  # served: up
+        # The playground drops a client a moment after it closes: a client that connects at once
+        # (and the D-Bus query below made that likelier on a quiet machine) got its connection reset
+        # or no answer at all, 4 of 4 times; 0.5 s later it was served (2 of 2).
+        time.sleep(1.0)
         poses = TruePoses(address)
         robot = poses.nearest(62, 16)  # the arena's third Thymio, on ports[2]
         results = []

@@ -351,7 +351,9 @@ def test_truncated_recording_is_refused(r):
         check(m, f"replay --allow-partial says nothing of what it recovered: {err!r}")
         got = int(m.group(1))
         rep = re.search(r"(\d+) messages on \d+ topics republished", err)
-        check(rep and int(rep.group(1)) == got, f"recovered {got}, republished: {err!r}")
+        off_bus = re.search(r"(\d+) messages of \d+ channels that are not bus topics", err)
+        check(rep and int(rep.group(1)) + (int(off_bus.group(1)) if off_bus else 0) == got,
+              f"recovered {got}, republished (and not on the bus): {err!r}")
         # Fewer messages than the whole file, and not reaching its end.
         whole = re.search(r"(\d+) messages on", r.run([r.exe("levyswarm"), "replay", rec, "--domain", d, "--rate", "0",
                                                         "--wait-for-readers", "0"], timeout=120)[2])

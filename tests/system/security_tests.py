@@ -153,7 +153,8 @@ def test_keys_and_least_privilege(r):
             check("rt/swarm/beacons" not in grants(name)[0], f"{name} may publish beacon state")
         # Bad use: one clear line each.
         rc, _, err = keys(r, "add", ks, "robot_9", check_rc=False)
-        check(rc == 1 and "unknown participant 'robot_9'" in err and err.strip().count("\n") == 0, err)
+        # A name that is not a participant's is bad input: exit 2, like every main (process::run_main).
+        check(rc == 2 and "unknown participant 'robot_9'" in err and err.strip().count("\n") == 0, err)
         rc, _, err = keys(r, "init", ks, check_rc=False)
         check(rc == 1 and "already holds a CA" in err and err.strip().count("\n") == 0, err)
         rc, _, err = keys(r, "add", os.path.join(d, "nowhere"), "world", check_rc=False)

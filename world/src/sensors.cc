@@ -165,6 +165,9 @@ void grow(std::vector<double>& v, size_t n) {
   if (v.size() < n) v.resize(n);
 }
 
+// One function on purpose (~210 lines, the hottest loop of a run): one grid scan serves the
+// neighbours and the IR hits on robots, one gathering of nearby statics serves both lines of
+// sight and the rays; split, each part would redo them or take them all as arguments.
 void sense_one(const Scenario& sc, const WorldState& state, const internal::Physics& ph,
                const BeaconSet& beacons, const IrLayout& layout, const CellGrid& grid, int i,
                Scratch& s, SensorFrame& out) {

@@ -194,43 +194,32 @@ class Service {
 
  private:
   void take_claims(dds::DataReader* r) {
-    levyswarm_msgs::msg::Claim c;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
-        ++stats_.other_run;
-        continue;
-      }
+    // Another run's brain or world on this domain is counted, never judged.
+    stats_.other_run += session_->take<levyswarm_msgs::msg::ClaimPubSubType>(
+        r, [this](const levyswarm_msgs::msg::Claim& c) {
       levyswarm_msgs::msg::ClaimAck ack;
       ack.robot_id(c.robot_id());
       ack.target_id(c.target_id());
       ack.step(c.step());
       acks_.write(ack);
       // A brain's claim history is replayed to a restarted beacon: those were judged already.
-      if (restored_ && c.step() <= restored_step_) continue;
+      if (restored_ && c.step() <= restored_step_) return;
       // So is it when a link comes back after the participants lost each other (transient
       // local): a claim heard before is a copy, not a late claim.
-      if (!heard_.insert({c.robot_id(), c.target_id(), c.step()}).second) continue;
+      if (!heard_.insert({c.robot_id(), c.target_id(), c.step()}).second) return;
       ++stats_.claims;
       if (closed_any_ && c.step() <= closed_step_) {
         ++stats_.late;  // its step is judged already; accepting it now would change history
         ++stats_.rejected;
-        continue;
+        return;
       }
       pending_[c.step()].push_back({c.robot_id(), c.target_id()});
-    }
+    });
   }
 
   void take_truth(dds::DataReader* r) {
-    levyswarm_msgs::msg::GroundTruth g;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&g, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
-        ++stats_.other_run;
-        continue;
-      }
+    stats_.other_run += session_->take<levyswarm_msgs::msg::GroundTruthPubSubType>(
+        r, [this](const levyswarm_msgs::msg::GroundTruth& g) {
       StepTruth t;
       t.time_s = g.time();
       for (const auto& b : g.bodies()) {
@@ -239,18 +228,12 @@ class Service {
         t.bodies[b.id()] = {b.x(), b.y(), b.z()};
       }
       truth_by_step_[g.step()] = std::move(t);
-    }
+    });
   }
 
   void take_clock(dds::DataReader* r) {
-    rosgraph_msgs::msg::Clock c;
-    dds::SampleInfo info;
-    while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (others_.from_other_run(info)) {  // another run's brain or world on this domain
-        ++stats_.other_run;
-        continue;
-      }
+    stats_.other_run += session_->take<rosgraph_msgs::msg::ClockPubSubType>(
+        r, [this](const rosgraph_msgs::msg::Clock& c) {
       const int64_t ns = bus::stamp_ns(c.clock());
       if (ns > 0) clock_step_ = std::max<uint64_t>(clock_step_, static_cast<uint64_t>(ns / dt_ns_));
       // A file whose last judged step the world has not reached is from an earlier run.
@@ -261,7 +244,7 @@ class Service {
         done_ = true;
         cv_.notify_all();
       }
-    }
+    });
   }
 
   void take_status(dds::DataReader* r) {

@@ -55,6 +55,24 @@ class Session {
                                                 OnData::Fn on_data) {
     return participant_.subscribe<PubSubType>(topic, qos_profile, std::move(on_data));
   }
+  /// Takes every sample waiting on reader (a reader of PubSubType's topic): fn(message) for each
+  /// valid sample of this run, in order; another run's samples are dropped and their count
+  /// returned. Call it from that reader's listener (Participant::subscribe), its only taker.
+  template <class PubSubType, class Fn>
+  uint64_t take(eprosima::fastdds::dds::DataReader* reader, Fn&& fn) {
+    typename PubSubType::type m;
+    eprosima::fastdds::dds::SampleInfo info;
+    uint64_t other_run = 0;
+    while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (filter_.from_other_run(info)) {
+        ++other_run;
+        continue;
+      }
+      fn(static_cast<const typename PubSubType::type&>(m));
+    }
+    return other_run;
+  }
   /// Whether a sample comes from a participant of another run (never to be acted on).
   bool from_other_run(const eprosima::fastdds::dds::SampleInfo& info) { return filter_.from_other_run(info); }
   /// Takes the status samples waiting on reader (rt/swarm/status) and judges them for this

@@ -6,6 +6,7 @@ add_library(levyswarm_cli STATIC
   src/launcher.cc
   src/observe_command.cc
   src/picture.cc
+  src/playback.cc
   src/run_command.cc
   src/sample_steps.cc
 )

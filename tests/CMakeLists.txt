@@ -22,6 +22,20 @@ add_library(levyswarm_test_support STATIC
 target_include_directories(levyswarm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 levyswarm_warnings(levyswarm_test_support)
 
+# The link emulator of the multi-host tests: delay, jitter, loss, reordering and a rate limit per
+# direction without sch_netem, on iptables' NFQUEUE target (Debian's libnetfilter-queue-dev; without
+# it the emulator is not built and its test is skipped).
+add_library(levyswarm_link_model STATIC support/link_emulator/link_model.cc)
+target_include_directories(levyswarm_link_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support/link_emulator)
+target_compile_features(levyswarm_link_model PUBLIC cxx_std_20)
+levyswarm_warnings(levyswarm_link_model)
+pkg_check_modules(NETFILTER_QUEUE IMPORTED_TARGET libnetfilter_queue)
+if(NETFILTER_QUEUE_FOUND)
+  add_executable(levyswarm-link-emulator support/link_emulator/link_emulator_main.cc)
+  target_link_libraries(levyswarm-link-emulator PRIVATE levyswarm_link_model PkgConfig::NETFILTER_QUEUE CLI11::CLI11)
+  levyswarm_warnings(levyswarm-link-emulator)
+endif()
+
 add_subdirectory(unit/agents)
 add_subdirectory(unit/codec)
 add_subdirectory(unit/config)
@@ -33,6 +47,7 @@ add_subdirectory(unit/experiment)
 add_subdirectory(unit/record)
 add_subdirectory(unit/view)
 add_subdirectory(unit/hw_bridge)
+add_subdirectory(unit/support)
 add_subdirectory(system)
 add_subdirectory(docs)
 

@@ -21,6 +21,7 @@ packages=(
 test_packages=(
   python3-statsmodels  # the survival statistics check (tests/unit/experiment/survival_statsmodels_test.py)
   iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
+  iptables libnetfilter-queue-dev  # the link emulator's NFQUEUE (tests/support/link_emulator)
   debootstrap  # the compose rigs' local base image (tests/system/docker_rig_test.py)
   nodejs chromium  # the recording and browser tests (tests/js, tests/system/observe.cmake)
   aseba  # hw_bridge tests: asebaplayground's Thymios; node-mavlink (tests/system/mavlink) uses nodejs

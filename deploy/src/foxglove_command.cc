@@ -1,5 +1,7 @@
 #include "foxglove_command.h"
 
+#include "playback.h"
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -51,17 +53,6 @@ CLI::App* add_foxglove(CLI::App& app, FoxgloveOptions& o) {
   return sub;
 }
 
-namespace {
-
-bool wait_or_stop(const std::atomic<bool>& stop, double duration_s, Clock::time_point start) {
-  if (stop) return true;
-  if (duration_s > 0 && Clock::now() - start > std::chrono::duration<double>(duration_s)) return true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  return false;
-}
-
-}  // namespace
-
 int run_foxglove_command(const FoxgloveOptions& o, const std::atomic<bool>& stop) try {
   const char* who = "levyswarm foxglove";
   view::foxglove::ServerOptions so;
@@ -78,23 +69,10 @@ int run_foxglove_command(const FoxgloveOptions& o, const std::atomic<bool>& stop
     view::foxglove::Server server(so);
     std::fprintf(stderr, "%s: %s on ws://%s:%d (playing starts when the first client connects)\n", who,
                  o.recording.c_str(), o.host.c_str(), server.port());
-    std::atomic<bool> done{false}, halt{false};
-    std::string error;
-    std::thread player([&] {
-      try {
-        view::foxglove::serve_recording(*opened.reader, server, {o.rate}, halt);
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      done = true;
-    });
     // At the end the server stays up (the clients keep what they have) until Ctrl-C.
-    while (!wait_or_stop(stop, o.duration_s, start)) {
-      if (done && !error.empty()) break;
-    }
-    halt = true;
-    player.join();
-    if (!error.empty()) throw std::runtime_error(error);
+    play_until_stopped(stop, o.duration_s, start, [&](const std::atomic<bool>& halt) {
+      view::foxglove::serve_recording(*opened.reader, server, {o.rate}, halt);
+    });
     return stop ? bus::kExitInterrupted : bus::kExitOk;
   }
   bus::BusOptions bo = o.bus;

@@ -1,5 +1,7 @@
 #include "observe_command.h"
 
+#include "playback.h"
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -53,17 +55,6 @@ CLI::App* add_view(CLI::App& app, ViewOptions& o) {
   return sub;
 }
 
-namespace {
-
-bool wait_or_stop(const std::atomic<bool>& stop, double duration_s, Clock::time_point start) {
-  if (stop) return true;
-  if (duration_s > 0 && Clock::now() - start > std::chrono::duration<double>(duration_s)) return true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  return false;
-}
-
-}  // namespace
-
 // Opens a recording for view or replay, printing what a partial one holds; a bad or refused file
 // is a bad input file: exit code 2, as for a bad scenario (docs/exit-codes.md).
 std::unique_ptr<record::McapReader> open_for(const std::string& file, bool allow_partial, const char* who) {
@@ -82,25 +73,12 @@ int run_view_command(const ViewOptions& o, const std::atomic<bool>& stop) try {
     view::ViewPublisher publisher(model, wo, std::filesystem::path(o.recording).filename().string(), false);
     std::fprintf(stderr, "levyswarm view: %s on %s (playing starts when the first page connects)\n",
                  o.recording.c_str(), publisher.url().c_str());
-    std::atomic<bool> done{false}, halt{false};  // halt: Ctrl-C or --duration
-    std::string error;
-    std::thread player([&] {
-      try {
-        // From its start for the first page, not from wherever it got to before anyone looked.
-        while (!halt && publisher.connections() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        view::play_recording(*reader, model, {o.rate, o.loop}, halt);
-      } catch (const std::exception& e) {
-        error = e.what();
-      }
-      done = true;
-    });
     // At the end of the recording its last frame stays on the page until Ctrl-C.
-    while (!wait_or_stop(stop, o.duration_s, start)) {
-      if (done && !error.empty()) break;
-    }
-    halt = true;
-    player.join();
-    if (!error.empty()) throw std::runtime_error(error);
+    play_until_stopped(stop, o.duration_s, start, [&](const std::atomic<bool>& halt) {
+      // From its start for the first page, not from wherever it got to before anyone looked.
+      while (!halt && publisher.connections() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      view::play_recording(*reader, model, {o.rate, o.loop}, halt);
+    });
     return stop ? bus::kExitInterrupted : bus::kExitOk;
   }
   bus::BusOptions bo = o.bus;

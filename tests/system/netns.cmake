@@ -14,3 +14,10 @@ add_test(NAME system.compose_files_are_valid
                  ${PROJECT_SOURCE_DIR}/deploy)
 set_tests_properties(system.compose_files_are_valid PROPERTIES
   LABELS system TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# The link emulator measured from outside (tests/system/link_emulator_test.sh): its own two
+# namespaces, no DDS; "quiet", since it measures round trips to the millisecond.
+add_test(NAME system.link_emulator_measured
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/link_emulator_test.sh --bin ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(system.link_emulator_measured PROPERTIES
+  LABELS system RESOURCE_LOCK quiet TIMEOUT 300 SKIP_RETURN_CODE 77)

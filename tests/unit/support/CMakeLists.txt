@@ -1,0 +1,1 @@
+levyswarm_add_test(NAME link_model_test SOURCES link_model_test.cc LIBS levyswarm_link_model)

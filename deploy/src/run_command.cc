@@ -194,6 +194,8 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
                 << (secure ? "; secure discovery misses now and then (docs/security.md)" : "")
                 << "\n";
   } catch (...) {
+    std::error_code ignored;  // a failed run draws no picture: its scene file goes
+    if (!l.scene_file.empty()) std::filesystem::remove(l.scene_file, ignored);
     // A failed run's recording is finished too: it shows what went wrong.
     if (observer) {
       try {

@@ -16,8 +16,9 @@ set_tests_properties(system.compose_files_are_valid PROPERTIES
   LABELS system TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # The link emulator measured from outside (tests/system/link_emulator_test.sh): its own two
-# namespaces, no DDS; "quiet", since it measures round trips to the millisecond.
+# namespaces, no DDS of its own; it holds "dds" and "quiet" so that no swarm loads the machine while
+# it measures round trips to the millisecond.
 add_test(NAME system.link_emulator_measured
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/link_emulator_test.sh --bin ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(system.link_emulator_measured PROPERTIES
-  LABELS system RESOURCE_LOCK quiet TIMEOUT 300 SKIP_RETURN_CODE 77)
+  LABELS system RESOURCE_LOCK "dds;quiet" TIMEOUT 300 SKIP_RETURN_CODE 77)

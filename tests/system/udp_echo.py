@@ -57,7 +57,10 @@ def probe(host, port, n, interval_ms, size):
     done.set()
     t.join()
     values = sorted(rtts.values())
-    reordered = sum(1 for i in range(1, len(order)) if order[i] < max(order[:i]))
+    reordered, latest = 0, -1
+    for seq in order:
+        reordered += seq < latest
+        latest = max(latest, seq)
     q = lambda p: values[min(len(values) - 1, int(p * (len(values) - 1)))] if values else None
     print(json.dumps({"sent": n, "received": len(values), "rtt_ms": {"median": q(0.5), "p99": q(0.99),
                       "max": values[-1] if values else None}, "reordered": reordered,

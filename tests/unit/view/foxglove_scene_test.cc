@@ -1,8 +1,6 @@
 #include <cmath>
 #include <vector>
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -12,21 +10,14 @@
 #include "levyswarm_msgs/msg/GroundTruth.h"
 #include "levyswarm_msgs/msg/RobotState.h"
 #include "levyswarm/view/foxglove_scene.h"
+#include "cdr_bytes.h"
 
 namespace levyswarm::view::foxglove {
 namespace {
 
 using nlohmann::json;
 
-template <class Msg>
-std::string encode(const Msg& m) {
-  std::vector<char> buf(1 << 16);
-  eprosima::fastcdr::FastBuffer fb(buf.data(), buf.size());
-  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  m.serialize(cdr);
-  return std::string(buf.data(), cdr.getSerializedDataLength());
-}
+using test::encode;
 
 levyswarm_msgs::msg::Arena arena(double depth) {
   levyswarm_msgs::msg::Arena a;

@@ -1,6 +1,3 @@
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,19 +6,12 @@
 #include "levyswarm_msgs/msg/RobotState.h"
 #include "levyswarm_msgs/msg/RunStatus.h"
 #include "levyswarm/view/view_model.h"
+#include "cdr_bytes.h"
 
 namespace levyswarm::view {
 namespace {
 
-template <class Msg>
-std::string encode(const Msg& m) {
-  std::vector<char> buf(1 << 16);
-  eprosima::fastcdr::FastBuffer fb(buf.data(), buf.size());
-  eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  m.serialize(cdr);
-  return std::string(buf.data(), cdr.getSerializedDataLength());
-}
+using test::encode;
 
 TEST(ViewModel, DrawsBodiesWithTheirModesFromCdr) {
   ViewModel dut;

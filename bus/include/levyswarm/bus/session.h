@@ -73,14 +73,11 @@ class Session {
     }
     return other_run;
   }
-  /// Whether a sample comes from a participant of another run (never to be acted on).
-  bool from_other_run(const eprosima::fastdds::dds::SampleInfo& info) { return filter_.from_other_run(info); }
   /// Takes the status samples waiting on reader (rt/swarm/status) and judges them for this
   /// run (take_status); call it from that reader's listener only.
   StatusVerdict take_status(eprosima::fastdds::dds::DataReader& reader) {
     return bus::take_status(reader, run_hash_, own_run_seen_);
   }
-  uint64_t run_hash() const { return run_hash_; }
   const BusOptions& options() const { return options_; }
   Participant& participant() { return participant_; }
 

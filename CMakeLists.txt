@@ -12,6 +12,9 @@ option(LEVYSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LEVYSWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(LEVYSWARM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; bench/fuzz.sh)" OFF)
 
+# The levyswarm Python module links the same static libraries as the executables.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 # Every executable lands in one folder so that the launcher finds its siblings.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
@@ -32,16 +35,29 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 # DDS-Security keystores: signatures checked before Fast DDS reads them (bus/).
 find_package(OpenSSL REQUIRED)
+# The Python module and Python brains (agents/python, deploy/python): Debian's pybind11 and
+# the Debian interpreter (/usr/bin/python3, whose numpy and matplotlib are Debian's), not
+# whichever python3 is first on PATH.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module Development.Embed)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+# The levyswarm package: PYTHONPATH=build/python (docs/python.md).
+set(LEVYSWARM_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 
 add_subdirectory(idl)
 add_subdirectory(bus)
 add_subdirectory(agents)
+add_subdirectory(agents/python)
 add_subdirectory(world)
 add_subdirectory(config)
 add_subdirectory(sim)
 add_subdirectory(process)
 add_subdirectory(experiment)
 add_subdirectory(deploy)
+add_subdirectory(deploy/python)
 # The processes on the bus, each beside the pure library it hosts.
 add_subdirectory(world/node)
 add_subdirectory(world/beacon/node)

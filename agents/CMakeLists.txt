@@ -19,6 +19,7 @@ target_include_directories(levyswarm_sensor_frame INTERFACE ${CMAKE_CURRENT_SOUR
 # The pure controller: no DDS, Bullet or yaml-cpp (STYLE.md, item 1).
 add_library(levyswarm_agents STATIC
   src/auto_exponent.cc
+  src/brain.cc
   src/controller.cc
   src/potential_field.cc
   src/presets.cc

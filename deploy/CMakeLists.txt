@@ -14,6 +14,7 @@ add_library(levyswarm::cli ALIAS levyswarm_cli)
 target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(levyswarm_cli
   PUBLIC levyswarm::sim levyswarm::process levyswarm::bus CLI11::CLI11
+         levyswarm::python_brain pybind11::embed  # a Python brain in `run --embedded`
   PRIVATE nlohmann_json::nlohmann_json levyswarm::view levyswarm::foxglove)
 target_compile_definitions(levyswarm_cli PRIVATE LEVYSWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                               LEVYSWARM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
@@ -22,6 +23,7 @@ levyswarm_warnings(levyswarm_cli)
 # The one front door: `levyswarm <subcommand>`.
 add_executable(levyswarm src/main.cc)
 target_link_libraries(levyswarm PRIVATE levyswarm::cli)
+add_dependencies(levyswarm levyswarm_py_brain levyswarm_py_package)
 levyswarm_warnings(levyswarm)
 
 # The experiment runner and `reproduce` drive the launcher (distributed trials), so they stay with

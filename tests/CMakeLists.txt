@@ -51,6 +51,12 @@ add_subdirectory(unit/support)
 add_subdirectory(system)
 add_subdirectory(docs)
 
+# The levyswarm Python module and Python brains embedded (issue 27), with Debian's pytest.
+add_test(NAME python.module
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.module PROPERTIES LABELS unit TIMEOUT 900
+                     ENVIRONMENT "PYTHONPATH=${LEVYSWARM_PYTHON_DIR};LEVYSWARM_BIN=${PROJECT_BINARY_DIR}/bin")
+
 # Dependencies point down only, and no folder reaches into another's src/ (DESIGN.md).
 add_test(NAME layering_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})

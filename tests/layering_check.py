@@ -21,6 +21,7 @@ LAYERS = [
     ("idl/", 0, "messages"),
     ("bus/", 0, "bus"),
     ("agents/node/", 4, "process"),
+    ("agents/python/", 4, "Python brains' host"),
     ("agents/", 1, "pure core"),
     ("world/beacon/node/", 4, "process"),
     ("world/node/", 4, "process"),
@@ -45,6 +46,8 @@ CONFINED = [
     (re.compile(r'^\s*#\s*include\s+"[^"]*PubSubTypes\.h"', re.M), FAST_DDS_ROOMS, "Fast DDS type support"),
     (re.compile(r'^\s*#\s*include\s+[<"](?:btBullet\w*\.h|BulletCollision/|BulletDynamics/|LinearMath/)[^>"]*[>"]', re.M),
      ("world/src/",), "a Bullet header"),
+    (re.compile(r'^\s*#\s*include\s+[<"](?:pybind11/[^>"]+|Python\.h)[>"]', re.M),
+     ("agents/python/", "deploy/python/"), "a pybind11 or Python header"),
 ]
 # What a process must not link, directly or through the libraries it links.
 MUST_NOT_LINK = {"levyswarm-agent": ("PkgConfig::BULLET", "levyswarm::world", "levyswarm_world", "levyswarm::sim")}

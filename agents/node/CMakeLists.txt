@@ -6,5 +6,8 @@ target_link_libraries(levyswarm_agent_node PUBLIC levyswarm::agents levyswarm::b
 levyswarm_warnings(levyswarm_agent_node)
 
 add_executable(levyswarm-agent agent_main.cc)
-target_link_libraries(levyswarm-agent PRIVATE levyswarm::agent_node levyswarm::result levyswarm::process)
+target_link_libraries(levyswarm-agent PRIVATE levyswarm::agent_node levyswarm::result levyswarm::process
+                                              levyswarm::python_brain pybind11::embed)
+# A Python brain imports levyswarm._brain from the build's python folder.
+add_dependencies(levyswarm-agent levyswarm_py_brain levyswarm_py_package)
 levyswarm_warnings(levyswarm-agent)

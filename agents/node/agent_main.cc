@@ -19,6 +19,7 @@
 #include "levyswarm/process/command_line.h"
 #include "levyswarm/process/process_flags.h"
 #include "levyswarm/process/run_main.h"
+#include "levyswarm/python/brain_host.h"
 
 int main(int argc, char** argv) {
   using namespace levyswarm;
@@ -40,6 +41,12 @@ int main(int argc, char** argv) {
   process::add_override_flags(app, overrides);
   process::add_bus_flags(app, options.bus);
   app.add_flag("-q,--quiet", quiet, "no log on stderr");
+  double step_deadline_s = 5.0;
+  app.add_option("--step-deadline", step_deadline_s,
+                 "wall seconds a Python brain's step may take before the brain fails (the world's "
+                 "deadline for an answer)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   std::string counters_file;
   app.add_option("--counters", counters_file,
                  "at the end, write each hosted robot's controller counters and time in each "
@@ -56,8 +63,11 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("robot " + std::to_string(r) + " does not exist: the run has " +
                                     std::to_string(run.scenario.robot_count) + " robots");
     options.seed = run.seed;
-    const auto stats =
-        agent_node::run_agents(config::controller_for(run), config::run_hash(run), options, stop);
+    // The brains' host outlives them: run_agents destroys them before it returns.
+    python::BrainHost host(run.brain, config::controller_for(run),
+                           {step_deadline_s, python::package_dir_beside_executable()});
+    host.release_interpreter();  // the bus's threads run the brains
+    const auto stats = agent_node::run_agents(host.factory(), config::run_hash(run), options, stop);
     if (!quiet)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu frames answered, %llu claims%s\n", who.c_str(),
                    static_cast<unsigned long long>(stats.frames),
@@ -67,7 +77,10 @@ int main(int argc, char** argv) {
       nlohmann::ordered_json robots = nlohmann::ordered_json::array();
       for (const auto& [robot, counters] : stats.controller)
         robots.push_back({{"id", robot}, {"counters", sim::counters_json(counters)}});
-      sim::write_file_atomically(counters_file, sim::json_text(nlohmann::ordered_json{{"robots", robots}}) + "\n");
+      nlohmann::ordered_json faults = nlohmann::ordered_json::array();
+      for (const auto& f : stats.faults) faults.push_back({{"id", f.id}, {"step", f.step}, {"error", f.error}});
+      sim::write_file_atomically(counters_file,
+                                 sim::json_text(nlohmann::ordered_json{{"robots", robots}, {"brain_faults", faults}}) + "\n");
     }
     if (stats.other_run)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu frames and acks of another run on this domain ignored\n",

@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include <chrono>
+#include <cstdio>
+#include <limits>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -35,8 +37,8 @@ namespace {
 struct Brain {
   int32_t id = -1;
   std::string frame_id;  ///< "robot_<id>", built once
-  agents::ControllerState state;
-  Rng rng{0};
+  std::unique_ptr<agents::Brain> brain;
+  bool dead = false;     ///< the brain failed: every frame from then on is refused
   bus::Publisher<geometry_msgs::msg::TwistStampedPubSubType> cmd;
   bus::Publisher<levyswarm_msgs::msg::RobotStatePubSubType> state_writer;  ///< rt/robot_<id>/state, for viewers
   int published_mode = -1;                  ///< the mode last written there; -1: none yet
@@ -57,7 +59,7 @@ struct Brain {
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  Node(const agents::ControllerParams& p, uint64_t run_hash) : controller_(p), others_(run_hash) {}
+  explicit Node(uint64_t run_hash) : others_(run_hash) {}
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
@@ -153,9 +155,11 @@ class Node {
   AgentStats stats() {
     std::lock_guard lock(mutex_);
     AgentStats out = stats_;
-    for (const auto& b : brains_) out.controller.emplace_back(b->id, b->state.counters);
+    for (const auto& b : brains_)
+      if (const auto* c = b->brain->counters()) out.controller.emplace_back(b->id, *c);
     std::sort(out.controller.begin(), out.controller.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(out.faults.begin(), out.faults.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
     return out;
   }
 
@@ -178,7 +182,19 @@ class Node {
     }
     ++stats_.frames;
     codec::from_msg(m, frame_);
-    const agents::MotionCommand c = controller_.step(b.state, frame_, frame_.dt_s, b.rng);
+    agents::MotionCommand c;
+    if (!b.dead) {
+      try {
+        c = b.brain->step(frame_, frame_.dt_s);
+      } catch (const agents::BrainFault& e) {
+        b.dead = true;
+        stats_.faults.push_back({b.id, m.step(), e.what()});
+        std::fprintf(stderr, "levyswarm-agent: %s; robot %d is held still from now on\n", e.what(), b.id);
+      }
+    }
+    // A dead brain's answer is one the world refuses at once (bus::check_command): held now,
+    // not after the step deadline.
+    if (b.dead) c = agents::MotionCommand{{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, false}, {}};
     geometry_msgs::msg::TwistStamped t;
     codec::to_msg(c, m.header().stamp(), b.frame_id, t);
     if (c.claim_target) {
@@ -207,7 +223,7 @@ class Node {
   // that), and only when it changed (transient local keeps the latest for late joiners); a
   // write per step cost every agent a serialisation and a reliable-history insert.
   void publish_mode(Brain& b, const levyswarm_msgs::msg::Sensors& m) {
-    const int mode = static_cast<int>(b.state.mode);
+    const int mode = static_cast<int>(b.brain->mode());
     if (mode == b.published_mode) return;
     b.published_mode = mode;
     state_msg_.header().stamp(m.header().stamp());
@@ -218,7 +234,6 @@ class Node {
     b.state_writer.write(state_msg_);
   }
 
-  const agents::Controller controller_;  // the walk's geometry chosen once, for every robot here
   bus::OtherRuns others_;  // the participant's discovery listener
   std::mutex mutex_;
   std::condition_variable cv_;
@@ -237,12 +252,12 @@ class Node {
 
 }  // namespace
 
-AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
+AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
                       const AgentNodeOptions& o, const std::atomic<bool>& stop) {
   if (o.robot_ids.empty()) throw std::runtime_error("no robot ids to host");
   // The node outlives the session: DDS threads may call its listener until then. The world
   // tells this run's brains from another's by the run hash the session announces.
-  Node node(params, run_hash);
+  Node node(run_hash);
   bus::Session session(o.bus, bus::identity_of(bus::Role::kAgent, o.robot_ids.front(), o.robot_ids.back()),
                        run_hash, node.others());
   node.attach(session);
@@ -255,7 +270,7 @@ AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
     auto b = std::make_unique<Brain>();
     b->id = id;
     b->frame_id = "robot_" + std::to_string(id);
-    b->rng = Rng::for_robot(o.seed, static_cast<uint32_t>(id));
+    b->brain = brains(id, o.seed);
     b->cmd = session.publish<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id), "lockstep");
     b->state_writer = session.publish<levyswarm_msgs::msg::RobotStatePubSubType>(bus::robot_state_topic(id), "state");
     Brain& brain = node.add(std::move(b));

@@ -6,9 +6,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "levyswarm/agents/brain.h"
 #include "levyswarm/agents/controller.h"
 #include "levyswarm/bus/participant.h"
 
@@ -34,13 +36,23 @@ struct AgentStats {
   uint64_t ack_timeouts = 0;
   uint64_t superseded = 0;        ///< held commands dropped for a newer frame (real-time bodies)
   uint64_t other_run = 0;         ///< frames and acks from another run's processes, ignored
-  /// Each hosted robot's controller counters at the end, by ascending robot id.
+  /// Each hosted robot's controller counters at the end, by ascending robot id (none for a
+  /// brain that keeps none).
   std::vector<std::pair<int32_t, agents::ControllerCounters>> controller;
+  /// Each hosted robot whose brain failed: (robot id, step, the fault's one line), by id.
+  struct Fault {
+    int32_t id = -1;
+    uint64_t step = 0;
+    std::string error;
+  };
+  std::vector<Fault> faults;
 };
 
 /// Serves until the world reports the run finished or failed, or stop is set. Throws
-/// std::runtime_error when the world runs another configuration (run_hash differs).
-AgentStats run_agents(const agents::ControllerParams& params, uint64_t run_hash,
+/// std::runtime_error when the world runs another configuration (run_hash differs). A brain
+/// that fails (agents::BrainFault) is logged once on stderr; its frames are then answered with
+/// a command the world refuses, so that its robot is held at once rather than waited for.
+AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
                       const AgentNodeOptions& options, const std::atomic<bool>& stop);
 
 }  // namespace levyswarm::agent_node

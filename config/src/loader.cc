@@ -503,6 +503,11 @@ uint64_t run_hash(const RunConfig& run) {
     add(hash_name(s.key));
     add(hash_name(s.value));
   }
+  // Only with a brain given: every run without one keeps its hash.
+  if (!run.brain.empty()) {
+    add(hash_name(run.brain));
+    add(run.brain_file_hash);
+  }
   return h;
 }
 

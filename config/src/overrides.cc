@@ -1,6 +1,11 @@
 #include "levyswarm/config/overrides.h"
 
+#include <cctype>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "levyswarm/agents/rng.h"
 
 namespace levyswarm::config {
 
@@ -22,7 +27,28 @@ std::vector<std::string> RunOverrides::as_args() const {
   if (control_period_steps)
     a.insert(a.end(), {"--control-period", std::to_string(*control_period_steps)});
   for (const std::string& s : sets) a.insert(a.end(), {"--set", s});
+  if (brain) a.insert(a.end(), {"--brain", *brain});
   return a;
+}
+
+PythonBrainSpec parse_python_brain(const std::string& spec) {
+  const std::string form = "--brain '" + spec + "': expected python:FILE.py:CLASS";
+  const std::string prefix = "python:";
+  if (spec.rfind(prefix, 0) != 0) throw ConfigError(form + " (the only kind of brain besides the built-in one)");
+  const auto colon = spec.rfind(':');
+  PythonBrainSpec out{spec.substr(prefix.size(), colon - prefix.size()), spec.substr(colon + 1)};
+  if (colon < prefix.size() || out.file.empty()) throw ConfigError(form);
+  const auto is_identifier = [](const std::string& n) {
+    if (n.empty() || std::isdigit(static_cast<unsigned char>(n[0]))) return false;
+    for (char c : n)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+    return true;
+  };
+  if (!is_identifier(out.class_name))
+    throw ConfigError(form + " ('" + out.class_name + "' is not a Python class name)");
+  std::ifstream in(out.file);
+  if (!in) throw ConfigError("--brain: cannot read " + out.file);
+  return out;
 }
 
 RunConfig resolve_run_config(const std::string& file, const RunOverrides& o) {
@@ -35,6 +61,14 @@ RunConfig resolve_run_config(const std::string& file, const RunOverrides& o) {
   if (o.strategy) run.strategy = agents::strategy_from_string(*o.strategy);
   if (o.max_time_s) run.scenario.max_time_s = *o.max_time_s;
   if (o.control_period_steps) run.control_period_steps = *o.control_period_steps;
+  if (o.brain && !o.brain->empty()) {
+    const PythonBrainSpec spec = parse_python_brain(*o.brain);
+    std::ifstream in(spec.file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    run.brain = *o.brain;
+    run.brain_file_hash = hash_name(text.str());
+  }
   try {
     validate(run);
   } catch (const ConfigError& e) {

@@ -16,9 +16,11 @@ packages=(
   libssl-dev openssl
   libasio-dev libwebsocketpp-dev  # the live view's web server (view/)
   python3-matplotlib python3-numpy python3-scipy  # run --picture, the experiments' figures
+  pybind11-dev python3-dev  # the levyswarm Python module and Python brains (docs/python.md)
 )
 # What only the tests use (deploy/test sets LEVYSWARM_TEST_PACKAGES=1).
 test_packages=(
+  python3-pytest  # the Python module's tests (tests/python)
   python3-statsmodels  # the survival statistics check (tests/unit/experiment/survival_statsmodels_test.py)
   iproute2 nftables docker-compose  # the multi-host tests (tests/system/netns.cmake)
   iptables libnetfilter-queue-dev  # the link emulator's NFQUEUE (tests/support/link_emulator)

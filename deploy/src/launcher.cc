@@ -29,6 +29,7 @@
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/peer_events.h"
 #include "levyswarm/bus/security.h"
+#include "levyswarm/sim/json_text.h"
 #include "levyswarm/sim/trial.h"
 #include "levyswarm/bus/topics.h"
 
@@ -288,11 +289,15 @@ void stop_all(std::vector<Child>& children, int sig, std::chrono::milliseconds g
   }
 }
 
-// The world's result with the counters every agent wrote, summed in robot id order (the
-// embedded run's order); unchanged, with a warning, when a robot's counters are missing.
+// The world's result with what every agent wrote: the paper's controller's counters, summed in
+// robot id order (the embedded run's order), and the brains that failed. Without a robot's
+// counters the line has no "controller" field (a warning says so, unless no brain keeps any: a
+// Python brain's run).
 std::string with_swarm_counters(const std::string& json_line, const std::vector<std::string>& files,
                                 int robots) {
   std::vector<std::optional<agents::ControllerCounters>> by_robot(static_cast<size_t>(robots));
+  nlohmann::ordered_json faults = nlohmann::ordered_json::array();
+  bool any_counters = false;
   try {
     for (const auto& file : files) {
       std::ifstream in(file);
@@ -301,23 +306,39 @@ std::string with_swarm_counters(const std::string& json_line, const std::vector<
       for (const auto& r : j.at("robots")) {
         const int id = r.at("id").get<int>();
         if (id >= 0 && id < robots) by_robot[static_cast<size_t>(id)] = sim::counters_from_json(r.at("counters"));
+        any_counters = true;
       }
+      if (j.contains("brain_faults"))
+        for (const auto& f : j.at("brain_faults")) faults.push_back(f);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "levyswarm: the agents' controller counters are unreadable (%s); the "
                          "result has no \"controller\" field\n", e.what());
     return json_line;
   }
+  std::string line = json_line;
+  if (!faults.empty()) {
+    std::sort(faults.begin(), faults.end(),
+              [](const auto& a, const auto& b) { return a.at("id").template get<int>() < b.at("id").template get<int>(); });
+    const auto in = nlohmann::ordered_json::parse(json_line);
+    nlohmann::ordered_json out;
+    for (auto it = in.begin(); it != in.end(); ++it) {
+      out[it.key()] = it.value();
+      if (it.key() == "held_robots") out["brain_faults"] = faults;
+    }
+    line = sim::json_text(out);
+  }
+  if (!any_counters) return line;
   agents::ControllerCounters total;
   for (int id = 0; id < robots; ++id) {
     if (!by_robot[static_cast<size_t>(id)]) {
       std::fprintf(stderr, "levyswarm: robot %d's agent wrote no controller counters; the result "
                            "has no \"controller\" field\n", id);
-      return json_line;
+      return line;
     }
     agents::accumulate(total, *by_robot[static_cast<size_t>(id)]);
   }
-  return sim::with_controller(json_line, total);
+  return sim::with_controller(line, total);
 }
 
 // The argument lists of the run's processes: each its program, then the scenario, the overrides
@@ -519,6 +540,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
       if (first == last) flags = {"--id", std::to_string(first)};
       else flags = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
       if (!o.verbose_agents) flags.push_back("-q");
+      flags.insert(flags.end(), {"--step-deadline", number_arg(o.step_deadline_s)});
       if (counters_dir) {
         counter_files.push_back(std::string(counters_dir) + "/agent-" + std::to_string(first) + ".json");
         flags.insert(flags.end(), {"--counters", counter_files.back()});

@@ -19,6 +19,7 @@
 #include "levyswarm/bus/security.h"
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/sim/recording.h"
+#include "levyswarm/python/brain_host.h"
 #include "picture.h"
 
 namespace levyswarm::cli {
@@ -58,7 +59,8 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->each([&o](const std::string&) { o.discovery_timeout_given = true; })
       ->capture_default_str();
   sub->add_option("--step-deadline", l.step_deadline_s,
-                  "distributed: seconds a robot may take to answer before it is held still")
+                  "seconds a robot may take to answer before it is held still (distributed), and a "
+                  "Python brain's step before the brain fails")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("--verbose-agents", l.verbose_agents, "distributed: every agent logs its summary");
@@ -126,7 +128,14 @@ int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
   sim::RunTrace recorder(o.trajectory_file, scene.string(), world::init_state(trial.scenario));
 
   ProgressLine progress(!o.launch.quiet);
+  // A Python brain's interpreter lives in this process as long as the run (its brains first).
+  python::BrainHost host(run.brain, trial.controller,
+                         {o.launch.step_deadline_s, python::package_dir_beside_executable()});
   sim::EmbeddedRunOptions opts;
+  opts.brains = host.factory();
+  opts.on_brain_fault = [](const sim::BrainFaultRecord& f) {
+    std::fprintf(stderr, "levyswarm: %s; robot %d is held still from now on\n", f.error.c_str(), f.id);
+  };
   opts.stop_requested = &stop;
   opts.progress_every = 250;
   opts.on_progress = [&](const sim::Progress& p) { progress.update(p); };
@@ -140,7 +149,8 @@ int run_embedded_command(const RunOptions& o, const std::atomic<bool>& stop) {
   recorder.finish(trial, result);
   std::cout << sim::to_json_line(result) << std::endl;
   if (!scene.empty()) draw_picture(scene, o.picture_file);  // after the result: never lost to it
-  return stop ? bus::kExitInterrupted : bus::kExitOk;
+  if (stop) return bus::kExitInterrupted;
+  return result.complete ? bus::kExitOk : bus::kExitIncomplete;  // a failed brain's run, as distributed
 }
 
 }  // namespace
@@ -152,6 +162,14 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
     throw std::runtime_error("--record, --view, --observers and --pace watch the bus: they need the distributed mode (no --embedded)");
   if (o.embedded) return run_embedded_command(o, stop);
   LaunchOptions l = o.launch;
+  {
+    // A Python brain is loaded here once first: a file that cannot load is one line and exit 2,
+    // not one line per agent process and a stopped run.
+    const config::RunConfig run = config::resolve_run_config(l.scenario_file, l.overrides);
+    if (!run.brain.empty())
+      python::BrainHost check(run.brain, config::controller_for(run),
+                              {l.step_deadline_s, python::package_dir_beside_executable()});
+  }
   // Fast DDS 2.9 cannot secure discovery through a Discovery Server (that came with 2.10): a
   // secure run discovers by multicast.
   const bool secure = !bus::resolve_security_dir(l.bus.security_dir).empty();

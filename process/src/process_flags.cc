@@ -28,6 +28,9 @@ void add_override_flags(CLI::App& app, config::RunOverrides& o) {
   app.add_option("--control-period", o.control_period_steps,
                  "physics steps per control step (sensors and commands)")
       ->check(CLI::Range(1, 1000));
+  app.add_option("--brain", o.brain,
+                 "python:FILE.py:CLASS: every robot's brain is that Python class instead of the "
+                 "paper's controller (docs/python.md)");
   app.add_option("--set", o.sets,
                  "KEY=VALUE: set a scenario key (dotted path, e.g. controller.potential_field.k_rep=2; "
                  "VALUE is YAML: 2, cms, [1, 2], {a: 1}) before the file is read; repeatable")

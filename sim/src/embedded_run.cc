@@ -1,8 +1,9 @@
 #include "levyswarm/sim/embedded_run.h"
 
 #include <chrono>
+#include <map>
+#include <memory>
 
-#include "levyswarm/agents/rng.h"
 #include "levyswarm/sim/lockstep.h"
 
 namespace levyswarm::sim {
@@ -12,23 +13,44 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   const int n = core.robots();
   const double control_dt_s = core.control_dt_s();
 
-  std::vector<agents::ControllerState> brains(n);
-  std::vector<Rng> rngs;
-  rngs.reserve(n);
-  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  const agents::BrainFactory make = options.brains ? options.brains : agents::controller_brains(trial.controller);
+  std::vector<std::unique_ptr<agents::Brain>> brains;
+  brains.reserve(n);
+  for (int i = 0; i < n; ++i) brains.push_back(make(i, trial.scenario.seed));
   std::vector<agents::Mode> modes(n, agents::Mode::kCollisionAvoidance);
-  const agents::Controller controller(trial.controller);
+  std::vector<BrainFaultRecord> faults;
+  std::vector<bool> dead(n, false);
+  std::map<int, HeldRobot> held;
+  uint64_t held_steps = 0;
 
   // Every brain answers in this process, in id order; a claim is judged at once, against the
-  // ground truth of the step it was made at.
+  // ground truth of the step it was made at. A dead brain's robot is held, as the world holds
+  // a robot whose command never comes.
   const Lockstep::Decide think = [&](const std::vector<agents::SensorFrame>& frames,
                                      std::vector<agents::BodyCommand>& commands) {
+    const world::WorldState& s = core.state();
     for (int i = 0; i < n; ++i) {
-      const agents::MotionCommand cmd =
-          controller.step(brains[i], frames[i], control_dt_s, rngs[i]);
-      commands[i] = cmd;  // the body command, without the claim
-      modes[i] = brains[i].mode;
-      if (cmd.claim_target) core.claim(i, *cmd.claim_target);
+      if (!dead[i]) {
+        try {
+          const agents::MotionCommand cmd = brains[i]->step(frames[i], control_dt_s);
+          commands[i] = cmd;  // the body command, without the claim
+          modes[i] = brains[i]->mode();
+          if (cmd.claim_target) core.claim(i, *cmd.claim_target);
+          continue;
+        } catch (const agents::BrainFault& e) {
+          dead[i] = true;
+          faults.push_back({i, s.step, e.what()});
+          if (options.on_brain_fault) options.on_brain_fault(faults.back());
+        }
+      }
+      commands[i] = agents::BodyCommand{};
+      commands[i].held = true;
+      auto [it, first] = held.try_emplace(i);
+      if (first) it->second.first_held_s = s.time_s;
+      it->second.id = i;
+      it->second.held_steps += static_cast<uint64_t>(trial.control_period_steps);
+      it->second.last_held_s = s.time_s;
+      held_steps += static_cast<uint64_t>(trial.control_period_steps);
     }
   };
 
@@ -43,9 +65,22 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   const auto wall_end = std::chrono::steady_clock::now();
 
   RunResult r = core.result("embedded", std::chrono::duration<double>(wall_end - wall_start).count());
+  r.held_commands = held_steps;
+  for (const auto& [id, h] : held) r.held_robots.push_back(h);
+  r.brain_faults = faults;
+  if (!faults.empty()) {
+    r.complete = false;
+    r.incomplete_reason = std::to_string(faults.size()) + " brain" + (faults.size() == 1 ? "" : "s") +
+                          " failed, their robots held still (first: " + faults.front().error + ")";
+  }
+  // The paper's controller's counters, summed in id order; none when a brain keeps none.
   agents::ControllerCounters total;
-  for (const auto& b : brains) agents::accumulate(total, b.counters);
-  r.controller = total;
+  bool counted = true;
+  for (const auto& b : brains) {
+    if (const auto* c = b->counters()) agents::accumulate(total, *c);
+    else counted = false;
+  }
+  if (counted) r.controller = total;
   return r;
 }
 

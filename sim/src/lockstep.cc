@@ -40,6 +40,7 @@ RunResult Lockstep::result(std::string mode, double wall_time_s) const {
   r.robots = robots();
   r.targets = static_cast<int>(beacons_.targets().size());
   r.strategy = trial_.strategy;
+  r.brain = trial_.brain;
   r.mode = std::move(mode);
   r.steps = state_.step;
   r.sim_time_s = state_.time_s;

@@ -73,6 +73,7 @@ std::string to_json_line(const RunResult& r) {
   j["robots"] = r.robots;
   j["targets"] = r.targets;
   j["strategy"] = r.strategy;
+  if (!r.brain.empty()) j["brain"] = r.brain;  // only then: the paper's runs keep their line
   j["mode"] = r.mode;
   if (r.interrupted) j["interrupted"] = true;  // only then: a finished run's line is unchanged
   j["all_found"] = r.all_found;
@@ -95,6 +96,11 @@ std::string to_json_line(const RunResult& r) {
     held.push_back({{"id", h.id}, {"held_steps", h.held_steps}, {"first_held_s", time_as_written(h.first_held_s)},
                     {"last_held_s", time_as_written(h.last_held_s)}});
   j["held_robots"] = held;
+  if (!r.brain_faults.empty()) {
+    nlohmann::ordered_json faults = nlohmann::ordered_json::array();
+    for (const auto& f : r.brain_faults) faults.push_back({{"id", f.id}, {"step", f.step}, {"error", f.error}});
+    j["brain_faults"] = faults;
+  }
   j["rejected_commands"] = r.rejected_commands;
   j["claims_accepted"] = r.claims_accepted;
   j["claims_rejected"] = r.claims_rejected;

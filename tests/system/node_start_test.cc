@@ -134,7 +134,7 @@ TEST(AgentNode, StartsAnswersAndStopsWhileFramesPourIn) {
   for (int round = 0; round < kRounds; ++round) {
     std::atomic<bool> stop{false};
     auto agent = std::async(std::launch::async,
-                            [&] { return agent_node::run_agents(agents::ControllerParams{}, 7, o, stop); });
+                            [&] { return agent_node::run_agents(agents::controller_brains(agents::ControllerParams{}), 7, o, stop); });
     const bool answered = heard<geometry_msgs::msg::TwistStamped>(cmd);
     const agent_node::AgentStats s = stop_within_5_s(stop, agent, "run_agents", round);
     ASSERT_TRUE(answered) << "round " << round << ": no command in 10 s";
@@ -202,7 +202,7 @@ TEST(AgentNode, RefusesAnotherConfigurationAndEndsWithTheRun) {
   o.bus = bus_options("");
   o.robot_ids = {0};
   const std::atomic<bool> never{false};
-  auto agent = [&] { return agent_node::run_agents(agents::ControllerParams{}, 7, o, never); };
+  auto agent = [&] { return agent_node::run_agents(agents::controller_brains(agents::ControllerParams{}), 7, o, never); };
   say_status(status, 8, bus::RunPhase::kRunning);
   try {
     ends_within_10_s("an agent told of another configuration", agent);

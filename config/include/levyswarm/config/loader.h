@@ -76,6 +76,11 @@ struct RunConfig {
   uint64_t source_hash = 0;
   /// The --set settings applied to the file's YAML, in order (later ones win).
   std::vector<KeySetting> settings;
+  /// The robots' brain: empty for the paper's controller, or "python:FILE:CLASS" (--brain;
+  /// docs/python.md). The strategy's parameters still reach it.
+  std::string brain;
+  /// Hash of the brain's file text (0 without one): every process runs the same file.
+  uint64_t brain_file_hash = 0;
 };
 
 /// Hash of everything that decides a run (the file's text, its --set settings and every

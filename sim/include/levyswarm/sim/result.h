@@ -32,11 +32,19 @@ struct HeldRobot {
   double last_held_s = 0;    ///< simulated time of the last such step, s
 };
 
+/// A brain that failed (agents::BrainFault): its robot stood still from then on.
+struct BrainFaultRecord {
+  int id = 0;             ///< robot id
+  uint64_t step = 0;      ///< the step whose frame it could not answer
+  std::string error;      ///< the one line of agents::BrainFault
+};
+
 struct RunResult {
   uint64_t seed = 0;
   int robots = 0;
   int targets = 0;
   std::string strategy;
+  std::string brain;         ///< "python:FILE:CLASS"; empty (and not written) for the paper's
   std::string mode;          ///< "embedded" or "distributed"
   bool interrupted = false;  ///< stopped by SIGINT/SIGTERM before its end: not a result
   bool all_found = false;
@@ -46,12 +54,13 @@ struct RunResult {
   double wall_time_s = 0;    ///< wall-clock duration of the step loop (reporting only)
   uint64_t held_commands = 0;  ///< robot-steps held still for a missed deadline or a lost robot
   std::vector<HeldRobot> held_robots;  ///< who was held, by id (empty in a healthy run)
+  std::vector<BrainFaultRecord> brain_faults;  ///< by robot id; written only when not empty
   uint64_t rejected_commands = 0;  ///< commands rejected (non-finite, bad stamp), never applied
   uint64_t claims_accepted = 0;
   uint64_t claims_rejected = 0;
   uint64_t state_hash = 0;   ///< hash of the final world and beacon state
   /// False when a sample the result depends on was lost or came from outside the run (a held or
-  /// refused command, a command for a step never opened); an embedded run is always complete.
+  /// refused command, a command for a step never opened, a brain that failed).
   bool complete = true;
   std::string incomplete_reason;  ///< why not complete, one line; empty when complete
   /// The swarm's controller counters and time in each mode, summed over robots in id order;

@@ -23,6 +23,7 @@ struct Trial {
   agents::ControllerParams controller;
   std::string strategy;
   int control_period_steps = 1;  ///< physics steps per control step
+  std::string brain;  ///< "python:FILE:CLASS", or empty for the paper's controller
 };
 
 /// True when step k is a control step (sensors read, commands given).

@@ -1,0 +1,327 @@
+#include "levyswarm/python/brain_host.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include <pybind11/embed.h>
+#include <pybind11/stl.h>
+
+#include "levyswarm/config/loader.h"
+#include "levyswarm/config/overrides.h"
+
+namespace levyswarm::python {
+
+namespace py = pybind11;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// The first line of a Python object's str(), for one-line messages.
+std::string first_line(const py::handle& h) {
+  std::string s = py::str(h).cast<std::string>();
+  const auto nl = s.find('\n');
+  return nl == std::string::npos ? s : s.substr(0, nl);
+}
+
+}  // namespace
+
+// The interpreter (when this host started it), the brain's class, and the watchdog that raises
+// TimeoutError inside a step that overruns its deadline. Every Python object here is touched
+// with the GIL held.
+// Hidden, as pybind11's own types are (its objects are fields here).
+struct __attribute__((visibility("hidden"))) BrainHost::Impl {
+  bool own_interpreter = false;
+  PyThreadState* released = nullptr;  // the main thread's state while other threads run Python
+  std::string file;                   // as the spec gave it, for messages
+  std::string file_abs;               // to find the brain's frame in a traceback
+  py::object cls;
+  py::object params;  // the dict every reset() gets
+  agents::ControllerParams limits;
+  double deadline_s = 5.0;
+
+  // The running step, as the watchdog sees it: no lock and no wake-up per step (a notify per
+  // step cost two context switches, more than the brain itself).
+  std::atomic<bool> active{false};
+  std::atomic<uint64_t> generation{0};   // of the running step
+  std::atomic<uint64_t> timed_out{0};    // the generation the watchdog interrupted
+  std::atomic<int64_t> started_ns{0};    // steady clock
+  std::atomic<unsigned long> thread_id{0};  // the Python thread running the step
+  std::mutex m;  // quit, for the watchdog's sleep
+  std::condition_variable cv;
+  bool quit = false;
+  std::thread watchdog;
+
+  // "FILE:LINE: Type: message" of a Python error (where()).
+  std::string describe(const py::error_already_set& e) const {
+    const std::string type = py::handle(e.type()).attr("__name__").cast<std::string>();
+    return where(e) + ": " + type + ": " + first_line(e.value());
+  }
+  // "FILE:LINE" of a Python error: the innermost frame in the brain's file, else the innermost
+  // frame, else (a SyntaxError) where the parser stopped.
+  std::string where(const py::error_already_set& e) const {
+    std::string place;
+    try {
+      if (e.trace()) {
+        const py::list frames = py::module_::import("traceback").attr("extract_tb")(e.trace());
+        for (const auto& f : frames) {
+          const std::string fn = f.attr("filename").cast<std::string>();
+          const std::string at = ":" + std::to_string(f.attr("lineno").cast<int>());
+          if (fn == file_abs) place = file + at;
+          else if (place.empty() || place.rfind(file + ":", 0) != 0) place = fn + at;
+        }
+      }
+      if (e.matches(PyExc_SyntaxError)) {
+        const py::object line = e.value().attr("lineno");
+        place = file + ":" + (line.is_none() ? std::string("?") : std::to_string(line.cast<int>()));
+      }
+    } catch (const std::exception&) {
+      // a message without its place is still a message
+    }
+    return place.empty() ? file : place;
+  }
+
+  static int64_t now_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+  }
+  // With the GIL held.
+  void begin_step() {
+    thread_id.store(PyThread_get_thread_ident(), std::memory_order_relaxed);
+    started_ns.store(now_ns(), std::memory_order_relaxed);
+    generation.fetch_add(1, std::memory_order_release);
+    active.store(true, std::memory_order_release);
+  }
+  // True when the step overran (interrupted by the watchdog, or returned late).
+  bool end_step() {
+    active.store(false, std::memory_order_release);
+    return timed_out.load() == generation.load() ||
+           static_cast<double>(now_ns() - started_ns.load()) > deadline_s * 1e9;
+  }
+
+  // Looks at the running step a few times per deadline (at most every 100 ms).
+  void watch() {
+    const auto period = std::chrono::duration<double>(std::min(0.1, deadline_s / 10));
+    std::unique_lock lock(m);
+    while (!cv.wait_for(lock, period, [&] { return quit; })) {
+      const uint64_t g = generation.load(std::memory_order_acquire);
+      if (!active.load() || timed_out.load() == g) continue;
+      if (static_cast<double>(now_ns() - started_ns.load()) <= deadline_s * 1e9) continue;
+      // Overdue: the GIL comes free at the step's next switch interval (a Python loop), or
+      // when its blocking call returns.
+      lock.unlock();
+      const PyGILState_STATE gil = PyGILState_Ensure();
+      if (active.load() && generation.load() == g) {
+        timed_out.store(g);
+        PyThreadState_SetAsyncExc(thread_id.load(), PyExc_TimeoutError);
+      }
+      PyGILState_Release(gil);
+      lock.lock();
+    }
+  }
+};
+
+namespace {
+
+py::dict params_dict(const agents::ControllerParams& p, double deadline_s) {
+  py::dict d;
+  d["speed_mps"] = p.speed_mps;
+  d["max_turn_rate_radps"] = p.max_turn_rate_radps;
+  d["max_vertical_mps"] = p.max_vertical_mps;
+  d["heading_gain_per_s"] = p.heading_gain_per_s;
+  d["three_d"] = p.three_d;
+  d["depth_margin_m"] = p.depth_margin_m;
+  d["ir_angles_rad"] = p.ir_angles_rad;
+  d["ir_threshold_m"] = p.avoidance.ir_threshold_m;
+  d["catch_range_m"] = p.catching.catch_range_m;
+  d["levy_alpha"] = p.steps.alpha;
+  d["step_unit_m"] = p.steps.length_unit_m;
+  d["max_step_m"] = p.steps.max_step_m;
+  d["fixed_step_m"] = p.steps.fixed_step_m;
+  d["step_deadline_s"] = deadline_s;
+  return d;
+}
+
+// The limits a Python command is clamped to: the robot's, as the paper's controller's are
+// (reverse allowed, unlike that controller's walk).
+agents::MotionCommand clamp(agents::MotionCommand c, const agents::ControllerParams& p) {
+  c.linear_mps = std::clamp(c.linear_mps, -p.speed_mps, p.speed_mps);
+  c.angular_radps = std::clamp(c.angular_radps, -p.max_turn_rate_radps, p.max_turn_rate_radps);
+  c.vertical_mps = p.three_d ? std::clamp(c.vertical_mps, -p.max_vertical_mps, p.max_vertical_mps) : 0.0;
+  c.held = false;
+  return c;
+}
+
+class PythonBrain final : public agents::Brain {
+ public:
+  PythonBrain(std::shared_ptr<BrainHost::Impl> host, int32_t id, uint64_t seed)
+      : host_(std::move(host)), who_("robot " + std::to_string(id)) {
+    py::gil_scoped_acquire gil;
+    try {
+      instance_ = host_->cls();
+      // The rng is Python's own object (a copy of the robot's stream): a brain may keep it.
+      instance_.attr("reset")(id, host_->params, py::cast(Rng::for_robot(seed, static_cast<uint32_t>(id))));
+      step_ = instance_.attr("step");
+    } catch (const py::error_already_set& e) {
+      fault_ = who_ + ": " + host_->describe(e) + " (in reset)";
+    }
+  }
+  ~PythonBrain() override {
+    py::gil_scoped_acquire gil;
+    step_ = py::object();
+    instance_ = py::object();
+  }
+
+  agents::MotionCommand step(const agents::SensorFrame& frame, double /*dt_s: frame.dt_s*/) override {
+    if (!fault_.empty()) throw agents::BrainFault(fault_);
+    py::gil_scoped_acquire gil;
+    py::object out;
+    host_->begin_step();
+    try {
+      out = step_(frame);
+    } catch (const py::error_already_set& e) {
+      // Overdue: the TimeoutError the watchdog raised, at the line it interrupted.
+      if (host_->end_step()) fail(host_->where(e) + ": " + late_message(), frame);
+      fail(host_->describe(e), frame);
+    }
+    if (host_->end_step()) fail(step_place() + ": " + late_message(), frame);
+    if (!py::isinstance<agents::MotionCommand>(out))
+      fail(step_place() + ": step returned " + py::type::handle_of(out).attr("__name__").cast<std::string>() +
+               ", expected levyswarm.Command",
+           frame);
+    const auto c = out.cast<agents::MotionCommand>();
+    for (const auto& [name, v] : {std::pair{"linear_mps", c.linear_mps}, std::pair{"angular_radps", c.angular_radps},
+                                  std::pair{"vertical_mps", c.vertical_mps}})
+      if (!std::isfinite(v))
+        fail(step_place() + ": step returned a Command with " + name + " = " + std::to_string(v), frame);
+    return clamp(c, host_->limits);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what, const agents::SensorFrame& frame) {
+    fault_ = who_ + ": " + what + " (at step " + std::to_string(frame.step) + ")";
+    throw agents::BrainFault(fault_);
+  }
+  // FILE:LINE of the brain's step method.
+  std::string step_place() const {
+    try {
+      return host_->file + ":" + std::to_string(step_.attr("__func__").attr("__code__").attr("co_firstlineno").cast<int>());
+    } catch (const std::exception&) {
+      return host_->file;
+    }
+  }
+  std::string late_message() const {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%g", host_->deadline_s);
+    return std::string("step ran past its deadline of ") + buf + " s";
+  }
+
+  std::shared_ptr<BrainHost::Impl> host_;
+  std::string who_;
+  py::object instance_;
+  py::object step_;
+  std::string fault_;  // set once the brain failed: it answers no more
+};
+
+}  // namespace
+
+BrainHost::BrainHost(const std::string& spec, const agents::ControllerParams& params, const BrainHostOptions& o) {
+  if (spec.empty()) {
+    factory_ = agents::controller_brains(params);
+    return;
+  }
+  const config::PythonBrainSpec s = config::parse_python_brain(spec);
+  impl_ = std::make_shared<Impl>();
+  Impl& h = *impl_;
+  h.file = s.file;
+  h.file_abs = std::filesystem::absolute(s.file).lexically_normal().string();
+  h.limits = params;
+  h.deadline_s = o.step_deadline_s;
+  if (!Py_IsInitialized()) {
+    // A Python configuration, not an isolated one: PYTHONPATH counts. No signal handlers: the
+    // process's own SIGINT and SIGTERM stop it.
+    PyConfig config;
+    PyConfig_InitPythonConfig(&config);
+    config.install_signal_handlers = 0;
+    config.parse_argv = 0;
+    py::initialize_interpreter(&config, 0, nullptr, false);
+    h.own_interpreter = true;
+  }
+  {
+    py::gil_scoped_acquire gil;
+    try {
+      py::module_ sys = py::module_::import("sys");
+      py::list path = sys.attr("path");
+      const std::string brain_dir = std::filesystem::path(h.file_abs).parent_path().string();
+      path.insert(0, brain_dir);
+      if (h.own_interpreter && !o.package_dir.empty()) path.insert(0, o.package_dir);
+      py::module_::import("levyswarm._brain");  // the frame, command and rng types
+    } catch (const py::error_already_set& e) {
+      throw config::ConfigError("--brain " + spec + ": cannot import levyswarm._brain (" + first_line(e.value()) +
+                                "); is PYTHONPATH the build's python folder? (docs/python.md)");
+    }
+    try {
+      py::module_ util = py::module_::import("importlib.util");
+      const std::string name = "levyswarm_brain_" + std::filesystem::path(s.file).stem().string();
+      py::object mspec = util.attr("spec_from_file_location")(name, h.file_abs);
+      py::object module = util.attr("module_from_spec")(mspec);
+      py::module_::import("sys").attr("modules")[py::str(name)] = module;
+      mspec.attr("loader").attr("exec_module")(module);
+      if (!py::hasattr(module, s.class_name.c_str()))
+        throw config::ConfigError("--brain " + spec + ": " + s.file + " has no class " + s.class_name);
+      h.cls = module.attr(s.class_name.c_str());
+      for (const char* method : {"reset", "step"})
+        if (!py::hasattr(h.cls, method))
+          throw config::ConfigError("--brain " + spec + ": class " + s.class_name + " has no method " + method +
+                                    " (a brain has reset(robot_id, params, rng) and step(frame))");
+      h.params = params_dict(params, o.step_deadline_s);
+    } catch (const py::error_already_set& e) {
+      throw config::ConfigError("--brain " + spec + ": " + h.describe(e));
+    }
+  }
+  h.watchdog = std::thread([&h] { h.watch(); });
+  auto impl = impl_;
+  factory_ = [impl](int32_t id, uint64_t seed) -> std::unique_ptr<agents::Brain> {
+    return std::make_unique<PythonBrain>(impl, id, seed);
+  };
+}
+
+void BrainHost::release_interpreter() {
+  if (impl_ && impl_->own_interpreter && !impl_->released) impl_->released = PyEval_SaveThread();
+}
+
+BrainHost::~BrainHost() {
+  factory_ = nullptr;  // it holds the host's state too
+  if (!impl_) return;
+  {
+    std::lock_guard lock(impl_->m);
+    impl_->quit = true;
+  }
+  impl_->cv.notify_all();
+  if (impl_->watchdog.joinable()) impl_->watchdog.join();
+  if (impl_->released) PyEval_RestoreThread(impl_->released);
+  const bool own = impl_->own_interpreter;
+  {
+    py::gil_scoped_acquire gil;
+    impl_->cls = py::object();
+    impl_->params = py::object();
+  }
+  impl_.reset();
+  if (own) py::finalize_interpreter();
+}
+
+std::string package_dir_beside_executable() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const auto dir = exe.parent_path().parent_path() / "python";
+  return std::filesystem::is_directory(dir / "levyswarm", ec) ? dir.string() : "";
+}
+
+}  // namespace levyswarm::python

@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""System tests of Python brains on the bus (issue 27): levyswarm-agent embeds the interpreter,
+one per agent process for all its robots; the run gives the embedded JSON, hash included; a
+brain that misbehaves is one line, its robot held and counted, the run incomplete (exit 4)."""
+import json
+import math
+import os
+
+from system_tests import PAPER, ROOT, UNDERWATER, check, comparable, run_main
+
+BRAINS = os.path.join(ROOT, "tests", "python", "brains")
+BALLISTIC = "python:" + os.path.join(ROOT, "examples", "python", "ballistic.py") + ":Ballistic"
+
+
+def brain(name, cls):
+    return f"python:{os.path.join(BRAINS, name)}:{cls}"
+
+
+def test_python_brain_distributed_equals_embedded(r):
+    """The example brain on two seeds (one robot per process, and five per process), and a 3D
+    brain underwater: distributed equals embedded, hash included."""
+    n = 0
+    cases = [(PAPER, BALLISTIC, 1, 60, []), (PAPER, BALLISTIC, 2, 60, ["--robots-per-process", "5"]),
+             (UNDERWATER, brain("three_d.py", "Swimmer"), 1, 30, ["--robots", "4"])]
+    for scenario, b, seed, max_time, extra in cases:
+        args = [scenario, "-q", "--seed", str(seed), "--max-time", str(max_time), "--brain", b, *extra]
+        e = r.run_json([r.exe("levyswarm"), "run", *args, "--embedded"])
+        d = r.run_json([r.exe("levyswarm"), "run", *args, "--domain", str(r.domain)])
+        check(d["mode"] == "distributed" and e["mode"] == "embedded", "modes")
+        check(comparable(e) == comparable(d), f"{b} seed {seed}: distributed differs:\n{e}\n{d}")
+        check(d["complete"] and d["brain"] == b and "controller" not in d, f"{d}")
+        n += 1
+    # And the paper's controller on seed 1 walks otherwise: the brain was really Python's.
+    c = r.run_json([r.exe("levyswarm"), "run", PAPER, "-q", "--seed", "1", "--max-time", "60", "--embedded"])
+    check(c["hash"] != e["hash"], "the Python brain gave the paper controller's hash")
+    return n + 1
+
+
+def test_python_brain_faults_distributed(r):
+    """An exception, a wrong type, NaN and a step past its deadline in robot processes: one line
+    on stderr naming robot, file and line; the robot held; brain_faults in the JSON; exit 4; a
+    file that does not parse stops the run before it starts (exit 2)."""
+    n = 0
+    for file, cls, robot, where, extra in [
+            ("raises.py", "Raises", 3, "raises.py:13: ZeroDivisionError: division by zero", []),
+            ("wrong_type.py", "WrongType", 2, "wrong_type.py:10: step returned tuple, expected levyswarm.Command", []),
+            ("nan.py", "Nan", 1, "nan.py:10: step returned a Command with angular_radps = nan", []),
+            ("slow.py", "Slow", 0, "slow.py:13: step ran past its deadline of 1 s", ["--step-deadline", "1"])]:
+        rc, out, err = r.run([r.exe("levyswarm"), "run", PAPER, "-q", "--seed", "1", "--max-time", "20",
+                              "--brain", brain(file, cls), "--domain", str(r.domain), *extra], check_rc=False)
+        check(rc == 4, f"{file}: exit {rc}, expected 4 (incomplete)\n{err[-2000:]}")
+        lines = [l for l in err.splitlines() if where in l]
+        check(len(lines) == 1 and f"robot {robot}: " in lines[0], f"{file}: no one line with {where!r}:\n{err}")
+        d = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+        check(d["complete"] is False and [f["id"] for f in d["brain_faults"]] == [robot],
+              f"{file}: {d.get('brain_faults')} {d['complete']}")
+        check(where in d["brain_faults"][0]["error"], f"{file}: {d['brain_faults']}")
+        check([h["id"] for h in d["held_robots"]] == [robot] and d["rejected_commands"] > 0,
+              f"{file}: the robot was not held at once: {d['held_robots']} {d['rejected_commands']}")
+        check(d["steps"] == math.ceil(20 / 0.032), f"{file}: the run did not go on: {d['steps']} steps")
+        n += 1
+    rc, out, err = r.run([r.exe("levyswarm"), "run", PAPER, "-q", "--brain", brain("syntax_error.py", "Broken"),
+                          "--domain", str(r.domain)], check_rc=False)
+    check(rc == 2 and "syntax_error.py:3: SyntaxError" in err and not out.strip(),
+          f"a brain that does not parse: exit {rc}\n{err}")
+    return n + 1
+
+
+TESTS = {name[len("test_"):]: f for name, f in globals().items() if name.startswith("test_")}
+
+if __name__ == "__main__":
+    run_main(TESTS, __doc__)

@@ -1,5 +1,6 @@
 # levyswarm in a container: Debian 12, Debian's own packages only (Fast DDS 2.9, Bullet,
-# yaml-cpp ...), a runtime stage with the four executables, the scenarios and the DDS profiles.
+# yaml-cpp, libpython3.11 ...), a runtime stage with the four executables, the scenarios and
+# the DDS profiles.
 # Build from the repository root (compiles from source: 26 min measured on 2 shared cores):
 #   docker build -f deploy/docker/Dockerfile -t levyswarm .
 # BASE is any Debian 12 image; without a registry, a local one made by debootstrap:
@@ -21,6 +22,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libfoonathan-memory0.7.2 libtinyxml2-9 libssl3 \
       libbullet3.24 libyaml-cpp0.7 libsqlite3-0 \
+      libpython3.11 \
  && rm -rf /var/lib/apt/lists/*
 COPY config/ /opt/levyswarm/config/
 COPY deploy/docker/entrypoint.sh /usr/local/bin/levyswarm-entrypoint
@@ -44,7 +46,7 @@ RUN apt-get update \
       libfastrtps-dev libfastcdr-dev fastddsgen \
       libeigen3-dev libbullet-dev libyaml-cpp-dev libssl-dev \
       libgtest-dev libcli11-dev libspdlog-dev nlohmann-json3-dev \
-      libasio-dev libwebsocketpp-dev \
+      libasio-dev libwebsocketpp-dev pybind11-dev python3-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -52,9 +54,12 @@ COPY . .
 ARG JOBS=
 RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLEVYSWARM_BUILD_TESTS=OFF \
           -DLEVYSWARM_BUILD_BENCH=OFF \
- && cmake --build /build ${JOBS:+-j "$JOBS"} --target levyswarm levyswarm-world levyswarm-beacon levyswarm-agent
+ && cmake --build /build ${JOBS:+-j "$JOBS"} --target levyswarm levyswarm-world levyswarm-beacon levyswarm-agent levyswarm_py_core
 
 # The default target: the executables compiled above.
 FROM runtime AS levyswarm
 COPY --from=build /build/bin/levyswarm /build/bin/levyswarm-world /build/bin/levyswarm-beacon \
                   /build/bin/levyswarm-agent /usr/local/bin/
+# The levyswarm Python package, where the executables look for it (bin/../python): a Python
+# brain (--brain python:FILE:CLASS, docs/python.md) needs its levyswarm._brain.
+COPY --from=build /build/python /usr/local/python

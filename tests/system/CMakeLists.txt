@@ -22,8 +22,8 @@ set(levyswarm_system_tests
   barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+54 are used (base+49 .. base+52:
-# foxglove.cmake; base+53, base+54: python_brain.cmake).
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+55 are used (base+49 .. base+52:
+# foxglove.cmake; base+53 .. base+55: python_brain.cmake).
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})

@@ -5,8 +5,9 @@ brain that misbehaves is one line, its robot held and counted, the run incomplet
 import json
 import math
 import os
+import re
 
-from system_tests import PAPER, ROOT, UNDERWATER, check, comparable, run_main
+from system_tests import PAPER, ROOT, UNDERWATER, Failure, check, comparable, run_main
 
 BRAINS = os.path.join(ROOT, "tests", "python", "brains")
 BALLISTIC = "python:" + os.path.join(ROOT, "examples", "python", "ballistic.py") + ":Ballistic"
@@ -64,6 +65,47 @@ def test_python_brain_faults_distributed(r):
     check(rc == 2 and "syntax_error.py:3: SyntaxError" in err and not out.strip(),
           f"a brain that does not parse: exit {rc}\n{err}")
     return n + 1
+
+
+def test_python_brain_drives_a_bridged_robot(r):
+    """A bridged robot's agent with --brain: levyswarm-bridge drives the MAVLink vehicle
+    emulator with the Python brain's commands (backwards, which the paper's controller never
+    commands), and the vehicle moves."""
+    import shutil
+    import tempfile
+    import time
+    from hw_bridge_tests import ROV_BRIDGE, ROV_SCENARIO, finish, free_port
+    import socket
+    tmp = tempfile.mkdtemp(prefix="levyswarm_pybrain_mav_")
+    try:
+        gcs, vehicle = free_port(socket.SOCK_DGRAM), free_port(socket.SOCK_DGRAM)
+        emu = r.start([r.exe("levyswarm-mav-emulator"), "--listen", f"127.0.0.1:{vehicle}",
+                        "--gcs", f"127.0.0.1:{gcs}", "--tank", "6"])
+        bridge = r.start([r.exe("levyswarm-bridge"), ROV_BRIDGE, "--id", "0", "--address",
+                           f"127.0.0.1:{gcs}", "--domain", str(r.domain)])
+        agent = r.start([r.exe("levyswarm-agent"), ROV_SCENARIO, "--id", "0", "--domain", str(r.domain),
+                          "--brain", brain("reverse.py", "Reverse")])
+        time.sleep(10.0)
+        for p in (emu, bridge, agent):
+            if p.poll() is not None:
+                raise Failure(f"{p.args[0]} exited early: {p.communicate()[1][-1500:]}")
+        rc, _, aerr = finish(agent)
+        check(rc == 0, f"agent exit {rc}: {aerr[-1500:]}")
+        m = re.search(r"(\d+) frames answered", aerr)
+        check(m is not None and int(m.group(1)) > 50, f"the Python brain answered too few frames: {aerr[-800:]}")
+        time.sleep(1.0)
+        rc, _, berr = finish(bridge)
+        check(rc == 0, f"bridge exit {rc}: {berr[-1500:]}")
+        rc, out, eerr = finish(emu)
+        check(rc == 0, f"emulator exit {rc}: {eerr[-1500:]}")
+        got = json.loads(out.strip().splitlines()[-1])
+        print("emulator:", got)
+        check(got["manual_control"] > 50 and got["forward_manual_control"] == 0,
+              f"the vehicle was not driven backwards only: {got}")
+        check(got["travelled_m"] > 0.5, f"the vehicle moved only {got['travelled_m']} m")
+        return 1
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 TESTS = {name[len("test_"):]: f for name, f in globals().items() if name.startswith("test_")}

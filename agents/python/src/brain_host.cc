@@ -99,10 +99,15 @@ struct __attribute__((visibility("hidden"))) BrainHost::Impl {
     active.store(true, std::memory_order_release);
   }
   // True when the step overran (interrupted by the watchdog, or returned late).
+  // With the GIL held.
   bool end_step() {
     active.store(false, std::memory_order_release);
-    return timed_out.load() == generation.load() ||
-           static_cast<double>(now_ns() - started_ns.load()) > deadline_s * 1e9;
+    if (timed_out.load() == generation.load()) {
+      // A TimeoutError the step returned before raising must not go off in the next robot's.
+      PyThreadState_SetAsyncExc(thread_id.load(), nullptr);
+      return true;
+    }
+    return static_cast<double>(now_ns() - started_ns.load()) > deadline_s * 1e9;
   }
 
   // Looks at the running step a few times per deadline (at most every 100 ms).

@@ -12,8 +12,13 @@ option(LEVYSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LEVYSWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(LEVYSWARM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; bench/fuzz.sh)" OFF)
 
-# The levyswarm Python module links the same static libraries as the executables.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The levyswarm Python module links the same static libraries as the executables. Position-
+# independent code lets GCC assume any global function may be interposed, which stops inlining
+# across them; nothing here is interposed (the embedded run was 2.5% slower without this).
+if(NOT DEFINED CMAKE_POSITION_INDEPENDENT_CODE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 
 # Every executable lands in one folder so that the launcher finds its siblings.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

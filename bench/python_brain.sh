@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # What a Python brain costs (issue 27), on a quiet machine, C++ and Python alternated:
-#   A. embedded, 100 robots: wall time per step, real-time factor, and the brain's cost per
+#   A. embedded, 100 robots, 15 s (469 steps, both brains): wall time, real-time factor, and the cost per
 #      robot-step (wall time / (steps x robots)); the paper's controller against
 #      examples/python/ballistic.py;
 #   B. 100 robot processes (one interpreter each), 30 s simulated: the world's ms per step;
@@ -16,12 +16,12 @@ scenario="$root/config/paper.yaml"
 ballistic="python:$root/examples/python/ballistic.py:Ballistic"
 field() { sed -n "s/.*\"$1\":\([0-9.]*\).*/\1/p"; }
 
-echo "# A. embedded: levyswarm run paper.yaml --embedded -q --robots 100 --targets 30 --max-time 600 --seed 2 [--brain $ballistic]"
+echo "# A. embedded: levyswarm run paper.yaml --embedded -q --robots 100 --targets 30 --max-time 15 --seed 2 [--brain $ballistic]"
 printf 'brain\twall_s\tsteps\treal_time_x\tus_per_robot_step\n'
 for i in $(seq "$reps"); do
   for which in c++ python; do
     extra=(); [ "$which" = python ] && extra=(--brain "$ballistic")
-    line=$("$bin/levyswarm" run "$scenario" --embedded -q --robots 100 --targets 30 --max-time 600 --seed 2 "${extra[@]}")
+    line=$("$bin/levyswarm" run "$scenario" --embedded -q --robots 100 --targets 30 --max-time 15 --seed 2 "${extra[@]}")
     wall=$(field wall_time_s <<<"$line") steps=$(field steps <<<"$line") sim=$(field sim_time_s <<<"$line")
     awk -v w="$which" -v wall="$wall" -v steps="$steps" -v sim="$sim" \
       'BEGIN { printf "%s\t%.3f\t%d\t%.1f\t%.2f\n", w, wall, steps, sim / wall, 1e6 * wall / (steps * 100) }'

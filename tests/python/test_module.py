@@ -153,6 +153,11 @@ def test_a_brain_sees_only_its_frame():
     assert r["complete"] is True and "brain_faults" not in r
 
 
+def test_a_kept_frame_never_changes():
+    r = levyswarm.run(PAPER, seed=1, max_time_s=5, brain=brain("keeps.py", "Keeps"))
+    assert r["complete"] is True and "brain_faults" not in r, r.get("brain_faults")
+
+
 def test_a_3d_brain():
     b = brain("three_d.py", "Swimmer")
     r = levyswarm.run(UNDERWATER, seed=1, max_time_s=30, robots=4, brain=b)

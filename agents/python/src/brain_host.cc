@@ -44,6 +44,7 @@ struct __attribute__((visibility("hidden"))) BrainHost::Impl {
   std::string file_abs;               // to find the brain's frame in a traceback
   py::object cls;
   py::object params;  // the dict every reset() gets
+  PyTypeObject* command_type = nullptr;  // levyswarm.Command
   agents::ControllerParams limits;
   double deadline_s = 5.0;
 
@@ -163,11 +164,28 @@ agents::MotionCommand clamp(agents::MotionCommand c, const agents::ControllerPar
   return c;
 }
 
+// The GIL for a brain's call, on whatever thread calls (a bus thread in levyswarm-agent). The
+// thread's Python state is kept between calls: made and dropped per call, it cost a 16 KB frame
+// stack mapped and unmapped per step, and 100 agent processes ran 2.5 times slower for it.
+class BrainGil {
+ public:
+  BrainGil() {
+    thread_local PyThreadState* kept = nullptr;
+    if (PyThreadState_Get() != kept) {
+      gil_.inc_ref();
+      kept = PyThreadState_Get();
+    }
+  }
+
+ private:
+  py::gil_scoped_acquire gil_;
+};
+
 class PythonBrain final : public agents::Brain {
  public:
   PythonBrain(std::shared_ptr<BrainHost::Impl> host, int32_t id, uint64_t seed)
       : host_(std::move(host)), who_("robot " + std::to_string(id)) {
-    py::gil_scoped_acquire gil;
+    BrainGil gil;
     try {
       instance_ = host_->cls();
       // The rng is Python's own object (a copy of the robot's stream): a brain may keep it.
@@ -178,29 +196,33 @@ class PythonBrain final : public agents::Brain {
     }
   }
   ~PythonBrain() override {
-    py::gil_scoped_acquire gil;
+    BrainGil gil;
+    frame_object_ = py::object();
     step_ = py::object();
     instance_ = py::object();
   }
 
   agents::MotionCommand step(const agents::SensorFrame& frame, double /*dt_s: frame.dt_s*/) override {
     if (!fault_.empty()) throw agents::BrainFault(fault_);
-    py::gil_scoped_acquire gil;
+    BrainGil gil;
     py::object out;
     host_->begin_step();
     try {
-      out = step_(frame);
+      out = step_(frame_for(frame));
     } catch (const py::error_already_set& e) {
       // Overdue: the TimeoutError the watchdog raised, at the line it interrupted.
       if (host_->end_step()) fail(host_->where(e) + ": " + late_message(), frame);
       fail(host_->describe(e), frame);
     }
     if (host_->end_step()) fail(step_place() + ": " + late_message(), frame);
-    if (!py::isinstance<agents::MotionCommand>(out))
+    if (!PyObject_TypeCheck(out.ptr(), host_->command_type))
       fail(step_place() + ": step returned " + py::type::handle_of(out).attr("__name__").cast<std::string>() +
                ", expected levyswarm.Command",
            frame);
-    const auto c = out.cast<agents::MotionCommand>();
+    // The Command's value, without pybind11's per-cast type lookup (a hash of the type's name).
+    const auto c = *reinterpret_cast<py::detail::instance*>(out.ptr())
+                        ->get_value_and_holder()
+                        .value_ptr<agents::MotionCommand>();
     for (const auto& [name, v] : {std::pair{"linear_mps", c.linear_mps}, std::pair{"angular_radps", c.angular_radps},
                                   std::pair{"vertical_mps", c.vertical_mps}})
       if (!std::isfinite(v))
@@ -227,10 +249,24 @@ class PythonBrain final : public agents::Brain {
     return std::string("step ran past its deadline of ") + buf + " s";
   }
 
+  // The Frame step() is given, filled in place step after step (no Python allocation), until
+  // the brain keeps a reference to it: then the next step gets a new one, so a kept frame
+  // never changes under the brain.
+  py::handle frame_for(const agents::SensorFrame& f) {
+    if (!frame_object_ || Py_REFCNT(frame_object_.ptr()) > 1) {
+      frame_object_ = py::cast(agents::SensorFrame{});
+      frame_ = frame_object_.cast<agents::SensorFrame*>();
+    }
+    *frame_ = f;  // the vectors keep their capacity
+    return frame_object_;
+  }
+
   std::shared_ptr<BrainHost::Impl> host_;
   std::string who_;
   py::object instance_;
   py::object step_;
+  py::object frame_object_;
+  agents::SensorFrame* frame_ = nullptr;  // frame_object_'s value
   std::string fault_;  // set once the brain failed: it answers no more
 };
 
@@ -267,6 +303,7 @@ BrainHost::BrainHost(const std::string& spec, const agents::ControllerParams& pa
       path.insert(0, brain_dir);
       if (h.own_interpreter && !o.package_dir.empty()) path.insert(0, o.package_dir);
       py::module_::import("levyswarm._brain");  // the frame, command and rng types
+      h.command_type = reinterpret_cast<PyTypeObject*>(py::type::of<agents::MotionCommand>().ptr());
     } catch (const py::error_already_set& e) {
       throw config::ConfigError("--brain " + spec + ": cannot import levyswarm._brain (" + first_line(e.value()) +
                                 "); is PYTHONPATH the build's python folder? (docs/python.md)");

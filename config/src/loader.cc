@@ -504,8 +504,9 @@ uint64_t run_hash(const RunConfig& run) {
     add(hash_name(s.value));
   }
   // Only with a brain given: every run without one keeps its hash.
+  // The file's text and the class, not the path: a bridged robot's copy elsewhere is the same.
   if (!run.brain.empty()) {
-    add(hash_name(run.brain));
+    add(hash_name(run.brain.substr(run.brain.rfind(':') + 1)));
     add(run.brain_file_hash);
   }
   return h;

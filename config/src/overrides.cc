@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -46,8 +47,11 @@ PythonBrainSpec parse_python_brain(const std::string& spec) {
   };
   if (!is_identifier(out.class_name))
     throw ConfigError(form + " ('" + out.class_name + "' is not a Python class name)");
-  std::ifstream in(out.file);
-  if (!in) throw ConfigError("--brain: cannot read " + out.file);
+  std::error_code ec;
+  if (out.file.size() < 4 || out.file.substr(out.file.size() - 3) != ".py")
+    throw ConfigError(form + " ('" + out.file + "' is not a .py file)");
+  if (!std::filesystem::is_regular_file(out.file, ec) || !std::ifstream(out.file))
+    throw ConfigError("--brain: cannot read " + out.file);
   return out;
 }
 

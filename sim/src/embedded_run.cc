@@ -1,5 +1,6 @@
 #include "levyswarm/sim/embedded_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -21,7 +22,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   std::vector<BrainFaultRecord> faults;
   std::vector<bool> dead(n, false);
   std::map<int, HeldRobot> held;
-  uint64_t held_steps = 0;
+  uint64_t held_commands = 0;
 
   // Every brain answers in this process, in id order; a claim is judged at once, against the
   // ground truth of the step it was made at. A dead brain's robot is held, as the world holds
@@ -50,7 +51,7 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
       it->second.id = i;
       it->second.held_steps += static_cast<uint64_t>(trial.control_period_steps);
       it->second.last_held_s = s.time_s;
-      held_steps += static_cast<uint64_t>(trial.control_period_steps);
+      ++held_commands;  // one per robot and control step, as the world counts them
     }
   };
 
@@ -65,8 +66,9 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   const auto wall_end = std::chrono::steady_clock::now();
 
   RunResult r = core.result("embedded", std::chrono::duration<double>(wall_end - wall_start).count());
-  r.held_commands = held_steps;
+  r.held_commands = held_commands;
   for (const auto& [id, h] : held) r.held_robots.push_back(h);
+  std::sort(faults.begin(), faults.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
   r.brain_faults = faults;
   if (!faults.empty()) {
     r.complete = false;

@@ -5,7 +5,6 @@ import json
 import math
 import os
 import subprocess
-import threading
 
 import numpy
 import pytest
@@ -117,6 +116,10 @@ def test_a_brain_that_cannot_load_is_one_line():
         levyswarm.run(PAPER, brain=brain("raises.py", "Nope"))
     with pytest.raises(levyswarm.ConfigError, match="expected python:FILE.py:CLASS"):
         levyswarm.run(PAPER, brain="lua:x.lua:Y")
+    with pytest.raises(levyswarm.ConfigError, match="is not a .py file"):
+        levyswarm.run(PAPER, brain=f"python:{BRAINS}:Raises")
+    with pytest.raises(levyswarm.ConfigError, match="cannot read"):
+        levyswarm.run(PAPER, brain=f"python:{BRAINS}/no_such.py:Raises")
     err = cli("run", PAPER, "--embedded", "-q", "--brain", brain("syntax_error.py", "Broken"), rc=2).stderr
     assert len(err.strip().splitlines()) == 1 and "syntax_error.py:3: SyntaxError" in err
 
@@ -139,18 +142,46 @@ def test_a_brain_that_misbehaves_is_held_and_counted(file, cls, robot, where):
     assert where in c.stderr and len(c.stderr.strip().splitlines()) == 1, c.stderr
 
 
+def threads():
+    return len(os.listdir("/proc/self/task"))  # C++ threads too (the watchdog)
+
+
 def test_a_step_past_its_deadline_is_ended():
-    before = threading.active_count()
+    before = threads()
     r = levyswarm.run(PAPER, seed=1, max_time_s=5, brain=brain("slow.py", "Slow"), step_deadline_s=0.5)
     assert [f["id"] for f in r["brain_faults"]] == [0]
     assert "slow.py:13: step ran past its deadline of 0.5 s" in r["brain_faults"][0]["error"]
     assert r["complete"] is False and r["steps"] == math.ceil(5 / 0.032)
-    assert threading.active_count() == before  # the watchdog is gone
+    assert threads() == before  # the watchdog is gone
 
 
 def test_a_brain_sees_only_its_frame():
     r = levyswarm.run(PAPER, seed=1, max_time_s=5, brain=brain("peeks.py", "Peeks"))
-    assert r["complete"] is True and "brain_faults" not in r
+    assert r["complete"] is True and "brain_faults" not in r, r.get("brain_faults")
+    # Each robot gets its own params: a change in one reset() reaches no other robot.
+    r = levyswarm.run(PAPER, seed=1, max_time_s=2, brain=brain("shared_params.py", "SharedParams"))
+    assert r["complete"] is True and "brain_faults" not in r, r.get("brain_faults")
+
+
+def test_the_brain_folder_joins_sys_path_once():
+    import sys
+    for _ in range(3):
+        levyswarm.run(PAPER, seed=1, max_time_s=1, brain=brain("peeks.py", "Peeks"))
+    assert sys.path.count(BRAINS) == 1
+
+
+def test_a_subclass_of_command_and_an_uninitialised_one():
+    r = levyswarm.run(PAPER, seed=1, max_time_s=2, brain=brain("odd_commands.py", "Subclass"))
+    assert r["complete"] is True, r.get("brain_faults")
+    r = levyswarm.run(PAPER, seed=1, max_time_s=2, brain=brain("odd_commands.py", "Uninitialised"))
+    assert [f["id"] for f in r["brain_faults"]] == [0]
+    assert "never initialised" in r["brain_faults"][0]["error"]
+
+
+def test_an_exception_that_cannot_say_what_it_is():
+    r = levyswarm.run(PAPER, seed=1, max_time_s=2, brain=brain("odd_commands.py", "BadMessage"))
+    assert [f["id"] for f in r["brain_faults"]] == [0]
+    assert "cannot be read" in r["brain_faults"][0]["error"], r["brain_faults"]
 
 
 def test_a_kept_frame_never_changes():

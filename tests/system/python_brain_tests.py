@@ -23,6 +23,7 @@ def test_python_brain_distributed_equals_embedded(r):
     n = 0
     cases = [(PAPER, BALLISTIC, 1, 60, []), (PAPER, BALLISTIC, 2, 60, ["--robots-per-process", "5"]),
              (UNDERWATER, brain("three_d.py", "Swimmer"), 1, 30, ["--robots", "4"])]
+    first = None
     for scenario, b, seed, max_time, extra in cases:
         args = [scenario, "-q", "--seed", str(seed), "--max-time", str(max_time), "--brain", b, *extra]
         e = r.run_json([r.exe("levyswarm"), "run", *args, "--embedded"])
@@ -30,10 +31,11 @@ def test_python_brain_distributed_equals_embedded(r):
         check(d["mode"] == "distributed" and e["mode"] == "embedded", "modes")
         check(comparable(e) == comparable(d), f"{b} seed {seed}: distributed differs:\n{e}\n{d}")
         check(d["complete"] and d["brain"] == b and "controller" not in d, f"{d}")
+        first = first or e
         n += 1
     # And the paper's controller on seed 1 walks otherwise: the brain was really Python's.
     c = r.run_json([r.exe("levyswarm"), "run", PAPER, "-q", "--seed", "1", "--max-time", "60", "--embedded"])
-    check(c["hash"] != e["hash"], "the Python brain gave the paper controller's hash")
+    check(c["hash"] != first["hash"], "the Python brain gave the paper controller's hash")
     return n + 1
 
 
@@ -59,6 +61,13 @@ def test_python_brain_faults_distributed(r):
         check([h["id"] for h in d["held_robots"]] == [robot] and d["rejected_commands"] > 0,
               f"{file}: the robot was not held at once: {d['held_robots']} {d['rejected_commands']}")
         check(d["steps"] == math.ceil(20 / 0.032), f"{file}: the run did not go on: {d['steps']} steps")
+        if file != "slow.py":  # a deadline is wall-clock time: its step is not the same twice
+            _, eout, _ = r.run([r.exe("levyswarm"), "run", PAPER, "-q", "--seed", "1", "--max-time", "20",
+                                "--brain", brain(file, cls), "--embedded"], check_rc=False)
+            e = json.loads([l for l in eout.splitlines() if l.startswith("{")][0])
+            same = ("hash", "held_commands", "held_robots", "brain_faults", "finds", "steps", "complete")
+            check({k: e[k] for k in same} == {k: d[k] for k in same},
+                  f"{file}: embedded and distributed differ:\n{e}\n{d}")
         n += 1
     rc, out, err = r.run([r.exe("levyswarm"), "run", PAPER, "-q", "--brain", brain("syntax_error.py", "Broken"),
                           "--domain", str(r.domain)], check_rc=False)

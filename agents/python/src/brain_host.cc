@@ -62,9 +62,16 @@ struct __attribute__((visibility("hidden"))) BrainHost::Impl {
 
   // "FILE:LINE: Type: message" of a Python error (where()).
   std::string describe(const py::error_already_set& e) const {
-    const std::string type = py::handle(e.type()).attr("__name__").cast<std::string>();
-    return where(e) + ": " + type + ": " + first_line(e.value());
+    std::string what;
+    try {
+      what = py::handle(e.type()).attr("__name__").cast<std::string>() + ": " + first_line(e.value());
+    } catch (const std::exception&) {
+      what = "an exception whose message cannot be read";  // its __str__ raised
+    }
+    return where(e) + ": " + what;
   }
+  // The running call was interrupted by the watchdog (read before end_step).
+  bool timed_out_now() const { return timed_out.load() == generation.load(); }
   // "FILE:LINE" of a Python error: the innermost frame in the brain's file, else the innermost
   // frame, else (a SyntaxError) where the parser stopped.
   std::string where(const py::error_already_set& e) const {
@@ -143,7 +150,7 @@ py::dict params_dict(const agents::ControllerParams& p, double deadline_s) {
   d["heading_gain_per_s"] = p.heading_gain_per_s;
   d["three_d"] = p.three_d;
   d["depth_margin_m"] = p.depth_margin_m;
-  d["ir_angles_rad"] = p.ir_angles_rad;
+  d["ir_angles_rad"] = py::tuple(py::cast(p.ir_angles_rad));  // immutable: the dict's copy is shallow
   d["ir_threshold_m"] = p.avoidance.ir_threshold_m;
   d["catch_range_m"] = p.catching.catch_range_m;
   d["levy_alpha"] = p.steps.alpha;
@@ -167,6 +174,9 @@ agents::MotionCommand clamp(agents::MotionCommand c, const agents::ControllerPar
 // The GIL for a brain's call, on whatever thread calls (a bus thread in levyswarm-agent). The
 // thread's Python state is kept between calls: made and dropped per call, it cost a 16 KB frame
 // stack mapped and unmapped per step, and 100 agent processes ran 2.5 times slower for it.
+// The kept states are freed when the interpreter is finalized (BrainHost's end), after every
+// brain and the bus's threads are gone; a later interpreter's states never equal a freed pointer
+// that is still in use, as each thread compares with the state it now has.
 class BrainGil {
  public:
   BrainGil() {
@@ -181,6 +191,23 @@ class BrainGil {
   py::gil_scoped_acquire gil_;
 };
 
+// begin_step() to end_step() around one call into the brain, whatever leaves it.
+class StepWindow {
+ public:
+  explicit StepWindow(BrainHost::Impl& h) : h_(h) { h_.begin_step(); }
+  ~StepWindow() {
+    if (open_) h_.end_step();
+  }
+  bool close() {  // true when the call overran its deadline
+    open_ = false;
+    return h_.end_step();
+  }
+
+ private:
+  BrainHost::Impl& h_;
+  bool open_ = true;
+};
+
 class PythonBrain final : public agents::Brain {
  public:
   PythonBrain(std::shared_ptr<BrainHost::Impl> host, int32_t id, uint64_t seed)
@@ -188,11 +215,17 @@ class PythonBrain final : public agents::Brain {
     BrainGil gil;
     try {
       instance_ = host_->cls();
-      // The rng is Python's own object (a copy of the robot's stream): a brain may keep it.
-      instance_.attr("reset")(id, host_->params, py::cast(Rng::for_robot(seed, static_cast<uint32_t>(id))));
+      // Each robot its own params (a brain may change its dict) and its rng: Python's own object
+      // (a copy of the robot's stream), which a brain may keep. reset() has the step deadline.
+      StepWindow window(*host_);
+      instance_.attr("reset")(id, host_->params.attr("copy")(), py::cast(Rng::for_robot(seed, static_cast<uint32_t>(id))));
+      if (window.close()) fault_ = who_ + ": " + host_->file + ": reset " + late_message();
       step_ = instance_.attr("step");
     } catch (const py::error_already_set& e) {
-      fault_ = who_ + ": " + host_->describe(e) + " (in reset)";
+      fault_ = who_ + ": " + (host_->timed_out_now() ? host_->where(e) + ": reset " + late_message() : host_->describe(e)) +
+               " (in reset)";
+    } catch (const std::exception& e) {
+      fault_ = who_ + ": " + host_->file + ": " + e.what() + " (in reset)";
     }
   }
   ~PythonBrain() override {
@@ -205,24 +238,60 @@ class PythonBrain final : public agents::Brain {
   agents::MotionCommand step(const agents::SensorFrame& frame, double /*dt_s: frame.dt_s*/) override {
     if (!fault_.empty()) throw agents::BrainFault(fault_);
     BrainGil gil;
-    py::object out;
-    host_->begin_step();
     try {
-      out = step_(frame_for(frame));
+      return checked_step(frame);
+    } catch (const agents::BrainFault&) {
+      throw;
     } catch (const py::error_already_set& e) {
-      // Overdue: the TimeoutError the watchdog raised, at the line it interrupted.
-      if (host_->end_step()) fail(host_->where(e) + ": " + late_message(), frame);
-      fail(host_->describe(e), frame);
+      fail(host_->describe(e), frame);  // raised outside the brain's call (a broken __str__, say)
+    } catch (const std::exception& e) {
+      fail(host_->file + ": " + e.what(), frame);
     }
-    if (host_->end_step()) fail(step_place() + ": " + late_message(), frame);
-    if (!PyObject_TypeCheck(out.ptr(), host_->command_type))
+  }
+
+ private:
+  agents::MotionCommand checked_step(const agents::SensorFrame& frame) {
+    py::object out;
+    {
+      StepWindow window(*host_);
+      try {
+        out = step_(frame_for(frame));
+      } catch (const py::error_already_set& e) {
+        const bool late = window.close();
+        // Ctrl-C in the levyswarm module (Python's own signal handling): the run stops, as
+        // without a Python brain; the robot is not at fault.
+        if (!host_->own_interpreter && e.matches(PyExc_KeyboardInterrupt)) {
+          PyErr_SetInterrupt();
+          agents::MotionCommand still;
+          return still;
+        }
+        // Overdue: the TimeoutError the watchdog raised, at the line it interrupted.
+        if (late) fail(host_->where(e) + ": " + late_message(), frame);
+        fail(host_->describe(e), frame);
+      }
+      if (window.close()) fail(step_place() + ": " + late_message(), frame);
+    }
+    agents::MotionCommand c;
+    // A Command's value without pybind11's per-cast type lookup (a hash of the type's name); a
+    // subclass, or a Command whose __init__ never ran, through the checked cast.
+    if (PyObject_TypeCheck(out.ptr(), host_->command_type)) {
+      const auto vh = reinterpret_cast<py::detail::instance*>(out.ptr())->get_value_and_holder();
+      if (!vh.holder_constructed())  // Command.__new__ without __init__: no value at all
+        fail(step_place() + ": step returned a Command that was never initialised", frame);
+      if (Py_TYPE(out.ptr()) == host_->command_type) {
+        c = *vh.value_ptr<agents::MotionCommand>();
+      } else {
+        try {
+          c = out.cast<agents::MotionCommand>();
+        } catch (const std::exception&) {
+          fail(step_place() + ": step returned a Command that cannot be read", frame);
+        }
+      }
+    } else {
       fail(step_place() + ": step returned " + py::type::handle_of(out).attr("__name__").cast<std::string>() +
                ", expected levyswarm.Command",
            frame);
-    // The Command's value, without pybind11's per-cast type lookup (a hash of the type's name).
-    const auto c = *reinterpret_cast<py::detail::instance*>(out.ptr())
-                        ->get_value_and_holder()
-                        .value_ptr<agents::MotionCommand>();
+    }
     for (const auto& [name, v] : {std::pair{"linear_mps", c.linear_mps}, std::pair{"angular_radps", c.angular_radps},
                                   std::pair{"vertical_mps", c.vertical_mps}})
       if (!std::isfinite(v))
@@ -230,7 +299,6 @@ class PythonBrain final : public agents::Brain {
     return clamp(c, host_->limits);
   }
 
- private:
   [[noreturn]] void fail(const std::string& what, const agents::SensorFrame& frame) {
     fault_ = who_ + ": " + what + " (at step " + std::to_string(frame.step) + ")";
     throw agents::BrainFault(fault_);
@@ -300,8 +368,10 @@ BrainHost::BrainHost(const std::string& spec, const agents::ControllerParams& pa
       py::module_ sys = py::module_::import("sys");
       py::list path = sys.attr("path");
       const std::string brain_dir = std::filesystem::path(h.file_abs).parent_path().string();
-      path.insert(0, brain_dir);
-      if (h.own_interpreter && !o.package_dir.empty()) path.insert(0, o.package_dir);
+      // Once: each levyswarm.run() in one interpreter loads the brain again.
+      if (!path.contains(py::str(brain_dir))) path.insert(0, brain_dir);
+      if (h.own_interpreter && !o.package_dir.empty() && !path.contains(py::str(o.package_dir)))
+        path.insert(0, o.package_dir);
       py::module_::import("levyswarm._brain");  // the frame, command and rng types
       h.command_type = reinterpret_cast<PyTypeObject*>(py::type::of<agents::MotionCommand>().ptr());
     } catch (const py::error_already_set& e) {
@@ -346,7 +416,13 @@ BrainHost::~BrainHost() {
     impl_->quit = true;
   }
   impl_->cv.notify_all();
-  if (impl_->watchdog.joinable()) impl_->watchdog.join();
+  // The watchdog may be waiting for the GIL (a step that overran in a long C call): never join
+  // it while holding the GIL (levyswarm run --embedded's main thread, the module's caller).
+  if (impl_->watchdog.joinable()) {
+    PyThreadState* held = PyGILState_Check() ? PyEval_SaveThread() : nullptr;
+    impl_->watchdog.join();
+    if (held) PyEval_RestoreThread(held);
+  }
   if (impl_->released) PyEval_RestoreThread(impl_->released);
   const bool own = impl_->own_interpreter;
   {

@@ -1,17 +1,20 @@
-"""A brain that tries to reach the world: the frame has no position, the module no world."""
-import levyswarm
+"""A brain that looks for more than its frame: the Frame's public attributes must be exactly the
+documented readings (docs/python.md's table), with no pose and no map among them."""
 from levyswarm import Command
+
+READINGS = {"step", "time_s", "dt_s", "ir_ranges_m", "ir_max_range_m", "neighbours", "beacons",
+            "clearance_below_m", "clearance_above_m"}
 
 
 class Peeks:
     def reset(self, robot_id, params, rng):
-        self.found = []
+        params["speed_mps"] = 99.0  # a brain's own dict: no other robot sees this
 
     def step(self, frame):
-        for name in ("x_m", "y_m", "pose", "world", "bodies", "targets"):
-            if hasattr(frame, name):
-                raise RuntimeError(f"frame has {name}")
-        for name in ("world", "state", "bodies"):
-            if hasattr(levyswarm, name):
-                raise RuntimeError(f"levyswarm has {name}")
+        names = {n for n in dir(frame) if not n.startswith("_")}
+        if names != READINGS:
+            raise RuntimeError(f"the frame has {sorted(names - READINGS)}, lacks {sorted(READINGS - names)}")
+        for n in frame.neighbours:
+            if {a for a in dir(n) if not a.startswith("_")} != {"id", "range_m", "bearing_rad", "elevation_rad"}:
+                raise RuntimeError(f"a neighbour reading has {dir(n)}")
         return Command(linear_mps=0.2)

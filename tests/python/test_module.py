@@ -155,6 +155,11 @@ def test_a_step_past_its_deadline_is_ended():
     assert threads() == before  # the watchdog is gone
 
 
+def test_ctrl_c_in_a_step_stops_the_run():
+    with pytest.raises(KeyboardInterrupt):
+        levyswarm.run(PAPER, seed=1, max_time_s=60, brain=brain("interrupts.py", "Interrupts"))
+
+
 def test_a_brain_sees_only_its_frame():
     r = levyswarm.run(PAPER, seed=1, max_time_s=5, brain=brain("peeks.py", "Peeks"))
     assert r["complete"] is True and "brain_faults" not in r, r.get("brain_faults")

@@ -285,14 +285,38 @@ expect_same server_env
 say "server_env: the server saw $(grep -c ' joined' "$work/server$d.log") participants join"
 stop_server
 
-# (c) 10% loss and 20 ms delay on host C's link, both ways (C's side and the bridge's side),
-# with the Discovery Server. tc netem where the kernel has it; a kernel without netem (this
-# machine's) gets the loss from nftables and no delay, and the test says so.
+# (c) 10% loss and 20 +/- 5 ms delay on host C's link, both ways, with the Discovery Server.
+# tc netem where the kernel has it; a kernel without netem (this machine's) gets both from
+# levyswarm-link-emulator (tests/support/link_emulator): iptables-legacy's NFQUEUE hands every
+# UDP packet C sends (queue 1) and receives (queue 2) to an emulator that holds it for the drawn
+# delay. Only without either does the test fall back to nftables' loss, with no delay, and say so.
+emulators=()  # the link emulators' pids, stopped with their counts at the end
+emulate_c() {  # emulate_c NAME QUEUE: an emulator in C, returned once it has bound its queue
+  ip netns exec "${tag}c" "$bin/levyswarm-link-emulator" --queue "$2" --seed "$2" \
+    --link "delay=20,jitter=5,dist=uniform,loss=0.1" >"$work/emulator_$1.json" 2>"$work/emulator_$1.err" &
+  emulators+=($!)
+  pids+=($!)
+  for _ in $(seq 100); do
+    grep -q "ready" "$work/emulator_$1.err" 2>/dev/null && return 0
+    sleep 0.05
+  done
+  fail "link emulator $1 never bound its queue: $(cat "$work/emulator_$1.err")"
+}
 impair_c() {
-  if ip netns exec "${tag}c" tc qdisc add dev eth0 root netem loss 10% delay 20ms 2>/dev/null; then
-    ip netns exec "$ns_br" tc qdisc add dev port_c root netem loss 10% delay 20ms ||
+  if ip netns exec "${tag}c" tc qdisc add dev eth0 root netem loss 10% delay 20ms 5ms 2>/dev/null; then
+    ip netns exec "$ns_br" tc qdisc add dev port_c root netem loss 10% delay 20ms 5ms ||
       fail "tc netem on the bridge's side failed"
-    impaired="tc netem: 10% loss and 20 ms delay, both ways"
+    impaired="tc netem: 10% loss and 20 +/- 5 ms delay, both ways"
+  elif [ -x "$bin/levyswarm-link-emulator" ] && command -v iptables-legacy >/dev/null &&
+       ip netns exec "${tag}c" iptables-legacy -L -n >/dev/null 2>&1; then
+    # --queue-bypass: were an emulator missing, its packets would pass undelayed (and the step
+    # time check below would fail the test).
+    ip netns exec "${tag}c" iptables-legacy -A OUTPUT -o eth0 -p udp -j NFQUEUE --queue-num 1 --queue-bypass &&
+      ip netns exec "${tag}c" iptables-legacy -A INPUT -i eth0 -p udp -j NFQUEUE --queue-num 2 --queue-bypass ||
+      fail "iptables-legacy NFQUEUE rules in C failed"
+    emulate_c out 1
+    emulate_c in 2
+    impaired="levyswarm-link-emulator: 10% loss and 20 +/- 5 ms (uniform) delay, both ways"
   elif command -v nft >/dev/null; then
     ip netns exec "${tag}c" nft -f - <<'NFT' || fail "nftables failed"
 table inet impair {
@@ -300,9 +324,9 @@ table inet impair {
   chain out { type filter hook output priority 0; numgen random mod 100 < 10 counter drop; }
 }
 NFT
-    impaired="nftables: 10% loss both ways; NO delay (this kernel has no sch_netem)"
+    impaired="nftables: 10% loss both ways; NO delay (no sch_netem, no link emulator)"
   else
-    fail "neither tc netem (kernel sch_netem) nor nft (Debian package nftables) is available"
+    fail "neither tc netem (kernel sch_netem), levyswarm-link-emulator with iptables-legacy, nor nft is available"
   fi
   say "impairing host C's link with $impaired"
 }
@@ -310,10 +334,14 @@ impair_counters() {
   if [[ $impaired == tc* ]]; then
     ip netns exec "${tag}c" tc -s qdisc show dev eth0 | grep -o 'Sent.*dropped [0-9]*'
     ip netns exec "$ns_br" tc -s qdisc show dev port_c | grep -o 'Sent.*dropped [0-9]*'
+  elif [[ $impaired == levyswarm-link-emulator* ]]; then
+    stop_pids "${emulators[@]}"  # each writes its counts as it stops
+    cat "$work/emulator_out.json" "$work/emulator_in.json"
   else
     ip netns exec "${tag}c" nft list table inet impair | grep -o 'chain [a-z]*\|packets [0-9]*' | paste -sd' '
   fi
 }
+ms_per_step() { grep -o '[0-9.]* ms per step' "$work/$1.world.log" | head -1 | grep -o '^[0-9.]*'; }
 impair_c
 d=$((domain + 6))
 start_server "$d"
@@ -323,7 +351,16 @@ expect_same lossy
 resends=$(grep -o '[0-9]* resends' "$work/lossy.world.log" | grep -o '^[0-9]*')
 [[ -n $resends && $resends -gt 0 ]] || fail "lossy: the world resent no sensors frame under 10% loss"
 say "lossy: the world sent $resends sensors frames again"
+# The delay must have crossed the link: every step waits for C's five robots, a frame in and a
+# command out, each held 15-25 ms (>= 30 ms a step; at the median about 45).
+if [[ $impaired != nftables* ]]; then
+  bare=$(ms_per_step server_env) slow=$(ms_per_step lossy)
+  [[ -n $bare && -n $slow ]] || fail "lossy: no timing line in the world's log"
+  /usr/bin/python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) >= 30 else 1)" "$slow" ||
+    fail "lossy: $slow ms per step under a 20 +/- 5 ms delay each way (without it: $bare): the swarm's traffic did not cross C's emulated link"
+  say "lossy: $slow ms per step through the delayed link, $bare without it"
+fi
 stop_server
-say "lossy: dropped on C's link: $(impair_counters | paste -sd';')"
+say "lossy: on C's link: $(impair_counters | paste -sd';')"
 
 status=0

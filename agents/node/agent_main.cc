@@ -13,6 +13,7 @@
 #include "agent_node.h"
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/run_status.h"
+#include "levyswarm/bus/sim_time.h"
 #include "levyswarm/sim/atomic_file.h"
 #include "levyswarm/sim/json_text.h"
 #include "levyswarm/sim/result.h"
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("robot " + std::to_string(r) + " does not exist: the run has " +
                                     std::to_string(run.scenario.robot_count) + " robots");
     options.seed = run.seed;
+    options.control_period_steps = run.control_period_steps;
+    options.actuation_delay_steps = run.actuation_delay_steps;
+    options.dt_ns = bus::step_stamp_ns(1, run.scenario.dt_s);
     // The brains' host outlives them: run_agents destroys them before it returns.
     python::BrainHost host(run.brain, config::controller_for(run),
                            {step_deadline_s, python::package_dir_beside_executable()});

@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <deque>
+#include <map>
 #include <limits>
 #include <condition_variable>
 #include <memory>
@@ -19,6 +21,7 @@
 #include "levyswarm/bus/run_status.h"
 #include "levyswarm/bus/sample_check.h"
 #include "levyswarm/bus/session.h"
+#include "levyswarm/bus/sim_time.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/codec/codec.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
@@ -34,32 +37,47 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// A command given, kept for a resent frame of its step (sensors and commands travel best
+// effort; a lost command is recovered that way).
+struct Answer {
+  uint64_t step = 0;
+  geometry_msgs::msg::TwistStamped cmd;
+  bool pending = false;  ///< held back until the beacon acknowledges the claim made with it
+  int32_t target = -1;   ///< the claimed target, while pending
+  Clock::time_point since;
+};
+
 struct Brain {
   int32_t id = -1;
   std::string frame_id;  ///< "robot_<id>", built once
   std::unique_ptr<agents::Brain> brain;
   bool dead = false;     ///< the brain failed: every frame from then on is refused
-  bus::Publisher<geometry_msgs::msg::TwistStampedPubSubType> cmd;
+  // One command writer per step in flight, the answer to step k on writer k's slot: a
+  // best-effort reader drops a sample older than one it has from the same writer, so answers
+  // to consecutive steps on one writer are lost where the link reorders them.
+  std::vector<bus::Publisher<geometry_msgs::msg::TwistStampedPubSubType>> cmd;
   bus::Publisher<levyswarm_msgs::msg::RobotStatePubSubType> state_writer;  ///< rt/robot_<id>/state, for viewers
   int published_mode = -1;                  ///< the mode last written there; -1: none yet
   bool answered_any = false;
   uint64_t last_step = 0;
-  // The command that answered last_step, repeated when the world sends that frame again
-  // (sensors and commands travel best effort; a lost command is recovered that way).
-  geometry_msgs::msg::TwistStamped last_cmd;
-  // The body's sensors writer: a new one (a restarted bridge) counts its steps from 0 again.
-  eprosima::fastrtps::rtps::InstanceHandle_t body;
-  // A command held back until the beacon acknowledges this step's claim.
-  std::optional<geometry_msgs::msg::TwistStamped> pending;
-  int32_t pending_target = -1;
-  Clock::time_point pending_since;
+  // The last answers, oldest first: one, or d + 1 with an actuation delay of d (the world
+  // has that many steps in flight).
+  std::deque<Answer> answers;
+  // Lockstep frames past the next one to answer, held until it comes (a lost frame is sent
+  // again): a brain answers its frames in step order, or its stream would depend on the network.
+  std::map<uint64_t, levyswarm_msgs::msg::Sensors> ahead;
+  // The body's participant: a new one (a restarted bridge) counts its steps from 0 again.
+  eprosima::fastrtps::rtps::GuidPrefix_t body;
 };
 
 // The robots' brains. Each reader's own listener (bus::Participant::subscribe) takes its
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
  public:
-  explicit Node(uint64_t run_hash) : others_(run_hash) {}
+  /// period, lag: physics steps between lockstep frames and from a frame to the step its
+  /// answer acts at (d control steps); dt_ns: the physics step, which stamps lockstep frames.
+  Node(uint64_t run_hash, uint64_t period, uint64_t lag, int64_t dt_ns)
+      : others_(run_hash), period_(std::max<uint64_t>(period, 1)), lag_(lag), dt_ns_(dt_ns) {}
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
@@ -92,11 +110,15 @@ class Node {
         ++stats_.rejected_frames;
         continue;
       }
-      if (info.publication_handle != b.body) {
-        b.body = info.publication_handle;
+      // The body is its participant: the world writes a robot's frames on several writers.
+      const auto body = info.sample_identity.writer_guid().guidPrefix;
+      if (body != b.body) {
+        b.body = body;
         b.answered_any = false;
+        b.ahead.clear();
+        b.answers.clear();
       }
-      answer(b, sensors_msg_);
+      take_frame(b, sensors_msg_);
     }
   }
 
@@ -107,10 +129,11 @@ class Node {
           auto it = by_id_.find(a.robot_id());
           if (it == by_id_.end()) return;
           Brain& b = *it->second;
-          if (b.pending && a.step() == b.last_step && a.target_id() == b.pending_target) {
-            b.cmd.write(*b.pending);
-            b.pending.reset();
-          }
+          for (Answer& ans : b.answers)
+            if (ans.pending && ans.step == a.step() && ans.target == a.target_id()) {
+              write(b, ans);
+              ans.pending = false;
+            }
         });
   }
 
@@ -126,13 +149,13 @@ class Node {
   void flush_overdue(double timeout_s) {
     std::lock_guard lock(mutex_);
     const auto now = Clock::now();
-    for (auto& b : brains_) {
-      if (b->pending && now - b->pending_since > std::chrono::duration<double>(timeout_s)) {
-        ++stats_.ack_timeouts;
-        b->cmd.write(*b->pending);
-        b->pending.reset();
-      }
-    }
+    for (auto& b : brains_)
+      for (Answer& a : b->answers)
+        if (a.pending && now - a.since > std::chrono::duration<double>(timeout_s)) {
+          ++stats_.ack_timeouts;
+          write(*b, a);
+          a.pending = false;
+        }
   }
 
   // Waits for the run's end, a new held command, or the next held command's timeout, at most
@@ -143,9 +166,10 @@ class Node {
     std::unique_lock lock(mutex_);
     auto until = Clock::now() + idle;
     for (const auto& b : brains_)
-      if (b->pending)
-        until = std::min(until, b->pending_since + std::chrono::duration_cast<Clock::duration>(
-                                                       std::chrono::duration<double>(timeout_s)));
+      for (const Answer& a : b->answers)
+        if (a.pending)
+          until = std::min(until, a.since + std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(timeout_s)));
     rearm_ = false;
     cv_.wait_until(lock, until, [&] { return done_ || stop || rearm_; });
     if (!error_.empty()) throw bus::Refused(error_);  // only a status of another configuration
@@ -164,22 +188,57 @@ class Node {
   }
 
  private:
-  void answer(Brain& b, const levyswarm_msgs::msg::Sensors& m) {
-    // A frame answers once: computing it again would advance the controller and its stream.
-    // The newest frame again means our command was lost (or is held for an ack): repeat it.
+  // The lockstep's frames are stamped in simulated time (step x dt); a real-time body's
+  // (hw_bridge) in wall time, and its lost frames are never sent again.
+  bool lockstep_frame(const levyswarm_msgs::msg::Sensors& m) const {
+    return bus::stamp_ns(m.header().stamp()) == static_cast<int64_t>(m.step()) * dt_ns_;
+  }
+
+  // Answers frames in step order. A lockstep frame ahead of the next one to answer waits for
+  // it, at most lag_ steps ahead (the world opens no step beyond that before it has this
+  // robot's answer); one further ahead says the world gave up on the missing frame (it held
+  // the robot): the brain moves on through the frames it holds.
+  void take_frame(Brain& b, const levyswarm_msgs::msg::Sensors& m) {
     if (b.answered_any && m.step() <= b.last_step) {
+      // A frame answers once: computing it again would advance the controller and its stream.
+      // A frame again means our command was lost (or is held for an ack): repeat it.
       ++stats_.duplicate_frames;
-      if (m.step() == b.last_step && !b.pending) b.cmd.write(b.last_cmd);
+      for (const Answer& a : b.answers)
+        if (a.step == m.step() && !a.pending) write(b, a);
       return;
     }
+    // A lockstep run starts at step 0: a later frame first (reordered by the link) waits for it.
+    const uint64_t next = b.answered_any ? b.last_step + period_ : 0;
+    if (lag_ == 0 || !lockstep_frame(m) || m.step() == next) {
+      answer(b, m);
+    } else if (m.step() <= next + lag_) {
+      if (!b.ahead.emplace(m.step(), m).second) ++stats_.duplicate_frames;
+      return;
+    } else {
+      ++stats_.skipped_gaps;
+      while (!b.ahead.empty() && b.ahead.begin()->first < m.step()) {
+        answer(b, b.ahead.begin()->second);
+        b.ahead.erase(b.ahead.begin());
+      }
+      answer(b, m);
+    }
+    while (!b.ahead.empty() && b.ahead.begin()->first <= b.last_step + period_) {
+      if (b.ahead.begin()->first > b.last_step) answer(b, b.ahead.begin()->second);
+      b.ahead.erase(b.ahead.begin());
+    }
+  }
+
+  void answer(Brain& b, const levyswarm_msgs::msg::Sensors& m) {
     b.answered_any = true;
     b.last_step = m.step();
-    // A newer frame supersedes a command still held for a claim's ack. Lockstep never sends
-    // one before the answer; a real-time body (hw_bridge) does, and must get fresh commands.
-    if (b.pending) {
-      ++stats_.superseded;
-      b.pending.reset();
-    }
+    // A newer frame supersedes a command still held for a claim's ack when the body runs in
+    // real time (hw_bridge): it must get fresh commands. The lockstep waits for every answer.
+    if (!lockstep_frame(m))
+      for (Answer& a : b.answers)
+        if (a.pending) {
+          ++stats_.superseded;
+          a.pending = false;
+        }
     ++stats_.frames;
     codec::from_msg(m, frame_);
     agents::MotionCommand c;
@@ -195,8 +254,14 @@ class Node {
     // A dead brain's answer is one the world refuses at once (bus::check_command): held now,
     // not after the step deadline.
     if (b.dead) c = agents::MotionCommand{{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, false}, {}};
-    geometry_msgs::msg::TwistStamped t;
-    codec::to_msg(c, m.header().stamp(), b.frame_id, t);
+    // Kept for resends: as many as the world has steps in flight.
+    while (b.answers.size() > lag_ / period_) {
+      if (b.answers.front().pending) ++stats_.superseded;  // the world gave up on it
+      b.answers.pop_front();
+    }
+    Answer& a = b.answers.emplace_back();
+    a.step = m.step();
+    codec::to_msg(c, m.header().stamp(), b.frame_id, a.cmd);
     if (c.claim_target) {
       levyswarm_msgs::msg::Claim claim;
       claim.header().stamp(m.header().stamp());
@@ -204,19 +269,21 @@ class Node {
       claim.target_id(*c.claim_target);
       claim.step(m.step());
       ++stats_.claims;
-      b.last_cmd = t;
-      b.pending = t;
-      b.pending_target = *c.claim_target;
-      b.pending_since = Clock::now();
+      a.pending = true;
+      a.target = *c.claim_target;
+      a.since = Clock::now();
       rearm_ = true;  // the waiting loop must now also watch this command's timeout
       cv_.notify_all();
       claims_.write(claim);
       publish_mode(b, m);
       return;
     }
-    b.last_cmd = t;
-    b.cmd.write(t);
+    write(b, a);
     publish_mode(b, m);
+  }
+
+  void write(Brain& b, const Answer& a) {
+    b.cmd[static_cast<std::size_t>((a.step / period_) % b.cmd.size())].write(a.cmd);
   }
 
   // The controller's mode, for viewers and recorders: after the command (the world waits for
@@ -235,6 +302,9 @@ class Node {
   }
 
   bus::OtherRuns others_;  // the participant's discovery listener
+  const uint64_t period_;
+  const uint64_t lag_;
+  const int64_t dt_ns_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::unique_ptr<Brain>> brains_;
@@ -257,7 +327,8 @@ AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
   if (o.robot_ids.empty()) throw std::runtime_error("no robot ids to host");
   // The node outlives the session: DDS threads may call its listener until then. The world
   // tells this run's brains from another's by the run hash the session announces.
-  Node node(run_hash);
+  const uint64_t period = static_cast<uint64_t>(std::max(o.control_period_steps, 1));
+  Node node(run_hash, period, period * static_cast<uint64_t>(std::max(o.actuation_delay_steps, 0)), o.dt_ns);
   bus::Session session(o.bus, bus::identity_of(bus::Role::kAgent, o.robot_ids.front(), o.robot_ids.back()),
                        run_hash, node.others());
   node.attach(session);
@@ -271,7 +342,8 @@ AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
     b->id = id;
     b->frame_id = "robot_" + std::to_string(id);
     b->brain = brains(id, o.seed);
-    b->cmd = session.publish<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id), "lockstep");
+    for (int w = 0; w <= std::max(o.actuation_delay_steps, 0); ++w)
+      b->cmd.push_back(session.publish<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id), "lockstep"));
     b->state_writer = session.publish<levyswarm_msgs::msg::RobotStatePubSubType>(bus::robot_state_topic(id), "state");
     Brain& brain = node.add(std::move(b));
     readers.push_back(session.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(

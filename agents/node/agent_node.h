@@ -26,6 +26,13 @@ struct AgentNodeOptions {
   /// a command sent ahead of its claim's ack would let the world close the step before the
   /// beacon heard the claim, and the claim would be lost (a 3 s network cut did that at 2 s).
   double claim_ack_timeout_s = 6.0;
+  /// The lockstep's shape, from the run's configuration: physics steps per control step, the
+  /// actuation delay in control steps (the world keeps that many steps in flight, and this
+  /// robot's frames are answered in step order), and the physics step in ns (lockstep frames
+  /// are stamped step x dt; a real-time body's are not).
+  int control_period_steps = 1;
+  int actuation_delay_steps = 0;
+  int64_t dt_ns = 0;
 };
 
 struct AgentStats {
@@ -35,6 +42,7 @@ struct AgentStats {
   uint64_t claims = 0;
   uint64_t ack_timeouts = 0;
   uint64_t superseded = 0;        ///< held commands dropped for a newer frame (real-time bodies)
+  uint64_t skipped_gaps = 0;      ///< missing frames the world gave up on (the robot was held)
   uint64_t other_run = 0;         ///< frames and acks from another run's processes, ignored
   /// Each hosted robot's controller counters at the end, by ascending robot id (none for a
   /// brain that keeps none).

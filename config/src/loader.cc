@@ -365,6 +365,7 @@ RunConfig read_run(const YAML::Node& doc, const std::shared_ptr<const std::strin
   lock.read("step_deadline_s", run.lockstep.step_deadline_s, left_open(0.0, 3600.0));
   lock.read("beacon_timeout_s", run.lockstep.beacon_timeout_s, left_open(0.0, 3600.0));
   lock.read("resend_after_s", run.lockstep.resend_after_s, left_open(0.0, 60.0));
+  lock.read("actuation_delay_steps", run.actuation_delay_steps, closed(0, kMaxActuationDelaySteps));
   lock.finish();
   read_controller(root.child("controller"), run);
   root.raw("name");         // free text for people
@@ -499,6 +500,8 @@ uint64_t run_hash(const RunConfig& run) {
   add_double(sc.max_time_s);
   add_double(sc.dt_s);
   add(static_cast<uint64_t>(run.control_period_steps));
+  // Only when set: every run without a delay keeps its hash.
+  if (run.actuation_delay_steps != 0) add(0xde1a7000u + static_cast<uint64_t>(run.actuation_delay_steps));
   for (const KeySetting& s : run.settings) {
     add(hash_name(s.key));
     add(hash_name(s.value));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
+#include <optional>
 #include <map>
 #include <memory>
 
@@ -24,19 +26,33 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
   std::map<int, HeldRobot> held;
   uint64_t held_commands = 0;
 
-  // Every brain answers in this process, in id order; a claim is judged at once, against the
-  // ground truth of the step it was made at. A dead brain's robot is held, as the world holds
-  // a robot whose command never comes.
+  // Every brain answers in this process, in id order, as soon as it is asked; its answer acts
+  // d control steps later (Lockstep's rule), where a claim is judged against that step's
+  // ground truth. A dead brain's robot is held, as the world holds a robot whose command never
+  // comes.
+  struct Answers {
+    std::vector<agents::BodyCommand> commands;
+    std::vector<std::optional<int32_t>> claims;
+  };
+  std::deque<Answers> in_flight;  // oldest first: d of them between control steps
+  std::vector<Answers> spare;     // emptied ones, to keep their capacity
   const Lockstep::Decide think = [&](const std::vector<agents::SensorFrame>& frames,
                                      std::vector<agents::BodyCommand>& commands) {
     const world::WorldState& s = core.state();
+    Answers a;
+    if (!spare.empty()) {
+      a = std::move(spare.back());
+      spare.pop_back();
+    }
+    a.commands.resize(n);
+    a.claims.assign(n, std::nullopt);
     for (int i = 0; i < n; ++i) {
       if (!dead[i]) {
         try {
           const agents::MotionCommand cmd = brains[i]->step(frames[i], control_dt_s);
-          commands[i] = cmd;  // the body command, without the claim
+          a.commands[i] = cmd;  // the body command, without the claim
+          a.claims[i] = cmd.claim_target;
           modes[i] = brains[i]->mode();
-          if (cmd.claim_target) core.claim(i, *cmd.claim_target);
           continue;
         } catch (const agents::BrainFault& e) {
           dead[i] = true;
@@ -44,8 +60,16 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
           if (options.on_brain_fault) options.on_brain_fault(faults.back());
         }
       }
-      commands[i] = agents::BodyCommand{};
-      commands[i].held = true;
+      a.commands[i] = agents::BodyCommand{};
+      a.commands[i].held = true;
+    }
+    in_flight.push_back(std::move(a));
+    if (!core.answered_step()) return;  // the first answers are still on their way
+    Answers& due = in_flight.front();
+    for (int i = 0; i < n; ++i) {
+      commands[i] = due.commands[i];
+      if (due.claims[i]) core.claim(i, *due.claims[i]);
+      if (!commands[i].held) continue;
       auto [it, first] = held.try_emplace(i);
       if (first) it->second.first_held_s = s.time_s;
       it->second.id = i;
@@ -53,6 +77,8 @@ RunResult run_embedded(const Trial& trial, const EmbeddedRunOptions& options) {
       it->second.last_held_s = s.time_s;
       ++held_commands;  // one per robot and control step, as the world counts them
     }
+    spare.push_back(std::move(due));
+    in_flight.pop_front();
   };
 
   const auto wall_start = std::chrono::steady_clock::now();

@@ -1,5 +1,6 @@
 #include "levyswarm/sim/lockstep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -19,6 +20,8 @@ void Lockstep::step(const Decide& decide) {
     world::sense_all(sc, state_, beacons_, frames_);
     for (auto& f : frames_) f.dt_s = control_dt_s();
     decide(frames_, commands_);
+    // No answer acts before its delay: the bodies stand still (not held) until the first does.
+    if (!answered_step()) std::fill(commands_.begin(), commands_.end(), agents::BodyCommand{});
   }
   world::step(sc, state_, commands_);
 }
@@ -42,6 +45,7 @@ RunResult Lockstep::result(std::string mode, double wall_time_s) const {
   r.strategy = trial_.strategy;
   r.brain = trial_.brain;
   r.mode = std::move(mode);
+  r.actuation_delay_steps = trial_.actuation_delay_steps;
   r.steps = state_.step;
   r.sim_time_s = state_.time_s;
   r.wall_time_s = wall_time_s;

@@ -75,6 +75,7 @@ std::string to_json_line(const RunResult& r) {
   j["strategy"] = r.strategy;
   if (!r.brain.empty()) j["brain"] = r.brain;  // only then: the paper's runs keep their line
   j["mode"] = r.mode;
+  if (r.actuation_delay_steps != 0) j["actuation_delay_steps"] = r.actuation_delay_steps;
   if (r.interrupted) j["interrupted"] = true;  // only then: a finished run's line is unchanged
   j["all_found"] = r.all_found;
   j["search_time_s"] = time_as_written(r.search_time_s);

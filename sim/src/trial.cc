@@ -14,6 +14,7 @@ Trial make_trial(const config::RunConfig& run) {
   t.controller = config::controller_for(run);
   t.strategy = std::string(agents::to_string(run.strategy));
   t.control_period_steps = run.control_period_steps;
+  t.actuation_delay_steps = run.actuation_delay_steps;
   t.brain = run.brain;
   return t;
 }

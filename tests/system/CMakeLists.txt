@@ -22,8 +22,8 @@ set(levyswarm_system_tests
   barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+55 are used (base+49 .. base+52:
-# foxglove.cmake; base+53 .. base+55: python_brain.cmake).
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+56 are used (base+49 .. base+52:
+# foxglove.cmake; base+53 .. base+55: python_brain.cmake; base+56: the actuation delay).
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})
@@ -36,6 +36,12 @@ endforeach()
 set_tests_properties(system.interrupt_stops_everything system.missed_deadline_holds_the_robot
                      system.discovery_barrier_waits_while_robots_join system.silent_peer_is_not_waited_for
                      PROPERTIES RESOURCE_LOCK "dds;quiet")
+# lockstep.actuation_delay_steps: distributed equals embedded for d = 0, 1, 3 (its own domain).
+math(EXPR delay_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 56")
+add_test(NAME system.actuation_delay_keeps_the_equality
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system_tests.py actuation_delay_keeps_the_equality
+                 --bin ${PROJECT_BINARY_DIR}/bin --domain ${delay_domain})
+set_tests_properties(system.actuation_delay_keeps_the_equality PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
 include(netns.cmake)
 include(experiment.cmake)
 include(observe.cmake)

@@ -138,10 +138,11 @@ overrides=(--seed "$seed" --max-time "$max_time")
   fail "the embedded run failed"
 say "embedded reference: $(cat "$work/embedded.json")"
 
-# file: the JSON equals the embedded one but for mode and wall_time_s, and has no "controller"
-# (the swarm's counters come from agents that levyswarm run started; these were started by hand).
+# file [reference]: the JSON equals the embedded one (or the reference) but for mode and
+# wall_time_s, and has no "controller" (the swarm's counters come from agents that levyswarm run
+# started; these were started by hand).
 same_result() {
-  /usr/bin/python3 - "$work/embedded.json" "$1" <<'EOF'
+  /usr/bin/python3 - "${2:-$work/embedded.json}" "$1" <<'EOF'
 import json, sys
 def load(path):
     lines = [l for l in open(path) if l.startswith("{")]
@@ -228,10 +229,10 @@ swarm() {
   traffic_c=$(($(bytes c) - before_c))
 }
 
-expect_same() {  # name: the run succeeded and gave the embedded result
+expect_same() {  # name [reference]: the run succeeded and gave the embedded result
   ((world_rc == 0)) || fail "$1: the world exited with $world_rc: $(tail -n 5 "$work/$1.world.log")"
   local why
-  why=$(same_result "$work/$1.json" 2>&1) || fail "$1: $why"
+  why=$(same_result "$work/$1.json" "${2:-}" 2>&1) || fail "$1: $why"
   ((traffic_c > 100000)) || fail "$1: only $traffic_c bytes crossed host C's link"
   say "$1: same JSON as embedded, hash $(grep -o '"hash":"[0-9a-f]*"' "$work/$1.json");" \
     "wall $world_wall s; A's link $((traffic_a / 1024)) KiB, C's $((traffic_c / 1024)) KiB"
@@ -360,6 +361,21 @@ if [[ $impaired != nftables* ]]; then
     fail "lossy: $slow ms per step under a 20 +/- 5 ms delay each way (without it: $bare): the swarm's traffic did not cross C's emulated link"
   say "lossy: $slow ms per step through the delayed link, $bare without it"
 fi
+stop_server
+
+# (d) The same link with an actuation delay of 3 control steps (lockstep.actuation_delay_steps):
+# the world keeps 4 steps in flight, a lost frame is sent again while later ones are out, and a
+# brain answers its frames in step order: the embedded JSON of d = 3, hash included.
+delayed=(--set lockstep.actuation_delay_steps=3)
+"$bin/levyswarm" run "$scenario" --embedded -q "${overrides[@]}" "${delayed[@]}" >"$work/embedded_d3.json" ||
+  fail "the embedded run with d = 3 failed"
+d=$((domain + 1))  # unused by the runs above (the namespaces keep it off the host anyway)
+start_server "$d"
+swarm lossy_d3 "$d" 60 --discovery-server "${addr[a]}:$((11811 + d))" "${delayed[@]}"
+expect_same lossy_d3 "$work/embedded_d3.json"
+fast=$(ms_per_step lossy_d3)
+say "lossy_d3: $fast ms per step with 4 steps in flight, $slow with one;" \
+  "$(grep -o '[0-9]* resends, answers in [0-9.]* ms' "$work/lossy_d3.world.log")"
 stop_server
 say "lossy: on C's link: $(impair_counters | paste -sd';')"
 

@@ -211,6 +211,35 @@ def test_distributed_levers(r):
     return 2
 
 
+def test_actuation_delay_keeps_the_equality(r):
+    """lockstep.actuation_delay_steps = d: the distributed run equals the embedded one for d = 0,
+    1 and 3 (the world keeps d + 1 steps in flight), with claims judged where they act; each d
+    is its own trial; with several robots per process and a control period of 2; in 3D too."""
+    n = 0
+    hashes = {}
+    trials = [(PAPER, seed, d, 60, []) for d in (0, 1, 3) for seed in (1, 2)]
+    trials += [(PAPER, 4, 2, 40, ["--robots", "12", "--control-period", "2"]),
+               (UNDERWATER, 1, 3, 60, [])]
+    for scenario, seed, d, max_time, extra in trials:
+        common = [scenario, "--seed", str(seed), "--max-time", str(max_time), "-q",
+                  "--set", f"lockstep.actuation_delay_steps={d}", *extra]
+        emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded"])
+        per_process = ["--robots-per-process", "5"] if extra else []
+        dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain), *per_process],
+                          timeout=240)
+        where = f"{os.path.basename(scenario)} seed {seed} d={d} {' '.join(extra)}"
+        check(comparable(emb) == comparable(dist), f"{where}: distributed differs from embedded:\n{emb}\n{dist}")
+        check(dist["complete"] is True and dist["held_commands"] == 0, f"{where}: held or incomplete: {dist}")
+        check(dist.get("actuation_delay_steps", 0) == d, f"{where}: the result does not say d: {dist}")
+        if scenario == PAPER and not extra:
+            check(dist["claims_accepted"] > 0, f"{where}: no claim was judged, the beacon's rule untested")
+            hashes.setdefault(seed, set()).add(dist["hash"])
+        n += 1
+    for seed, seen in hashes.items():
+        check(len(seen) == 3, f"seed {seed}: d = 0, 1, 3 gave {len(seen)} distinct hashes, not 3")
+    return n
+
+
 def test_discovery_barrier_names_the_missing(r):
     """A world alone waits for its robots, then names them and exits non-zero."""
     t0 = time.monotonic()

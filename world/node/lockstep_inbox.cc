@@ -1,7 +1,10 @@
 #include "lockstep_inbox.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace levyswarm::world_node {
 
@@ -9,16 +12,47 @@ std::chrono::nanoseconds next_resend_interval(std::chrono::nanoseconds last) {
   return std::min<std::chrono::nanoseconds>(2 * last, std::chrono::seconds(1));
 }
 
-LockstepInbox::LockstepInbox(const std::vector<bool>& simulated, int control_period, int silent_after)
+void RoundTrip::sample(std::chrono::nanoseconds rtt) {
+  const double r = static_cast<double>(rtt.count());
+  if (!measured_) {
+    srtt_ns_ = r;
+    rttvar_ns_ = r / 2;
+    measured_ = true;
+    return;
+  }
+  rttvar_ns_ = 0.75 * rttvar_ns_ + 0.25 * std::abs(srtt_ns_ - r);
+  srtt_ns_ = 0.875 * srtt_ns_ + 0.125 * r;
+}
+
+std::chrono::nanoseconds RoundTrip::resend_after(std::chrono::nanoseconds floor) const {
+  const auto rto = measured_ ? std::chrono::nanoseconds(static_cast<int64_t>(srtt_ns_ + 4 * rttvar_ns_)) : floor;
+  return std::clamp<std::chrono::nanoseconds>(rto, floor, std::max<std::chrono::nanoseconds>(floor, std::chrono::seconds(1)));
+}
+
+LockstepInbox::LockstepInbox(const std::vector<bool>& simulated, int control_period, int silent_after, int window)
     : simulated_(simulated),
       control_period_(static_cast<uint64_t>(std::max(control_period, 1))),
       silent_after_(std::max(silent_after, 1)),
       cmd_matched_(simulated.size(), 0),
       sensors_matched_(simulated.size(), 0),
-      have_(simulated.size(), false),
       missed_(simulated.size(), 0),
       silent_(simulated.size(), false),
-      commands_(simulated.size()) {}
+      round_trip_(simulated.size()),
+      slots_(static_cast<std::size_t>(std::max(window, 1))) {
+  for (Slot& s : slots_) {
+    s.have.assign(simulated.size(), false);
+    s.counted.assign(simulated.size(), false);
+    s.resent.assign(simulated.size(), false);
+    s.interval.resize(simulated.size());
+    s.due.resize(simulated.size());
+    s.commands.resize(simulated.size());
+  }
+}
+
+LockstepInbox::Slot* LockstepInbox::open_slot(uint64_t k) {
+  Slot& s = slots_[(k / control_period_) % slots_.size()];
+  return s.open && s.step == k ? &s : nullptr;
+}
 
 void LockstepInbox::set_sensors_matched(int robot, int count) {
   std::lock_guard lock(mutex_);
@@ -33,7 +67,7 @@ void LockstepInbox::set_cmd_matched_nts(std::size_t i, int count) {
     missed_[i] = 0;
     if (silent_[i]) {
       silent_[i] = false;
-      changes_.push_back({static_cast<int>(i), waiting_step_, PeerChange::Kind::kRematched});
+      changes_.push_back({static_cast<int>(i), newest_step_, PeerChange::Kind::kRematched});
     }
   }
   cmd_matched_[i] = count;
@@ -56,43 +90,49 @@ void LockstepInbox::offer(int robot, bus::CommandVerdict verdict, uint64_t k,
                           const agents::BodyCommand& c) {
   const auto i = static_cast<std::size_t>(robot);
   std::lock_guard lock(mutex_);
+  Slot* open = open_slot(k);
   // A bad command never reaches the physics; the robot is held for the step instead.
   if (verdict != bus::CommandVerdict::kAccepted) {
     ++rejected_by_[static_cast<std::size_t>(verdict)];
-    // A bad answer to the open step is still its answer: held, and not waited for.
-    if (verdict != bus::CommandVerdict::kBadStamp && waiting_ && k == waiting_step_ && !have_[i]) {
-      commands_[i] = agents::BodyCommand{};
-      commands_[i].held = true;
-      arrived(i);
+    // A bad answer to an open step is still its answer: held, and not waited for.
+    if (verdict != bus::CommandVerdict::kBadStamp && open && !open->have[i]) {
+      open->commands[i] = agents::BodyCommand{};
+      open->commands[i].held = true;
+      arrived(*open, i);
     }
     return;
   }
   // No brain of this run answers a step before the world opened it.
-  if (k > waiting_step_ || k % control_period_ != 0) {
+  if (!opened_any_ || k > newest_step_ || k % control_period_ != 0) {
     ++foreign_;
     return;
   }
   // A command answers exactly one step, once.
-  if (k != waiting_step_ || !waiting_ || have_[i]) {
+  if (!open || open->have[i]) {
     ++stale_;
-    // The step just closed or still open keeps its answers: another one is another brain's.
-    const agents::BodyCommand& kept = commands_[i];
-    if (k == waiting_step_ && have_[i] && !kept.held &&
+    // A step open or just closed keeps its answers: another one is another brain's.
+    const Slot& s = slots_[(k / control_period_) % slots_.size()];
+    const agents::BodyCommand& kept = s.commands[i];
+    if (s.step == k && s.have[i] && !kept.held &&
         (kept.linear_mps != c.linear_mps || kept.angular_radps != c.angular_radps ||
          kept.vertical_mps != c.vertical_mps))
       ++conflicting_;
     return;
   }
-  commands_[i] = c;
-  arrived(i);
+  open->commands[i] = c;
+  // Timed only when its frame went out once (Karn's rule: an answer to a resent frame could
+  // answer either copy), but for a robot never timed: its first answer, from the first send,
+  // is at worst one resend wait too long, where a robot slower than the floor would otherwise
+  // never be timed and be resent to every step.
+  if (!open->resent[i] || !round_trip_[i].measured()) round_trip_[i].sample(Clock::now() - open->sent_at);
+  arrived(*open, i);
 }
 
-void LockstepInbox::arrived(std::size_t i) {
-  const bool counted = waited_for(i);
-  have_[i] = true;
+void LockstepInbox::arrived(Slot& s, std::size_t i) {
+  s.have[i] = true;
   // Wake the step loop once per step, not once per command: with 100 robots that is 99
   // context switches fewer on a machine whose cores are busy with the agents.
-  if (counted && outstanding_ > 0 && --outstanding_ == 0) cv_.notify_all();
+  if (s.counted[i] && s.outstanding > 0 && --s.outstanding == 0 && collecting_ == &s) cv_.notify_all();
 }
 
 void LockstepInbox::offer_other_run() {
@@ -174,49 +214,94 @@ bool LockstepInbox::wait_discovery(Clock::duration patience, const std::atomic<b
 
 void LockstepInbox::expect(uint64_t k) {
   std::lock_guard lock(mutex_);
-  waiting_step_ = k;
-  waiting_ = true;
-  std::fill(have_.begin(), have_.end(), false);
+  Slot& s = slots_[(k / control_period_) % slots_.size()];
+  if (s.open) throw std::logic_error("lockstep inbox: step " + std::to_string(k) + " opened before step " +
+                                     std::to_string(s.step) + " was collected");
+  s.step = k;
+  s.open = true;
+  s.sent_at = Clock::now();
+  std::fill(s.have.begin(), s.have.end(), false);
+  std::fill(s.resent.begin(), s.resent.end(), false);
   // Only those waited for: a step with a dead or silent robot still ends on the last answer.
-  outstanding_ = 0;
-  for (std::size_t i = 0; i < have_.size(); ++i)
-    if (waited_for(i)) ++outstanding_;
+  s.outstanding = 0;
+  for (std::size_t i = 0; i < s.have.size(); ++i) {
+    s.counted[i] = waited_for(i);
+    if (s.counted[i]) ++s.outstanding;
+    s.interval[i] = std::chrono::nanoseconds(0);  // set from the round trip at the first collect
+  }
+  if (open_count_ == 0) oldest_ = static_cast<std::size_t>(&s - slots_.data());
+  ++open_count_;
+  newest_step_ = k;
+  opened_any_ = true;
 }
 
 uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanoseconds resend_after,
-                                const std::function<void(const std::vector<int>&)>& resend,
-                                std::vector<agents::BodyCommand>& out, const std::atomic<bool>& stop) {
+                                const Resend& resend, std::vector<agents::BodyCommand>& out,
+                                const std::atomic<bool>& stop) {
   std::unique_lock lock(mutex_);
-  auto complete = [this] {
-    for (std::size_t i = 0; i < have_.size(); ++i)
-      if (!have_[i] && waited_for(i)) return false;
-    return true;
-  };
-  auto next_resend = Clock::now() + resend_after;
-  std::vector<int> silent;
-  while (!complete() && !stop) {
-    const auto now = Clock::now();
-    if (now >= deadline) break;
-    if (now >= next_resend) {
-      silent.clear();
-      for (std::size_t i = 0; i < have_.size(); ++i)
-        if (!have_[i] && waited_for(i)) silent.push_back(static_cast<int>(i));
-      resends_ += silent.size();
-      lock.unlock();
-      resend(silent);
-      lock.lock();
-      resend_after = next_resend_interval(resend_after);
-      next_resend = Clock::now() + resend_after;
-      continue;
-    }
-    cv_.wait_until(lock, std::min(deadline, next_resend));
+  if (open_count_ == 0) throw std::logic_error("lockstep inbox: no open step to collect");
+  Slot& s = slots_[oldest_];
+  collecting_ = &s;
+  const std::size_t n = s.have.size();
+  // The open steps, oldest first; each robot's first resend waits its round trip from the send.
+  std::vector<Slot*> open;
+  for (std::size_t j = 0; j < open_count_; ++j) {
+    Slot& o = slots_[(oldest_ + j) % slots_.size()];
+    open.push_back(&o);
+    for (std::size_t i = 0; i < n; ++i)
+      if (o.interval[i].count() == 0) {
+        o.interval[i] = round_trip_[i].resend_after(resend_after);
+        o.due[i] = o.sent_at + o.interval[i];
+      }
   }
-  waiting_ = false;
-  if (!stop) note_misses();
+  std::vector<int> silent;
+  std::vector<bool> asked(n);  // robots already resent a frame in this pass
+  while (!stop) {
+    const auto now = Clock::now();
+    auto next = deadline;
+    bool complete = true;
+    std::fill(asked.begin(), asked.end(), false);
+    for (std::size_t j = 0; j < open.size(); ++j) {
+      Slot& o = *open[j];
+      silent.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (o.have[i] || !waited_for(i)) continue;
+        if (j == 0) complete = false;
+        // Only a robot's earliest missing frame goes out again: it answers in step order, so
+        // the later ones wait for it anyway, and a burst of them could overtake it on a link
+        // that reorders (a best-effort reader drops a sample older than one it has).
+        if (asked[i]) continue;
+        asked[i] = true;
+        if (o.due[i] <= now) {
+          silent.push_back(static_cast<int>(i));
+          // Its answer, and those to later frames, may now wait for this resend: none of them
+          // is a round-trip sample.
+          for (std::size_t later = j; later < open.size(); ++later) open[later]->resent[i] = true;
+          o.interval[i] = next_resend_interval(o.interval[i]);
+          o.due[i] = now + o.interval[i];
+        }
+        next = std::min(next, o.due[i]);
+      }
+      if (!silent.empty()) {
+        resends_ += silent.size();
+        const uint64_t step = o.step;
+        lock.unlock();
+        resend(step, silent);
+        lock.lock();
+      }
+    }
+    if (complete || Clock::now() >= deadline) break;
+    cv_.wait_until(lock, next);
+  }
+  s.open = false;
+  collecting_ = nullptr;
+  --open_count_;
+  oldest_ = (oldest_ + 1) % slots_.size();
+  if (!stop) note_misses(s);
   uint64_t held = 0;
-  for (std::size_t i = 0; i < have_.size(); ++i) {
-    if (have_[i]) {
-      out[i] = commands_[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.have[i]) {
+      out[i] = s.commands[i];
     } else {
       out[i] = agents::BodyCommand{};
       out[i].held = true;
@@ -230,18 +315,18 @@ uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanosec
 
 // A matched robot that misses silent_after steps in a row is no longer waited for; its next
 // answer to an open step makes it waited for again.
-void LockstepInbox::note_misses() {
-  for (std::size_t i = 0; i < have_.size(); ++i) {
+void LockstepInbox::note_misses(const Slot& s) {
+  for (std::size_t i = 0; i < s.have.size(); ++i) {
     if (!simulated_[i]) continue;
-    if (have_[i]) {
+    if (s.have[i]) {
       missed_[i] = 0;
       if (silent_[i]) {
         silent_[i] = false;
-        changes_.push_back({static_cast<int>(i), waiting_step_, PeerChange::Kind::kAnswers});
+        changes_.push_back({static_cast<int>(i), s.step, PeerChange::Kind::kAnswers});
       }
     } else if (waited_for(i) && ++missed_[i] >= silent_after_) {
       silent_[i] = true;
-      changes_.push_back({static_cast<int>(i), waiting_step_, PeerChange::Kind::kSilent});
+      changes_.push_back({static_cast<int>(i), s.step, PeerChange::Kind::kSilent});
     }
   }
 }
@@ -307,6 +392,16 @@ std::array<uint64_t, 4> LockstepInbox::rejected_by() {
 uint64_t LockstepInbox::resends() {
   std::lock_guard lock(mutex_);
   return resends_;
+}
+
+double LockstepInbox::median_round_trip_ms() {
+  std::lock_guard lock(mutex_);
+  std::vector<double> ms;
+  for (const RoundTrip& r : round_trip_)
+    if (r.measured()) ms.push_back(r.smoothed_ms());
+  if (ms.empty()) return 0.0;
+  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
+  return ms[ms.size() / 2];
 }
 
 }  // namespace levyswarm::world_node

@@ -79,11 +79,12 @@ int main(int argc, char** argv) {
       options.on_timing = [](const world_node::StepTiming& t) {
         std::fprintf(stderr,
                      "levyswarm-world: timing: discovery %.3f s, first step %.3f s (unix %.3f), "
-                     "%llu steps in %.3f s, %.3f ms per step (median %.3f, p99 %.3f), %llu resends\n",
+                     "%llu steps in %.3f s, %.3f ms per step (median %.3f, p99 %.3f), %llu resends, "
+                     "answers in %.2f ms (median robot)\n",
                      t.discovery_s, t.first_step_s, t.first_step_unix_s,
                      static_cast<unsigned long long>(t.steps), t.loop_s,
                      t.steps ? 1e3 * t.loop_s / static_cast<double>(t.steps) : 0.0, t.step_ms_median, t.step_ms_p99,
-                     static_cast<unsigned long long>(t.resends));
+                     static_cast<unsigned long long>(t.resends), t.round_trip_ms_median);
       };
     }
     // Refused commands go to the log (the JSON has their total, rejected_commands).

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -103,7 +104,12 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
       : inbox_(inbox), seen_(seen), dt_ns_(dt_ns), notice_(std::move(notice)) {}
 
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
-  void index_writer(dds::DataWriter* w, int robot) { writer_robot_[w] = robot; }
+  // A robot's sensors writer for one step in flight (slot), of window.
+  void index_writer(dds::DataWriter* w, int robot, int slot, int window) {
+    writer_robot_[w] = robot;
+    writer_slot_[w] = slot;
+    sensors_counts_[robot].assign(static_cast<std::size_t>(window), 0);
+  }
 
   // A robot's endpoints matched with a participant of another run (an agent started with other
   // flags: its user data announces another run hash) do not count, or the discovery barrier
@@ -116,8 +122,19 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   }
   void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
     if (auto it = writer_robot_.find(w); it != writer_robot_.end())
-      inbox_.set_sensors_matched(it->second, own_run(foreign_readers_, it->second, s.last_subscription_handle,
-                                                     s.current_count_change, s.current_count));
+      inbox_.set_sensors_matched(it->second, sensors_matched(w, own_run(foreign_readers_, sensor_key(w),
+                                                                        s.last_subscription_handle,
+                                                                        s.current_count_change, s.current_count)));
+  }
+  // The readers a robot's frames reach: the fewest of any of its writers (one per step in flight).
+  int sensors_matched(dds::DataWriter* w, int count) {
+    std::lock_guard lock(foreign_mutex_);
+    auto& counts = sensors_counts_[writer_robot_.at(w)];
+    counts[static_cast<std::size_t>(writer_slot_.at(w))] = count;
+    return *std::min_element(counts.begin(), counts.end());
+  }
+  int sensor_key(dds::DataWriter* w) const {
+    return writer_robot_.at(w) * (config::kMaxActuationDelaySteps + 1) + writer_slot_.at(w);
   }
   // A match count less the matches of robot's endpoint with another run's (counted in foreign).
   int own_run(std::map<int, int>& foreign, int robot, const dds::InstanceHandle_t& remote, int change,
@@ -182,7 +199,9 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     dds::SubscriptionMatchedStatus s;
     sensors->get_publication_matched_status(p);
     cmd->get_subscription_matched_status(s);
-    inbox_.set_matches(robot, own_run(foreign_readers_, robot, p.last_subscription_handle, 0, p.current_count),
+    inbox_.set_matches(robot,
+                       sensors_matched(sensors, own_run(foreign_readers_, sensor_key(sensors),
+                                                        p.last_subscription_handle, 0, p.current_count)),
                        own_run(foreign_writers_, robot, s.last_publication_handle, 0, s.current_count));
     dds::OfferedIncompatibleQosStatus q;
     sensors->get_offered_incompatible_qos_status(q);
@@ -198,9 +217,11 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   std::set<std::pair<int, uint32_t>> noticed_;  // (robot, QoS policy id) already named
   std::mutex foreign_mutex_;
   std::map<int, int> foreign_writers_;  // by robot: its cmd reader's matches with another run
-  std::map<int, int> foreign_readers_;  // by robot: its sensors writer's matches with another run
+  std::map<int, int> foreign_readers_;  // by sensor_key: a sensors writer's matches with another run
   std::unordered_map<dds::DataReader*, int> reader_robot_;
   std::unordered_map<dds::DataWriter*, int> writer_robot_;
+  std::unordered_map<dds::DataWriter*, int> writer_slot_;
+  std::map<int, std::vector<int>> sensors_counts_;  // by robot, by slot: own-run readers matched
 };
 
 // The beacon set as the beacon service reports it; ids and positions are the scenario's.
@@ -279,6 +300,7 @@ class WorldRun {
   void ask(const std::vector<agents::SensorFrame>& frames, std::vector<agents::BodyCommand>& commands);
   // The beacon's verdict on the last control step's claims; false on a stop.
   bool take_verdict(uint64_t k);
+  std::size_t slot_of(uint64_t k) const;
 
   const sim::Trial& trial_;
   const world::Scenario& sc_;
@@ -287,13 +309,14 @@ class WorldRun {
   const uint64_t run_hash_;
   const int n_;
   const int period_;
+  const int window_;  // control steps in flight: the actuation delay + 1
   const Clock::time_point node_start_ = Clock::now();
   std::vector<bool> simulated_;
   LockstepInbox inbox_;
   SeenParticipants seen_;
   InboxListener listener_;
   std::unique_ptr<bus::Session> session_;
-  std::vector<dds::DataWriter*> sensors_;
+  std::vector<std::vector<dds::DataWriter*>> sensors_;  // [slot][robot]: one writer per step in flight
   std::vector<dds::DataReader*> commands_;
   std::vector<std::string> frame_ids_;
   bus::Publisher<rosgraph_msgs::msg::ClockPubSubType> clock_;
@@ -307,9 +330,9 @@ class WorldRun {
   Clock::time_point cycle_start_;
   Clock::time_point wall_start_, wall_end_;
   uint64_t claims_accepted_ = 0, claims_rejected_ = 0;
-  // One message per robot, kept for the step: a silent robot gets the very same frame again.
-  // Their sequences keep their capacity from step to step.
-  std::vector<levyswarm_msgs::msg::Sensors> sensors_msgs_;
+  // One message per robot and step in flight, kept until the step's answers are in: a silent
+  // robot gets the very same frame again. Their sequences keep their capacity.
+  std::vector<std::vector<levyswarm_msgs::msg::Sensors>> sensors_msgs_;  // [slot][robot]
   levyswarm_msgs::msg::GroundTruth truth_msg_;
   levyswarm_msgs::msg::BeaconStates beacon_msg_;
   rosgraph_msgs::msg::Clock clock_msg_;
@@ -318,6 +341,11 @@ class WorldRun {
   uint64_t last_control_ = 0;
   bool any_control_ = false;
 };
+
+// The slot of a step's frames among those in flight.
+std::size_t WorldRun::slot_of(uint64_t k) const {
+  return static_cast<std::size_t>((k / static_cast<uint64_t>(period_)) % static_cast<uint64_t>(window_));
+}
 
 int64_t whole_dt_ns(double dt_s) {
   const int64_t dt_ns = std::llround(dt_s * 1e9);
@@ -346,12 +374,13 @@ WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOp
       run_hash_(run_hash),
       n_(static_cast<int>(trial.scenario.robot_starts.size())),
       period_(trial.control_period_steps),
+      window_(trial.actuation_delay_steps + 1),
       simulated_(simulated_robots(o.simulated_ids, n_)),
-      inbox_(simulated_, period_),
+      inbox_(simulated_, period_, kSilentAfterMisses, window_),
       seen_(run_hash),
       listener_(inbox_, seen_, whole_dt_ns(trial.scenario.config.dt_s), o.on_notice),
       core_(trial),
-      sensors_msgs_(static_cast<std::size_t>(n_)) {
+      sensors_msgs_(static_cast<std::size_t>(window_), std::vector<levyswarm_msgs::msg::Sensors>(n_)) {
   session_ = std::make_unique<bus::Session>(o.bus, bus::identity_of(bus::Role::kWorld), run_hash, seen_);
   open_robot_endpoints();
   // Heard from the reader's first moment: the beacon's first state may be waiting for it.
@@ -366,7 +395,7 @@ WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOp
 }
 
 void WorldRun::open_robot_endpoints() {
-  sensors_.assign(static_cast<std::size_t>(n_), nullptr);
+  sensors_.assign(static_cast<std::size_t>(window_), std::vector<dds::DataWriter*>(n_, nullptr));
   commands_.assign(static_cast<std::size_t>(n_), nullptr);
   frame_ids_.resize(static_cast<std::size_t>(n_));
   for (int i = 0; i < n_; ++i) {
@@ -375,18 +404,25 @@ void WorldRun::open_robot_endpoints() {
     // No listener yet: a robot matched while the inbox's maps are still filling would be
     // looked up in a map being written to, not found, and its match never counted (one robot
     // in three runs was then "missing" for good when the agents started with the world).
-    sensors_[i] = session_->participant().writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(i),
-                                                                                     "lockstep");
-    listener_.index_writer(sensors_[i], i);
+    // With steps in flight, one writer per step in flight: a best-effort reader drops a
+    // sample older than one it has from the same writer, so on a link that reorders, frames
+    // of consecutive steps on one writer would be lost (measured: d = 1 through 20 +/- 5 ms
+    // went from 47 to 565 ms per step).
+    for (int w = 0; w < window_; ++w) {
+      sensors_[w][i] = session_->participant().writer<levyswarm_msgs::msg::SensorsPubSubType>(
+          bus::sensors_topic(i), "lockstep");
+      listener_.index_writer(sensors_[w][i], i, w, window_);
+    }
     commands_[i] = session_->participant().reader<geometry_msgs::msg::TwistStampedPubSubType>(
         bus::cmd_motion_topic(i), "lockstep");
     listener_.index_reader(commands_[i], i);
   }
   for (int i = 0; i < n_; ++i) {
     if (!simulated_[static_cast<std::size_t>(i)]) continue;
-    sensors_[i]->set_listener(&listener_);
+    for (int w = 0; w < window_; ++w) sensors_[w][i]->set_listener(&listener_);
     commands_[i]->set_listener(&listener_);
-    listener_.sync_matches(sensors_[i], commands_[i], i);  // what matched before the listener
+    for (int w = 0; w < window_; ++w)
+      listener_.sync_matches(sensors_[w][i], commands_[i], i);  // what matched before the listener
   }
 }
 
@@ -480,13 +516,19 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
     b.yaw(state.bodies[i].yaw_rad);
   }
   truth_.write(truth_msg_);
+  auto& msgs = sensors_msgs_[slot_of(k)];
   for (int i = 0; i < n_; ++i) {
     if (!simulated_[static_cast<std::size_t>(i)]) continue;
-    codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], sensors_msgs_[i]);
-    sensors_[i]->write(&sensors_msgs_[i]);
+    codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], msgs[i]);
+    sensors_[slot_of(k)][i]->write(&msgs[i]);
   }
-  const auto resend = [this](const std::vector<int>& silent) {
-    for (int i : silent) sensors_[i]->write(&sensors_msgs_[i]);
+  // With an actuation delay the answers that act now are to frames sent d control steps ago
+  // (sim::Lockstep's rule); until the first of them, the bodies stand still.
+  const std::optional<uint64_t> answered = core_.answered_step();
+  if (!answered) return;
+  const auto resend = [this](uint64_t step, const std::vector<int>& silent) {
+    auto& asked = sensors_msgs_[slot_of(step)];
+    for (int i : silent) sensors_[slot_of(step)][i]->write(&asked[i]);
   };
   held_ += inbox_.collect(Clock::now() + seconds(o_.step_deadline_s), seconds(o_.resend_after_s), resend,
                           body_commands, stop_);
@@ -553,6 +595,7 @@ sim::RunResult WorldRun::finish() {
   if (o_.on_timing) {
     timing_.steps = core_.state().step;
     timing_.resends = inbox_.resends();
+    timing_.round_trip_ms_median = inbox_.median_round_trip_ms();
     timing_.loop_s = loop_s;
     if (!cycle_ms_.empty()) {
       std::sort(cycle_ms_.begin(), cycle_ms_.end());

@@ -31,6 +31,7 @@ struct StepTiming {
   double step_ms_median = 0;     ///< per physics step, over control cycles (cycle / period)
   double step_ms_p99 = 0;
   uint64_t resends = 0;          ///< sensor frames sent again to robots that had not answered
+  double round_trip_ms_median = 0;  ///< robots' smoothed frame-to-answer time, their median
 };
 
 /// Commands the world refused during a run, by reason (never applied to the physics).
@@ -51,7 +52,8 @@ struct WorldNodeOptions {
   /// Wall-clock time to wait for the beacon to judge a step's claims, in seconds.
   double beacon_timeout_s = 10.0;
   /// Wall-clock time after which a robot that has not answered gets its sensors again, in
-  /// seconds; doubles at each resend up to 1 s (sensors and commands travel best effort).
+  /// seconds, or the robot's measured round trip (smoothed, plus four deviations) when longer;
+  /// doubles at each resend up to 1 s (sensors and commands travel best effort).
   double resend_after_s = 0.05;
   /// At most this many simulated seconds per wall-clock second, so that a person can watch
   /// (0: as fast as it goes). Only waits: nothing simulated depends on it.

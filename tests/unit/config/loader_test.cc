@@ -47,6 +47,22 @@ TEST(Loader, LockstepLimitsAreRead) {
   EXPECT_DOUBLE_EQ(parse_run_config("{}", "empty.yaml").lockstep.resend_after_s, 0.05);
 }
 
+TEST(Loader, TheActuationDelayIsReadCheckedAndInTheRunHashOnlyWhenSet) {
+  const RunConfig none = parse_run_config("{}", "a.yaml");
+  EXPECT_EQ(none.actuation_delay_steps, 0);
+  const RunConfig zero = parse_run_config("{}", "a.yaml", {parse_key_setting("lockstep.actuation_delay_steps=0")});
+  const RunConfig two = parse_run_config("{}", "a.yaml", {parse_key_setting("lockstep.actuation_delay_steps=2")});
+  EXPECT_EQ(two.actuation_delay_steps, 2);
+  EXPECT_NE(run_hash(two), run_hash(zero));
+  RunConfig by_hand = none;
+  by_hand.actuation_delay_steps = 2;
+  EXPECT_NE(run_hash(by_hand), run_hash(none)) << "a delay set in code is in the hash too";
+  for (const char* bad : {"-1", "33", "1.5", "x"})
+    EXPECT_THROW(parse_run_config(std::string("lockstep: {actuation_delay_steps: ") + bad + "}\n", "b.yaml"),
+                 ConfigError)
+        << bad;
+}
+
 TEST(Loader, StrategyDecidesGeneratorAndField) {
   RunConfig run = parse_run_config("strategy: fixed\ncontroller: {steps: {generator: cms}}", "a");
   EXPECT_EQ(controller_for(run).steps.generator, agents::StepGenerator::kFixed);

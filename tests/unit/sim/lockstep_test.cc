@@ -1,6 +1,9 @@
 #include "levyswarm/sim/lockstep.h"
 
 #include <cmath>
+#include <deque>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -11,11 +14,12 @@
 namespace levyswarm::sim {
 namespace {
 
-Trial small_trial(int period) {
+Trial small_trial(int period, int delay = 0) {
   config::RunConfig run = config::parse_run_config(
       "robots: 3\ntargets: 2\nmax_time_s: 2\nobstacles: {count: 4}\n", "small.yaml");
   run.seed = 5;
   run.control_period_steps = period;
+  run.actuation_delay_steps = delay;
   return make_trial(run);
 }
 
@@ -105,6 +109,71 @@ TEST(Lockstep, TheEmbeddedRunIsThisCoreDrivenByTheControllers) {
     });
   EXPECT_EQ(dut.result("embedded", 0.0).state_hash, embedded.state_hash);
   EXPECT_EQ(dut.result("embedded", 0.0).steps, embedded.steps);
+}
+
+// lockstep.actuation_delay_steps = d: the answer to control step k's frames acts at control step
+// k + d; before the first one acts, every body stands still, whatever a driver hands in.
+TEST(Lockstep, WithADelayTheAnswerToAStepsFramesActsDControlStepsLater) {
+  const Trial trial = small_trial(2, 3);
+  Lockstep dut(trial);
+  EXPECT_EQ(dut.delay_physics_steps(), 6u);
+  std::vector<std::pair<uint64_t, std::optional<uint64_t>>> asked;
+  const world::WorldState start = dut.state();
+  while (dut.state().step < 10) {
+    if (dut.at_control_step()) {
+      asked.emplace_back(dut.state().step, dut.answered_step());
+      for (std::size_t i = 0; i < start.bodies.size(); ++i) {
+        const double moved = std::hypot(dut.state().bodies[i].x_m - start.bodies[i].x_m,
+                                        dut.state().bodies[i].y_m - start.bodies[i].y_m);
+        if (dut.state().step <= 6) EXPECT_LT(moved, 1e-9) << "robot " << i << " moved before any answer acted";
+        if (dut.state().step == 8) EXPECT_GT(moved, 0.1 * 2 * trial.scenario.config.dt_s) << "robot " << i;
+      }
+    }
+    dut.step([](const std::vector<agents::SensorFrame>&, std::vector<agents::BodyCommand>& commands) {
+      for (auto& c : commands) c.linear_mps = 0.2;
+    });
+  }
+  using A = std::vector<std::pair<uint64_t, std::optional<uint64_t>>>;
+  EXPECT_EQ(asked, (A{{0, std::nullopt}, {2, std::nullopt}, {4, std::nullopt}, {6, 0u}, {8, 2u}}));
+}
+
+TEST(Lockstep, TheEmbeddedRunWithADelayIsItsOwnDeterministicTrial) {
+  const RunResult none = run_embedded(small_trial(1));
+  const RunResult d1 = run_embedded(small_trial(1, 1));
+  const RunResult d1_again = run_embedded(small_trial(1, 1));
+  const RunResult d3 = run_embedded(small_trial(1, 3));
+  EXPECT_EQ(d1.state_hash, d1_again.state_hash);
+  EXPECT_NE(d1.state_hash, none.state_hash);
+  EXPECT_NE(d3.state_hash, d1.state_hash);
+  EXPECT_EQ(d3.actuation_delay_steps, 3);
+  EXPECT_EQ(none.actuation_delay_steps, 0);
+  EXPECT_EQ(d1.held_commands, 0u) << "the first d steps stand still, not held";
+}
+
+// The embedded run's rule, driven by hand: every brain answers at once, its answer queued for d
+// control steps; its claims judged where the answer acts.
+TEST(Lockstep, TheEmbeddedRunWithADelayIsThisCoreWithAQueueOfAnswers) {
+  const Trial trial = small_trial(2, 2);
+  const RunResult embedded = run_embedded(trial);
+  Lockstep dut(trial);
+  const int n = dut.robots();
+  std::vector<agents::ControllerState> brains(n);
+  std::vector<Rng> rngs;
+  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  std::deque<std::vector<agents::MotionCommand>> queue;
+  while (!dut.finished())
+    dut.step([&](const std::vector<agents::SensorFrame>& readings, std::vector<agents::BodyCommand>& commands) {
+      auto& now = queue.emplace_back();
+      for (int i = 0; i < n; ++i) now.push_back(agents::step(trial.controller, brains[i], readings[i], readings[i].dt_s, rngs[i]));
+      if (!dut.answered_step()) return;
+      for (int i = 0; i < n; ++i) {
+        commands[i] = queue.front()[i];
+        if (queue.front()[i].claim_target) dut.claim(i, *queue.front()[i].claim_target);
+      }
+      queue.pop_front();
+    });
+  EXPECT_EQ(queue.size(), 2u);  // the answers still in flight at the end
+  EXPECT_EQ(dut.result("embedded", 0.0).state_hash, embedded.state_hash);
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-const auto kNoResend = [](const std::vector<int>&) {};
+const auto kNoResend = [](uint64_t, const std::vector<int>&) {};
 
 TEST(LockstepInbox, ResendIntervalDoublesUpToOneSecond) {
   std::vector<long> ms;
@@ -87,7 +87,8 @@ TEST(LockstepInbox, SilentRobotsAreResentToOnTheDoublingSchedule) {
   std::vector<agents::BodyCommand> out(2);
   // Resends at >= 20, +40, +80, +160 ms (300 ms in all); a fifth would come after 620 ms.
   dut.collect(start + milliseconds(350), milliseconds(20),
-              [&](const std::vector<int>& silent) {
+              [&](uint64_t step, const std::vector<int>& silent) {
+                EXPECT_EQ(step, 7u);
                 EXPECT_EQ(silent, std::vector<int>{1});
                 calls.push_back(Clock::now());
               },
@@ -110,7 +111,7 @@ TEST(LockstepInbox, AnAnswerToAResentFrameEndsTheWait) {
   std::vector<agents::BodyCommand> out(2);
   const auto start = Clock::now();
   const uint64_t held = dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(10),
-                                    [&](const std::vector<int>&) {
+                                    [&](uint64_t, const std::vector<int>&) {
                                       ++resends;
                                       dut.offer(1, Verdict::kAccepted, 2, forward(0.4));
                                     },
@@ -392,6 +393,130 @@ TEST(LockstepInbox, ADifferentSecondAnswerIsConflictingAnIdenticalOneOnlyStale) 
   dut.offer(0, Verdict::kAccepted, 2, forward(0.2));  // another brain's answer
   EXPECT_EQ(dut.conflicting(), 1u);
   EXPECT_EQ(dut.stale(), 2u);
+}
+
+// An actuation delay of d keeps d + 1 steps open: the answers to later ones that come early are
+// kept, and the steps are collected oldest first.
+TEST(LockstepInbox, WithAWindowAnswersToLaterOpenStepsAreKeptAndCollectedInOrder) {
+  LockstepInbox dut({true, true}, 2, kSilentAfterMisses, 3);
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(0);
+  dut.expect(2);
+  dut.offer(0, Verdict::kAccepted, 2, forward(0.2));  // ahead of step 0's
+  dut.offer(1, Verdict::kAccepted, 2, forward(0.4));
+  dut.offer(0, Verdict::kAccepted, 0, forward(0.1));
+  dut.offer(1, Verdict::kAccepted, 0, forward(0.3));
+  dut.offer(0, Verdict::kAccepted, 4, forward(0.9));  // not opened yet
+  EXPECT_EQ(dut.foreign(), 1u);
+  std::vector<agents::BodyCommand> out(2);
+  const auto start = Clock::now();
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
+  EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.1);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.3);
+  dut.expect(4);
+  dut.expect(6);  // three open: 2, 4, 6
+  EXPECT_THROW(dut.expect(8), std::logic_error) << "a fourth step in a window of three";
+  EXPECT_EQ(dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(5000), kNoResend, out, stop), 0u);
+  EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.2);
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.4);
+  EXPECT_LT(seconds_since(start), 1.0);
+  // Step 4 is next: robot 1 never answers it and is held at its deadline.
+  dut.offer(0, Verdict::kAccepted, 4, forward(0.5));
+  EXPECT_EQ(dut.collect(Clock::now() + milliseconds(50), milliseconds(5000), kNoResend, out, stop), 1u);
+  EXPECT_DOUBLE_EQ(out[0].linear_mps, 0.5);
+  EXPECT_TRUE(out[1].held);
+  dut.offer(1, Verdict::kAccepted, 4, forward(0.5));  // too late: stale
+  EXPECT_EQ(dut.stale(), 1u);
+}
+
+// A lost frame of a later step is sent again while an earlier one is still collected, so that
+// its answer is in by the time the world needs it.
+TEST(LockstepInbox, ALaterOpenStepsSilentRobotIsResentWhileAnEarlierOneIsCollected) {
+  LockstepInbox dut({true, true}, 1, kSilentAfterMisses, 2);
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  dut.expect(0);
+  dut.expect(1);
+  dut.offer(0, Verdict::kAccepted, 0, forward(0.1));
+  dut.offer(0, Verdict::kAccepted, 1, forward(0.1));
+  dut.offer(1, Verdict::kAccepted, 1, forward(0.2));  // robot 1 answered 1 but not yet 0
+  std::vector<std::pair<uint64_t, int>> resent;
+  std::vector<agents::BodyCommand> out(2);
+  dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(20),
+              [&](uint64_t step, const std::vector<int>& robots) {
+                for (int r : robots) resent.emplace_back(step, r);
+                dut.offer(1, Verdict::kAccepted, step, forward(0.3));
+              },
+              out, stop);
+  EXPECT_EQ(resent, (std::vector<std::pair<uint64_t, int>>{{0, 1}}));
+  EXPECT_DOUBLE_EQ(out[1].linear_mps, 0.3);
+  // Now step 1 is the oldest, step 2 opens; robot 0 is silent in 2 only, robot 1 in both.
+  dut.expect(2);
+  dut.set_cmd_matched(1, 0);  // robot 1 gone: never waited for
+  resent.clear();
+  const auto start = Clock::now();
+  std::thread late([&] {
+    std::this_thread::sleep_for(milliseconds(120));
+    dut.offer(0, Verdict::kAccepted, 2, forward(0.4));
+  });
+  dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(20),
+              [&](uint64_t step, const std::vector<int>& robots) {
+                for (int r : robots) resent.emplace_back(step, r);
+              },
+              out, stop);
+  EXPECT_LT(seconds_since(start), 0.1) << "step 1 was complete: collect returned at once";
+  late.join();
+  EXPECT_TRUE(resent.empty()) << "step 2's frames are not yet overdue";
+}
+
+TEST(LockstepInbox, TheRoundTripIsSmoothedAndBoundsTheResendWait) {
+  RoundTrip r;
+  EXPECT_FALSE(r.measured());
+  EXPECT_EQ(r.resend_after(milliseconds(50)), milliseconds(50));
+  for (int i = 0; i < 20; ++i) r.sample(milliseconds(100));
+  EXPECT_NEAR(r.smoothed_ms(), 100.0, 1e-6);
+  // srtt + 4 rttvar: the deviation decays toward 0, so the wait nears the round trip itself.
+  const auto wait = r.resend_after(milliseconds(50));
+  EXPECT_GE(wait, milliseconds(100));
+  EXPECT_LT(wait, milliseconds(110));
+  EXPECT_EQ(r.resend_after(milliseconds(300)), milliseconds(300));  // never below the floor
+  for (int i = 0; i < 20; ++i) r.sample(std::chrono::seconds(5));
+  EXPECT_EQ(r.resend_after(milliseconds(50)), std::chrono::seconds(1));  // at most 1 s
+  // A jittery link waits longer than a steady one of the same mean.
+  RoundTrip steady, jittery;
+  for (int i = 0; i < 40; ++i) {
+    steady.sample(milliseconds(40));
+    jittery.sample(milliseconds(i % 2 ? 20 : 60));
+  }
+  EXPECT_GT(jittery.resend_after(milliseconds(1)), steady.resend_after(milliseconds(1)) + milliseconds(20));
+}
+
+// The first resend follows the robot's measured answer time, not the fixed floor: a robot whose
+// answers take 60 ms gets no resend at the floor's 10 ms once timed. Its first answer is timed
+// although its frame was resent (from the first send), or a robot slower than the floor would
+// never be timed.
+TEST(LockstepInbox, ARobotsFirstResendWaitsForItsMeasuredRoundTrip) {
+  LockstepInbox dut({true, true});
+  match_both(dut);
+  std::atomic<bool> stop{false};
+  std::vector<agents::BodyCommand> out(2);
+  for (uint64_t k = 0; k < 6; ++k) {
+    dut.expect(k);
+    dut.offer(0, Verdict::kAccepted, k, forward(0.1));
+    std::thread slow([&] {
+      std::this_thread::sleep_for(milliseconds(60));
+      dut.offer(1, Verdict::kAccepted, k, forward(0.1));
+    });
+    int resends = 0;
+    dut.collect(Clock::now() + std::chrono::seconds(10), milliseconds(10),
+                [&](uint64_t, const std::vector<int>&) { ++resends; }, out, stop);
+    slow.join();
+    // The first step has no measurement yet: resent at the floor.
+    if (k == 0) EXPECT_GE(resends, 1);
+    if (k >= 1) EXPECT_EQ(resends, 0) << "step " << k << " resent before the measured round trip";
+  }
+  EXPECT_GT(dut.median_round_trip_ms(), 1.0);  // robot 0 at once, robot 1 at about 60 ms
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     const config::RunConfig run = config::resolve_run_config(scenario, overrides);
     const sim::Trial trial = sim::make_trial(run);
     options.control_period_steps = run.control_period_steps;
+    options.actuation_delay_steps = run.actuation_delay_steps;
     const auto stats = beacon_node::run_beacon(trial.scenario, config::run_hash(run), options, stop);
     if (stats.restored)
       std::fprintf(stderr, "levyswarm-beacon: restored %d found target(s) from %s\n",

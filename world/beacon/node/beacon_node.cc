@@ -52,9 +52,10 @@ constexpr const char* kStateMagic = "levyswarm-beacon-state-1";
 
 class Service {
  public:
-  Service(const world::Scenario& sc, uint64_t run_hash, int period, int64_t dt_ns,
+  Service(const world::Scenario& sc, uint64_t run_hash, int period, int delay_steps, int64_t dt_ns,
           std::string state_file)
-      : sc_(sc), run_hash_(run_hash), period_(period), dt_ns_(dt_ns),
+      : sc_(sc), run_hash_(run_hash), period_(period),
+        lag_(static_cast<uint64_t>(delay_steps) * static_cast<uint64_t>(period)), dt_ns_(dt_ns),
         beacons_(world::make_beacons(sc)), state_file_(std::move(state_file)), others_(run_hash) {}
 
   bus::OtherRuns& others() { return others_; }
@@ -202,18 +203,21 @@ class Service {
       ack.target_id(c.target_id());
       ack.step(c.step());
       acks_.write(ack);
+      // A claim acts (is judged) at the step its answer acts at: d control steps after its
+      // frame (sim::Lockstep's rule).
+      const uint64_t acts_at = c.step() + lag_;
       // A brain's claim history is replayed to a restarted beacon: those were judged already.
-      if (restored_ && c.step() <= restored_step_) return;
+      if (restored_ && acts_at <= restored_step_) return;
       // So is it when a link comes back after the participants lost each other (transient
       // local): a claim heard before is a copy, not a late claim.
       if (!heard_.insert({c.robot_id(), c.target_id(), c.step()}).second) return;
       ++stats_.claims;
-      if (closed_any_ && c.step() <= closed_step_) {
+      if (closed_any_ && acts_at <= closed_step_) {
         ++stats_.late;  // its step is judged already; accepting it now would change history
         ++stats_.rejected;
         return;
       }
-      pending_[c.step()].push_back({c.robot_id(), c.target_id()});
+      pending_[acts_at].push_back({c.robot_id(), c.target_id()});
     });
   }
 
@@ -324,6 +328,7 @@ class Service {
   const world::Scenario& sc_;
   const uint64_t run_hash_;
   const uint64_t period_;
+  const uint64_t lag_;  // physics steps from a claim's frame to the step it is judged at
   const int64_t dt_ns_;
   world::BeaconSet beacons_;
   std::mutex mutex_;
@@ -356,7 +361,7 @@ BeaconStats run_beacon(const world::Scenario& sc, uint64_t run_hash, const Beaco
                        const std::atomic<bool>& stop) {
   const int64_t dt_ns = std::llround(sc.config.dt_s * 1e9);
   // The service outlives the session: DDS threads may call it until then.
-  Service service(sc, run_hash, o.control_period_steps, dt_ns, o.state_file);
+  Service service(sc, run_hash, o.control_period_steps, o.actuation_delay_steps, dt_ns, o.state_file);
   service.restore();
   bus::Session session(o.bus, bus::identity_of(bus::Role::kBeacon), run_hash, service.others());
   service.attach(session);

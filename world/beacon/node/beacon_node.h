@@ -9,7 +9,9 @@
 // Lockstep: the beacon acknowledges each claim on receipt (rt/swarm/claim_acks); the brain sends
 // its command only after the ack, so once the world has every command of step k (and says so by
 // publishing rt/clock past k), every claim of step k is here. The beacon then judges them in
-// robot-id order, as the embedded run does, and publishes closed_step = k.
+// robot-id order, as the embedded run does, and publishes closed_step = k. With an actuation
+// delay of d control steps, a claim made from step k's frame acts at step k + d: it is judged
+// there, against that step's ground truth (sim::Lockstep's rule).
 
 #include <atomic>
 #include <cstdint>
@@ -23,6 +25,7 @@ namespace levyswarm::beacon_node {
 struct BeaconNodeOptions {
   bus::BusOptions bus;
   int control_period_steps = 1;
+  int actuation_delay_steps = 0;  ///< lockstep.actuation_delay_steps, in control steps
   /// If set, every judged claim is persisted here (write, fsync, rename), and a beacon
   /// restarted mid-run with the same file restores every target's state from it. Removed at
   /// the end of the run.

@@ -55,6 +55,9 @@ struct LockstepConfig {
   double resend_after_s = 0.05;
 };
 
+/// The largest lockstep.actuation_delay_steps: the world keeps this many steps in flight.
+inline constexpr int kMaxActuationDelaySteps = 32;
+
 /// One run's configuration: the scenario (world side) and the controller (robot side).
 struct RunConfig {
   std::string source;              ///< file name, for messages and results
@@ -72,6 +75,10 @@ struct RunConfig {
   /// control_period_steps x dt_s (like Webots' controller step); 1 = every physics step.
   int control_period_steps = 1;
   LockstepConfig lockstep;
+  /// lockstep.actuation_delay_steps: the command computed from control step k's sensors acts
+  /// at control step k + d (a robot's sense-to-act latency; docs/multi-host.md). Unlike the
+  /// lockstep's wall-clock limits it is part of the simulation: it changes the result.
+  int actuation_delay_steps = 0;
   /// Hash of the file's text, so that processes can check they run the same scenario.
   uint64_t source_hash = 0;
   /// The --set settings applied to the file's YAML, in order (later ones win).

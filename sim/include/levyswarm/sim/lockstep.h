@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,10 +16,18 @@
 
 namespace levyswarm::sim {
 
+/// The actuation delay's rule (lockstep.actuation_delay_steps = d; DESIGN.md, "Lockstep with
+/// actuation delay"): a brain's answer to the frames of control step k, its motion and its claim
+/// alike, acts at control step k + d, exactly as an answer given there with no delay would: the
+/// motion drives the physics from that step on, the claim is judged against that step's ground
+/// truth. Before the first answer acts (the first d control steps) every body stands still.
+/// With d = 0 the answer acts at the step it was asked at (the paper's lockstep).
 class Lockstep {
  public:
-  /// The brains' answer to a control step: commands[i] for robot i from frames[i], both
-  /// indexed by robot id. Commands left untouched hold from the last control step.
+  /// A control step: frames[i] is robot i's reading of the current step, to be answered; the
+  /// driver fills commands[i] with robot i's answer to the frames of answered_step(), if any
+  /// (with a delay those were read d control steps ago), and judges its claims (claim()).
+  /// Commands left untouched hold from the last control step.
   using Decide = std::function<void(const std::vector<agents::SensorFrame>& frames,
                                     std::vector<agents::BodyCommand>& commands)>;
 
@@ -34,6 +43,20 @@ class Lockstep {
   /// One physics step: at a control step every body senses the current state and decide
   /// answers; then the physics moves by dt with the latest commands.
   void step(const Decide& decide);
+
+  /// Control steps from a frame to the step its answer acts at (d).
+  int actuation_delay_steps() const { return trial_.actuation_delay_steps; }
+  /// Physics steps from a frame to the step its answer acts at (d x control period).
+  uint64_t delay_physics_steps() const {
+    return static_cast<uint64_t>(trial_.actuation_delay_steps) * static_cast<uint64_t>(trial_.control_period_steps);
+  }
+  /// At a control step: the step whose frames' answers act now (the current step less the
+  /// delay), or none while the first answers are still in flight.
+  std::optional<uint64_t> answered_step() const {
+    const uint64_t lag = delay_physics_steps();
+    if (state_.step < lag) return std::nullopt;
+    return state_.step - lag;
+  }
 
   /// A robot's claim of a target, judged against the ground truth of the current step (call it
   /// from decide, before the physics moves). Claims change what is sensed from the next

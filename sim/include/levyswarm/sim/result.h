@@ -46,6 +46,8 @@ struct RunResult {
   std::string strategy;
   std::string brain;         ///< "python:FILE:CLASS"; empty (and not written) for the paper's
   std::string mode;          ///< "embedded" or "distributed"
+  /// lockstep.actuation_delay_steps (control steps); written only when not 0.
+  int actuation_delay_steps = 0;
   bool interrupted = false;  ///< stopped by SIGINT/SIGTERM before its end: not a result
   bool all_found = false;
   double search_time_s = 0;  ///< time of the last find, or the time limit if not all found

@@ -23,6 +23,8 @@ struct Trial {
   agents::ControllerParams controller;
   std::string strategy;
   int control_period_steps = 1;  ///< physics steps per control step
+  /// Control steps from a frame to the step its answer acts at (Lockstep's rule).
+  int actuation_delay_steps = 0;
   std::string brain;  ///< "python:FILE:CLASS", or empty for the paper's controller
 };
 

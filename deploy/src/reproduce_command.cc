@@ -35,6 +35,7 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"field", "sensitivity: the potential field's k_rep x rho_0", "", "", ""},
       {"fl_step", "sensitivity: the fixed-length baseline's step", "", "", ""},
       {"occlusion", "sensitivity: line of sight on or off", "", "", ""},
+      {"delay", "sensitivity: the robots' actuation delay d", "", "", ""},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
   };

@@ -4,7 +4,8 @@
 # joined by a bridge; levyswarm-link-emulator (NFQUEUE, both ways) on B's and C's links, so a
 # frame from the world to any robot and its answer each cross one emulated link. Every run is
 # checked against the embedded run of the same d (hash), and the link is measured from outside
-# by ping (B to A) while the swarm runs.
+# the emulator while the swarm runs: a UDP echo (tests/system/udp_echo.py) from B to A, whose
+# round trip crosses B's emulated link both ways.
 #
 # Usage: bench/lockstep_delay.sh [--bin DIR] [--robots N] [--max-time S] [--seed S]
 #          [--delays "0 2 10 20 50"] [--jitters "0 5"] [--ds "0 1 2 4"] [--out FILE]
@@ -48,8 +49,10 @@ stop_all() {
   for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
   pids=()
 }
+echo_server=""
 cleanup() {
   stop_all
+  [ -n "$echo_server" ] && kill "$echo_server" 2>/dev/null
   local ns
   for ns in "${tag}a" "${tag}b" "${tag}c" "${tag}br"; do ip netns del "$ns" 2>/dev/null; done
   rm -rf "$work"
@@ -103,6 +106,9 @@ unimpair() {
   done
 }
 
+echo_py="$here/../tests/system/udp_echo.py"
+ip netns exec "${tag}a" /usr/bin/python3 "$echo_py" serve 9999 &
+echo_server=$!
 rows=()
 printf 'delay_ms\tjitter_ms\td\tping_rtt_ms\tms_per_step\tmedian\tp99\treal_time_x\tresends\tsame_as_embedded\n'
 domain=30
@@ -125,8 +131,8 @@ for delay in $delays; do
         ip netns exec "${tag}$h" "$bin/levyswarm-agent" "${common[@]}" --id "$i" -q 2>/dev/null &
         pids+=($!)
       done
-      ping=$(ip netns exec "${tag}b" ping -q -c 20 -i 0.2 "${addr[a]}" 2>/dev/null |
-             awk -F/ '/rtt/ {print $5}')
+      ping=$(ip netns exec "${tag}b" /usr/bin/python3 "$echo_py" probe "${addr[a]}" 9999 20 100 2>/dev/null |
+             /usr/bin/python3 -c 'import json, sys; r = json.loads(sys.stdin.read())["rtt_ms"]; print("%.1f (%.1f)" % (r["median"], r["p99"]))' 2>/dev/null)
       wait "$world"
       rc=$?
       stop_all
@@ -148,7 +154,7 @@ for delay in $delays; do
   done
 done
 
-table="| one-way delay (B, C links) | jitter | d | ping RTT B-A (ms) | ms per step | median | p99 | real-time factor | resends | = embedded |
+table="| one-way delay (B, C links) | jitter | d | UDP echo B-A, median (p99) ms | ms per step | median | p99 | real-time factor | resends | = embedded |
 |---|---|---|---|---|---|---|---|---|---|"
 for row in "${rows[@]}"; do
   IFS=$'\t' read -r a b c e f g h i j k <<<"$row"

@@ -125,8 +125,8 @@ TEST(Lockstep, WithADelayTheAnswerToAStepsFramesActsDControlStepsLater) {
       for (std::size_t i = 0; i < start.bodies.size(); ++i) {
         const double moved = std::hypot(dut.state().bodies[i].x_m - start.bodies[i].x_m,
                                         dut.state().bodies[i].y_m - start.bodies[i].y_m);
-        if (dut.state().step <= 6) EXPECT_LT(moved, 1e-9) << "robot " << i << " moved before any answer acted";
-        if (dut.state().step == 8) EXPECT_GT(moved, 0.1 * 2 * trial.scenario.config.dt_s) << "robot " << i;
+        if (dut.state().step <= 6) { EXPECT_LT(moved, 1e-9) << "robot " << i << " moved before any answer acted"; }
+        if (dut.state().step == 8) { EXPECT_GT(moved, 0.1 * 2 * trial.scenario.config.dt_s) << "robot " << i; }
       }
     }
     dut.step([](const std::vector<agents::SensorFrame>&, std::vector<agents::BodyCommand>& commands) {

@@ -513,8 +513,8 @@ TEST(LockstepInbox, ARobotsFirstResendWaitsForItsMeasuredRoundTrip) {
                 [&](uint64_t, const std::vector<int>&) { ++resends; }, out, stop);
     slow.join();
     // The first step has no measurement yet: resent at the floor.
-    if (k == 0) EXPECT_GE(resends, 1);
-    if (k >= 1) EXPECT_EQ(resends, 0) << "step " << k << " resent before the measured round trip";
+    if (k == 0) { EXPECT_GE(resends, 1); }
+    if (k >= 1) { EXPECT_EQ(resends, 0) << "step " << k << " resent before the measured round trip"; }
   }
   EXPECT_GT(dut.median_round_trip_ms(), 1.0);  // robot 0 at once, robot 1 at about 60 ms
 }

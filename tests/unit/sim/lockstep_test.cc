@@ -23,6 +23,19 @@ Trial small_trial(int period, int delay = 0) {
   return make_trial(run);
 }
 
+// Every robot's controller and stream, as the embedded run makes them, to drive the core by hand.
+struct Controllers {
+  Controllers(const Trial& trial, int n) : trial_(trial), states(n) {
+    for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  }
+  agents::MotionCommand step(int i, const agents::SensorFrame& f) {
+    return agents::step(trial_.controller, states[i], f, f.dt_s, rngs[i]);
+  }
+  const Trial& trial_;
+  std::vector<agents::ControllerState> states;
+  std::vector<Rng> rngs;
+};
+
 TEST(Lockstep, DecideIsAskedAtControlStepsOnlyWithTheStateOfThatStep) {
   const Trial trial = small_trial(3);
   Lockstep dut(trial);
@@ -93,16 +106,14 @@ TEST(Lockstep, TheEmbeddedRunIsThisCoreDrivenByTheControllers) {
   // The same step, driven here by hand with the same brains, gives the same hash.
   Lockstep dut(trial);
   const int n = dut.robots();
-  std::vector<agents::ControllerState> brains(n);
-  std::vector<Rng> rngs;
-  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  Controllers brains(trial, n);
   while (!dut.finished())
     dut.step([&](const std::vector<agents::SensorFrame>& readings,
                  std::vector<agents::BodyCommand>& commands) {
       for (int i = 0; i < n; ++i) {
         EXPECT_EQ(readings[i].dt_s, dut.control_dt_s());
         EXPECT_EQ(readings[i].ir_max_range_m, trial.scenario.config.ir.max_range_m);
-        const auto cmd = agents::step(trial.controller, brains[i], readings[i], readings[i].dt_s, rngs[i]);
+        const auto cmd = brains.step(i, readings[i]);
         commands[i] = cmd;
         if (cmd.claim_target) dut.claim(i, *cmd.claim_target);
       }
@@ -157,14 +168,12 @@ TEST(Lockstep, TheEmbeddedRunWithADelayIsThisCoreWithAQueueOfAnswers) {
   const RunResult embedded = run_embedded(trial);
   Lockstep dut(trial);
   const int n = dut.robots();
-  std::vector<agents::ControllerState> brains(n);
-  std::vector<Rng> rngs;
-  for (int i = 0; i < n; ++i) rngs.push_back(Rng::for_robot(trial.scenario.seed, static_cast<uint32_t>(i)));
+  Controllers brains(trial, n);
   std::deque<std::vector<agents::MotionCommand>> queue;
   while (!dut.finished())
     dut.step([&](const std::vector<agents::SensorFrame>& readings, std::vector<agents::BodyCommand>& commands) {
       auto& now = queue.emplace_back();
-      for (int i = 0; i < n; ++i) now.push_back(agents::step(trial.controller, brains[i], readings[i], readings[i].dt_s, rngs[i]));
+      for (int i = 0; i < n; ++i) now.push_back(brains.step(i, readings[i]));
       if (!dut.answered_step()) return;
       for (int i = 0; i < n; ++i) {
         commands[i] = queue.front()[i];

@@ -49,8 +49,12 @@ LockstepInbox::LockstepInbox(const std::vector<bool>& simulated, int control_per
   }
 }
 
+LockstepInbox::Slot& LockstepInbox::slot_for(uint64_t k) {
+  return slots_[(k / control_period_) % slots_.size()];
+}
+
 LockstepInbox::Slot* LockstepInbox::open_slot(uint64_t k) {
-  Slot& s = slots_[(k / control_period_) % slots_.size()];
+  Slot& s = slot_for(k);
   return s.open && s.step == k ? &s : nullptr;
 }
 
@@ -111,7 +115,7 @@ void LockstepInbox::offer(int robot, bus::CommandVerdict verdict, uint64_t k,
   if (!open || open->have[i]) {
     ++stale_;
     // A step open or just closed keeps its answers: another one is another brain's.
-    const Slot& s = slots_[(k / control_period_) % slots_.size()];
+    const Slot& s = slot_for(k);
     const agents::BodyCommand& kept = s.commands[i];
     if (s.step == k && s.have[i] && !kept.held &&
         (kept.linear_mps != c.linear_mps || kept.angular_radps != c.angular_radps ||
@@ -214,7 +218,7 @@ bool LockstepInbox::wait_discovery(Clock::duration patience, const std::atomic<b
 
 void LockstepInbox::expect(uint64_t k) {
   std::lock_guard lock(mutex_);
-  Slot& s = slots_[(k / control_period_) % slots_.size()];
+  Slot& s = slot_for(k);
   if (s.open) throw std::logic_error("lockstep inbox: step " + std::to_string(k) + " opened before step " +
                                      std::to_string(s.step) + " was collected");
   s.step = k;
@@ -244,7 +248,8 @@ uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanosec
   collecting_ = &s;
   const std::size_t n = s.have.size();
   // The open steps, oldest first; each robot's first resend waits its round trip from the send.
-  std::vector<Slot*> open;
+  std::vector<Slot*>& open = open_scratch_;
+  open.clear();
   for (std::size_t j = 0; j < open_count_; ++j) {
     Slot& o = slots_[(oldest_ + j) % slots_.size()];
     open.push_back(&o);
@@ -254,8 +259,9 @@ uint64_t LockstepInbox::collect(Clock::time_point deadline, std::chrono::nanosec
         o.due[i] = o.sent_at + o.interval[i];
       }
   }
-  std::vector<int> silent;
-  std::vector<bool> asked(n);  // robots already resent a frame in this pass
+  std::vector<int>& silent = silent_scratch_;
+  std::vector<bool>& asked = asked_scratch_;  // robots already resent a frame in this pass
+  asked.resize(n);
   while (!stop) {
     const auto now = Clock::now();
     auto next = deadline;

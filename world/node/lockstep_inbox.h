@@ -156,6 +156,7 @@ class LockstepInbox {
   };
   std::vector<int> missing_nts() const;  // missing_robots with mutex_ held
   std::pair<int, int> pairs_missing_nts(int agents) const;
+  Slot& slot_for(uint64_t k);            // the slot step k uses (open or not)
   Slot* open_slot(uint64_t k);           // the open slot of step k, or null
 
   bool waited_for(std::size_t i) const {  // with mutex_ held
@@ -182,6 +183,10 @@ class LockstepInbox {
   uint64_t newest_step_ = 0;   // the last step opened
   bool opened_any_ = false;
   Slot* collecting_ = nullptr;  // the slot collect waits on
+  // collect's working lists, kept so that a step allocates nothing (only collect uses them).
+  std::vector<Slot*> open_scratch_;
+  std::vector<int> silent_scratch_;
+  std::vector<bool> asked_scratch_;
   uint64_t stale_ = 0;
   uint64_t foreign_ = 0;
   uint64_t other_run_ = 0;

@@ -106,8 +106,7 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
   // A robot's sensors writer for one step in flight (slot), of window.
   void index_writer(dds::DataWriter* w, int robot, int slot, int window) {
-    writer_robot_[w] = robot;
-    writer_slot_[w] = slot;
+    writer_robot_[w] = {robot, slot};
     sensors_counts_[robot].assign(static_cast<std::size_t>(window), 0);
   }
 
@@ -122,19 +121,21 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   }
   void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
     if (auto it = writer_robot_.find(w); it != writer_robot_.end())
-      inbox_.set_sensors_matched(it->second, sensors_matched(w, own_run(foreign_readers_, sensor_key(w),
+      inbox_.set_sensors_matched(it->second.robot, sensors_matched(w, own_run(foreign_readers_, sensor_key(w),
                                                                         s.last_subscription_handle,
                                                                         s.current_count_change, s.current_count)));
   }
   // The readers a robot's frames reach: the fewest of any of its writers (one per step in flight).
   int sensors_matched(dds::DataWriter* w, int count) {
     std::lock_guard lock(foreign_mutex_);
-    auto& counts = sensors_counts_[writer_robot_.at(w)];
-    counts[static_cast<std::size_t>(writer_slot_.at(w))] = count;
+    const SensorsWriter& of = writer_robot_.at(w);
+    auto& counts = sensors_counts_[of.robot];
+    counts[static_cast<std::size_t>(of.slot)] = count;
     return *std::min_element(counts.begin(), counts.end());
   }
   int sensor_key(dds::DataWriter* w) const {
-    return writer_robot_.at(w) * (config::kMaxActuationDelaySteps + 1) + writer_slot_.at(w);
+    const SensorsWriter& of = writer_robot_.at(w);
+    return of.robot * (config::kMaxActuationDelaySteps + 1) + of.slot;
   }
   // A match count less the matches of robot's endpoint with another run's (counted in foreign).
   int own_run(std::map<int, int>& foreign, int robot, const dds::InstanceHandle_t& remote, int change,
@@ -152,10 +153,10 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     if (it == writer_robot_.end() || !notice_ || s.total_count == 0) return;
     {
       std::lock_guard lock(noticed_mutex_);
-      if (!noticed_.insert({it->second, s.last_policy_id}).second) return;
+      if (!noticed_.insert({it->second.robot, s.last_policy_id}).second) return;
     }
     const dds::DataWriterQos& q = w->get_qos();
-    notice_(incompatible_reader_notice(it->second, w->get_topic()->get_name(), s.last_policy_id,
+    notice_(incompatible_reader_notice(it->second.robot, w->get_topic()->get_name(), s.last_policy_id,
                                        q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS,
                                        q.durability().kind != dds::VOLATILE_DURABILITY_QOS));
   }
@@ -219,8 +220,11 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   std::map<int, int> foreign_writers_;  // by robot: its cmd reader's matches with another run
   std::map<int, int> foreign_readers_;  // by sensor_key: a sensors writer's matches with another run
   std::unordered_map<dds::DataReader*, int> reader_robot_;
-  std::unordered_map<dds::DataWriter*, int> writer_robot_;
-  std::unordered_map<dds::DataWriter*, int> writer_slot_;
+  struct SensorsWriter {
+    int robot = 0;
+    int slot = 0;  // the step in flight it writes
+  };
+  std::unordered_map<dds::DataWriter*, SensorsWriter> writer_robot_;
   std::map<int, std::vector<int>> sensors_counts_;  // by robot, by slot: own-run readers matched
 };
 
@@ -517,10 +521,11 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
   }
   truth_.write(truth_msg_);
   auto& msgs = sensors_msgs_[slot_of(k)];
+  const auto& writers = sensors_[slot_of(k)];
   for (int i = 0; i < n_; ++i) {
     if (!simulated_[static_cast<std::size_t>(i)]) continue;
     codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], msgs[i]);
-    sensors_[slot_of(k)][i]->write(&msgs[i]);
+    writers[i]->write(&msgs[i]);
   }
   // With an actuation delay the answers that act now are to frames sent d control steps ago
   // (sim::Lockstep's rule); until the first of them, the bodies stand still.
@@ -528,7 +533,8 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
   if (!answered) return;
   const auto resend = [this](uint64_t step, const std::vector<int>& silent) {
     auto& asked = sensors_msgs_[slot_of(step)];
-    for (int i : silent) sensors_[slot_of(step)][i]->write(&asked[i]);
+    const auto& resent_on = sensors_[slot_of(step)];
+    for (int i : silent) resent_on[i]->write(&asked[i]);
   };
   held_ += inbox_.collect(Clock::now() + seconds(o_.step_deadline_s), seconds(o_.resend_after_s), resend,
                           body_commands, stop_);

@@ -187,6 +187,13 @@ const BeaconReading* nearest_unfound(const CleanFrame& f, const ControllerState&
   return best;
 }
 
+// A walk (L = 1) that still had some of its step left ends here: counted, in all and by cause.
+void cut_step(ControllerState& s, uint64_t ControllerCounters::*cause) {
+  if (s.mode != Mode::kCollisionAvoidance || !(s.wave.remaining_s > 0.0)) return;
+  ++s.counters.steps_cut_short;
+  ++(s.counters.*cause);
+}
+
 // The field and the pheromone: mode m from now on, an entry counted when it is new.
 void enter(ControllerState& s, Mode m, uint64_t& entries) {
   if (s.mode != m) ++entries;
@@ -265,6 +272,7 @@ Catching update_catching(const ControllerParams& p, ControllerState& s, const Cl
   }
   if (s.mode != Mode::kCatchingTarget && may_enter) {
     if (const BeaconReading* b = nearest_unfound(f, s)) {
+      cut_step(s, &ControllerCounters::steps_cut_by_target);
       s.mode = Mode::kCatchingTarget;
       s.target_id = b->target_id;
       // An approach an obstacle interrupted goes on with its clock, so the timeout still holds.
@@ -391,9 +399,12 @@ class Planar final : public internal::Geometry {
   }
   // A wheeled robot stops to claim.
   MotionCommand claiming(const ControllerParams&, const BeaconReading&) const override { return {}; }
-  // Eq. 9's turn at a Gaussian rate.
+  // Eq. 9's turn at a Gaussian rate, or (turn model uniform) to a uniformly drawn heading.
   void begin_search_turn(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
-    begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
+    if (p.turn.model == TurnModel::kUniform)
+      begin_turn_to(p, s, rng.uniform(-std::numbers::pi, std::numbers::pi));
+    else
+      begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
   }
   void begin_turn_facing(const ControllerParams& p, ControllerState& s, Rng&,
                          double azimuth_rad) const override {
@@ -533,7 +544,7 @@ Obstacle obstacle_ahead(const internal::Geometry& g, const ControllerParams& p,
 // wall dead ahead the side is a coin toss.
 MotionCommand turn_away_from(const internal::Geometry& g, const ControllerParams& p,
                              ControllerState& s, const Obstacle& o, double dt_s, Rng& rng) {
-  if (s.mode == Mode::kCollisionAvoidance) ++s.counters.steps_cut_short;
+  cut_step(s, &ControllerCounters::steps_cut_by_obstacle);
   int away_sign = 0;
   if (o.blockage.blocked) {
     away_sign = o.blockage.away_sign;
@@ -582,6 +593,7 @@ MotionCommand fig4_step(const internal::Geometry& g, const ControllerParams& p, 
   // reflect: to face away from the signal), then a fresh step.
   if (entered.head<2>().squaredNorm() > 0.0) {
     ++s.counters.dispersals;
+    cut_step(s, &ControllerCounters::steps_cut_by_pheromone);
     if (p.pheromone.model == PheromoneModel::kReflect)
       g.begin_turn_facing(p, s, rng, std::atan2(entered.y(), entered.x()));
     else
@@ -601,16 +613,25 @@ MotionCommand fig4_step(const internal::Geometry& g, const ControllerParams& p, 
   if (p.potential_field.enabled) {
     const Eigen::Vector3d force = total_repulsive_force(f.neighbours, p.potential_field);
     const double size = g.size(force);
+    const bool resume = p.potential_field.after == AfterField::kResumeStep;
     if (size > 0.0) {
+      if (!resume) cut_step(s, &ControllerCounters::steps_cut_by_field);
       enter(s, Mode::kPotentialField, s.counters.field_entries);
       // Away along the force, as fast as the force says (section IV-A), within the body's limit.
       return g.steer_along(p, force, field_speed_mps(size, p.potential_field, p.speed_mps));
     }
-    if (s.mode == Mode::kPotentialField) g.resume_walk(p, s, rng);  // dispersed: a fresh step
+    // Dispersed: a fresh step, or the rest of the one the field interrupted.
+    if (s.mode == Mode::kPotentialField) {
+      if (resume)
+        s.mode = Mode::kCollisionAvoidance;
+      else
+        g.resume_walk(p, s, rng);
+    }
   }
 
   const Eigen::Vector3d away = away_from_signals(p, f);
   if (g.size(away) > 0.0) {
+    cut_step(s, &ControllerCounters::steps_cut_by_pheromone);
     enter(s, Mode::kAvoidingPheromone, s.counters.pheromone_entries);
     return g.steer_along(p, away, p.speed_mps);
   }
@@ -656,6 +677,10 @@ MotionCommand bound_command(MotionCommand c, const ControllerParams& p) {
 void accumulate(ControllerCounters& total, const ControllerCounters& c) {
   total.steps_started += c.steps_started;
   total.steps_cut_short += c.steps_cut_short;
+  total.steps_cut_by_obstacle += c.steps_cut_by_obstacle;
+  total.steps_cut_by_field += c.steps_cut_by_field;
+  total.steps_cut_by_pheromone += c.steps_cut_by_pheromone;
+  total.steps_cut_by_target += c.steps_cut_by_target;
   total.turns += c.turns;
   total.field_entries += c.field_entries;
   total.pheromone_entries += c.pheromone_entries;

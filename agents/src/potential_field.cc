@@ -2,8 +2,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace levyswarm::agents {
+
+std::string_view to_string(FieldNeighbours n) {
+  return n == FieldNeighbours::kNearest ? "nearest" : "all";
+}
+
+FieldNeighbours field_neighbours_from_string(std::string_view name) {
+  for (FieldNeighbours n : {FieldNeighbours::kAll, FieldNeighbours::kNearest})
+    if (name == to_string(n)) return n;
+  throw std::invalid_argument("unknown field neighbours '" + std::string(name) +
+                              "' (allowed: all, nearest)");
+}
+
+std::string_view to_string(AfterField a) {
+  return a == AfterField::kResumeStep ? "resume_step" : "fresh_step";
+}
+
+AfterField after_field_from_string(std::string_view name) {
+  for (AfterField a : {AfterField::kFreshStep, AfterField::kResumeStep})
+    if (name == to_string(a)) return a;
+  throw std::invalid_argument("unknown after-field rule '" + std::string(name) +
+                              "' (allowed: fresh_step, resume_step)");
+}
 
 double repulsive_potential(double rho_m, const PotentialFieldParams& p) {
   if (!(rho_m <= p.rho0_m)) return 0.0;
@@ -34,11 +59,18 @@ Eigen::Vector3d offset_from_reading(const NeighbourReading& n) {
 
 Eigen::Vector3d total_repulsive_force(std::span<const NeighbourReading> neighbours,
                                       const PotentialFieldParams& p) {
+  auto usable = [](const NeighbourReading& n) {
+    return std::isfinite(n.range_m) && std::isfinite(n.bearing_rad) &&
+           std::isfinite(n.elevation_rad) && n.range_m >= 0.0;
+  };
+  double nearest_m = std::numeric_limits<double>::infinity();
+  if (p.neighbours == FieldNeighbours::kNearest)
+    for (const auto& n : neighbours)
+      if (usable(n)) nearest_m = std::min(nearest_m, n.range_m);
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const auto& n : neighbours) {
-    if (!std::isfinite(n.range_m) || !std::isfinite(n.bearing_rad) ||
-        !std::isfinite(n.elevation_rad) || n.range_m < 0.0)
-      continue;
+    if (!usable(n)) continue;
+    if (p.neighbours == FieldNeighbours::kNearest && n.range_m != nearest_m) continue;
     total += repulsive_force(offset_from_reading(n), p);
   }
   return total;

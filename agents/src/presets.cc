@@ -73,6 +73,9 @@ void validate(const ControllerParams& p) {
   positive(p.catching.catch_range_m, "catching.catch_range_m");
   positive(p.catching.approach_timeout_s, "catching.approach_timeout_s");
   non_negative(p.catching.ignore_after_timeout_s, "catching.ignore_after_timeout_s");
+  if (p.three_d && p.turn.model != TurnModel::kGaussian)
+    throw std::invalid_argument("turn.model: " + std::string(to_string(p.turn.model)) +
+                                " is for the 2D walk (a 3D step's direction is isotropic already)");
   for (double a : p.ir_angles_rad)
     if (!std::isfinite(a)) throw std::invalid_argument("ir_angles_rad must be finite");
 }

@@ -2,8 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace levyswarm::agents {
+
+std::string_view to_string(TurnModel m) { return m == TurnModel::kUniform ? "uniform" : "gaussian"; }
+
+TurnModel turn_model_from_string(std::string_view name) {
+  for (TurnModel m : {TurnModel::kGaussian, TurnModel::kUniform})
+    if (name == to_string(m)) return m;
+  throw std::invalid_argument("unknown turn model '" + std::string(name) +
+                              "' (allowed: gaussian, uniform)");
+}
 
 void start_walk(SquareWave& wave, double step_m, double speed_mps) {
   wave.level = 1;

@@ -284,6 +284,9 @@ void read_controller(Section c, RunConfig& run) {
   st.finish();
 
   Section turn = c.child("turn");
+  std::string turn_model(agents::to_string(p.turn.model));
+  turn.read("model", turn_model, {"gaussian", "uniform"});
+  p.turn.model = agents::turn_model_from_string(turn_model);
   turn.read("turn_rate_stddev_radps", p.turn.turn_rate_stddev_radps, non_negative());
   turn.read("turn_duration_s", p.turn.turn_duration_s, positive());
   turn.finish();
@@ -301,6 +304,12 @@ void read_controller(Section c, RunConfig& run) {
   pf.read("rho_min_m", p.potential_field.rho_min_m, positive());
   pf.read("mobility_mps_per_n", p.potential_field.mobility_mps_per_n, non_negative());
   pf.read("min_speed_mps", p.potential_field.min_speed_mps, non_negative());
+  std::string neighbours(agents::to_string(p.potential_field.neighbours));
+  pf.read("neighbours", neighbours, {"all", "nearest"});
+  p.potential_field.neighbours = agents::field_neighbours_from_string(neighbours);
+  std::string after(agents::to_string(p.potential_field.after));
+  pf.read("after", after, {"fresh_step", "resume_step"});
+  p.potential_field.after = agents::after_field_from_string(after);
   pf.finish();
 
   Section ph = c.child("pheromone");

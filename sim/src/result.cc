@@ -14,6 +14,10 @@ using Counters = agents::ControllerCounters;
 constexpr std::pair<const char*, uint64_t Counters::*> kCounts[] = {
     {"steps_started", &Counters::steps_started},
     {"steps_cut_short", &Counters::steps_cut_short},
+    {"steps_cut_by_obstacle", &Counters::steps_cut_by_obstacle},
+    {"steps_cut_by_field", &Counters::steps_cut_by_field},
+    {"steps_cut_by_pheromone", &Counters::steps_cut_by_pheromone},
+    {"steps_cut_by_target", &Counters::steps_cut_by_target},
     {"turns", &Counters::turns},
     {"field_entries", &Counters::field_entries},
     {"pheromone_entries", &Counters::pheromone_entries},

@@ -82,14 +82,18 @@ TEST(Walk3d, TheSeabedAndTheSurfaceAreObstacles) {
   for (int trial = 0; trial < 50; ++trial) {
     ControllerState s;
     Rng rng(100 + trial);
-    // Walk until the step heads down, then put the seabed just below.
+    // Walk until a step heads down with some of it left, then put the seabed just below.
     int guard = 0;
-    while (!(s.mode == Mode::kCollisionAvoidance && s.dir_z < -0.1) && ++guard < 100000)
+    while (!(s.mode == Mode::kCollisionAvoidance && s.dir_z < -0.1 && s.wave.remaining_s > 0.0) &&
+           ++guard < 100000)
       step(p, s, open_water(), kDt, rng);
     ASSERT_LT(guard, 100000);
     const uint64_t cut = s.counters.steps_cut_short;
     step(p, s, open_water(0.5, 5.0), kDt, rng);
     EXPECT_EQ(s.counters.steps_cut_short, cut + 1);
+    EXPECT_EQ(s.counters.steps_cut_by_obstacle, s.counters.steps_cut_short - s.counters.steps_cut_by_field -
+                                                    s.counters.steps_cut_by_pheromone -
+                                                    s.counters.steps_cut_by_target);
     EXPECT_GE(s.dir_z, 0.0);  // the new step leaves the seabed
     // And the surface: a step heading up near it is cut, and the next goes down.
     guard = 0;

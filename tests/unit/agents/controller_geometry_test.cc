@@ -52,7 +52,10 @@ TEST(ControllerGeometry, InBothACatchWithinRangeIsCheckedBeforeTheObstacleAhead)
     ASSERT_TRUE(c.claim_target) << "three_d " << three_d;
     EXPECT_EQ(*c.claim_target, 3);
     EXPECT_EQ(s.mode, Mode::kCatchingTarget);
-    EXPECT_EQ(s.counters.steps_cut_short, 0u);
+    // The approach ends the walk (a cut, by the target); the wall is never looked at.
+    EXPECT_EQ(s.counters.steps_cut_by_target, 1u);
+    EXPECT_EQ(s.counters.steps_cut_by_obstacle, 0u);
+    EXPECT_EQ(s.counters.steps_cut_short, 1u);
     EXPECT_EQ(s.counters.turns, 0u);
     EXPECT_EQ(c.linear_mps, 0.0);
     EXPECT_EQ(c.vertical_mps, 0.0);

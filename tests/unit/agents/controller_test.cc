@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -138,6 +140,113 @@ TEST(Controller, NeighbourInRangeEntersPotentialFieldAndMovesAway) {
   dut.tick();
   EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
   EXPECT_EQ(dut.s.counters.steps_started, steps + 1);
+}
+
+TEST(Controller, EveryCutStepIsCountedByItsCause) {
+  // A long fixed step, so that every cause meets a walk with most of its step left.
+  ControllerParams p = preset(Strategy::kLevyApf);
+  p.steps.generator = StepGenerator::kFixed;
+  p.steps.fixed_step_m = 30.0;
+  auto total = [](const ControllerCounters& c) {
+    return c.steps_cut_by_obstacle + c.steps_cut_by_field + c.steps_cut_by_pheromone +
+           c.steps_cut_by_target;
+  };
+  Dut dut(p);
+  dut.tick();
+  SensorFrame wall = clear_frame();
+  wall.ir_ranges_m[0] = 0.05;
+  dut.tick(wall);
+  EXPECT_EQ(dut.s.counters.steps_cut_by_obstacle, 1u);
+  while (dut.s.mode != Mode::kCollisionAvoidance) dut.tick();
+  SensorFrame robot = clear_frame();
+  robot.neighbours = {{4, 0.6, kPi / 2, 0.0}};
+  dut.tick(robot);
+  EXPECT_EQ(dut.s.counters.steps_cut_by_field, 1u);
+  dut.tick();  // the field lets go: a fresh step
+  ASSERT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+  SensorFrame signal = clear_frame();
+  signal.beacons = {{4, 2.9, 0.5, 0.0, true}};
+  dut.tick(signal);
+  EXPECT_EQ(dut.s.counters.steps_cut_by_pheromone, 1u);
+  while (dut.s.mode != Mode::kCollisionAvoidance) dut.tick(signal);
+  SensorFrame target = signal;
+  target.beacons.push_back({5, 0.9, 0.0, 0.0, false});
+  dut.tick(target);
+  EXPECT_EQ(dut.s.mode, Mode::kCatchingTarget);
+  EXPECT_EQ(dut.s.counters.steps_cut_by_target, 1u);
+  EXPECT_EQ(dut.s.counters.steps_cut_short, 4u);
+  EXPECT_EQ(dut.s.counters.steps_cut_short, total(dut.s.counters));
+
+  // A step used up is not cut: the obstacle at its very end turns the robot without a count.
+  Dut end(fixed_params());
+  end.tick();
+  while (end.s.wave.remaining_s > 0.0 || end.s.mode != Mode::kCollisionAvoidance) end.tick();
+  end.tick(wall);
+  EXPECT_EQ(end.s.counters.steps_cut_short, 0u);
+}
+
+TEST(Controller, ResumeStepWalksTheRestOfTheStepTheFieldInterrupted) {
+  ControllerParams p = preset(Strategy::kLevyApf);
+  p.steps.generator = StepGenerator::kFixed;
+  p.steps.fixed_step_m = 6.0;  // 10 s of walking
+  p.potential_field.after = AfterField::kResumeStep;
+  Dut dut(p);
+  for (int i = 0; i < 10; ++i) dut.tick();
+  const double left_s = dut.s.wave.remaining_s;
+  SensorFrame robot = clear_frame();
+  robot.neighbours = {{4, 0.6, kPi, 0.0}};  // behind: the field drives straight on
+  for (int i = 0; i < 5; ++i) dut.tick(robot);
+  EXPECT_EQ(dut.s.mode, Mode::kPotentialField);
+  dut.tick();
+  EXPECT_EQ(dut.s.mode, Mode::kCollisionAvoidance);
+  EXPECT_EQ(dut.s.counters.steps_started, 1u) << "no fresh step";
+  EXPECT_EQ(dut.s.counters.steps_cut_short, 0u);
+  EXPECT_NEAR(dut.s.wave.remaining_s, left_s - kDt, 1e-9) << "the walk goes on where it was";
+
+  p.potential_field.after = AfterField::kFreshStep;
+  Dut fresh(p);
+  for (int i = 0; i < 10; ++i) fresh.tick();
+  for (int i = 0; i < 5; ++i) fresh.tick(robot);
+  fresh.tick();
+  EXPECT_EQ(fresh.s.counters.steps_started, 2u);
+  EXPECT_EQ(fresh.s.counters.steps_cut_by_field, 1u);
+}
+
+TEST(Controller, UniformTurnFacesAUniformHeadingAtTheFastestRate) {
+  ControllerParams p = fixed_params();
+  p.turn.model = TurnModel::kUniform;
+  Dut dut(p);
+  // The heading change of each turn: |omega| is the bound, the duration |angle| / bound.
+  std::vector<double> angles;
+  uint64_t turns = 0;
+  double angle = 0.0;
+  for (int i = 0; i < 400000 && angles.size() < 4000; ++i) {
+    const MotionCommand c = dut.tick();
+    if (dut.s.counters.turns != turns) {
+      if (turns > 0) angles.push_back(angle);
+      turns = dut.s.counters.turns;
+      angle = 0.0;
+      ASSERT_DOUBLE_EQ(std::abs(dut.s.turn_rate_radps), p.max_turn_rate_radps);
+    }
+    if (dut.s.mode == Mode::kTurning) angle += c.angular_radps * kDt;
+  }
+  ASSERT_EQ(angles.size(), 4000u);
+  // Uniform on [-pi, pi): mean 0, mean |angle| pi/2, E[cos] 0 (the Gaussian turn's is ~0.32).
+  double sum = 0, sum_abs = 0, sum_cos = 0;
+  for (double a : angles) {
+    sum += a;
+    sum_abs += std::abs(a);
+    sum_cos += std::cos(a);
+  }
+  const double n = static_cast<double>(angles.size());
+  EXPECT_NEAR(sum / n, 0.0, 0.1);
+  EXPECT_NEAR(sum_abs / n, kPi / 2, 0.08);
+  EXPECT_NEAR(sum_cos / n, 0.0, 0.05);
+  EXPECT_EQ(turn_model_from_string("uniform"), TurnModel::kUniform);
+  EXPECT_THROW(turn_model_from_string("levy"), std::invalid_argument);
+  // A 3D walk has no use for it: refused in one line.
+  p.three_d = true;
+  EXPECT_THROW(validate(p), std::invalid_argument);
 }
 
 TEST(Controller, NeighbourBeyondRho0OrFieldOffIsIgnored) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -81,6 +83,36 @@ TEST(PotentialField, SumsEveryNeighbourInRangeAndIgnoresOthers) {
   // Beyond rho_0 contributes nothing.
   const Eigen::Vector3d two = total_repulsive_force(std::span(ns).first(2), p);
   EXPECT_LT((two - total).norm(), 1e-15);
+}
+
+TEST(PotentialField, NearestTakesTheNearestNeighboursForceAlone) {
+  auto p = params();
+  p.neighbours = FieldNeighbours::kNearest;
+  std::vector<NeighbourReading> ns = {{1, 0.8, 2.0, 0.0}, {2, 0.5, 0.0, 0.0}, {3, 1.2, -1.0, 0.0}};
+  const Eigen::Vector3d nearest = repulsive_force(offset_from_reading(ns[1]), p);
+  EXPECT_LT((total_repulsive_force(ns, p) - nearest).norm(), 1e-15);
+  // The frame's order does not matter; two at exactly the nearest range both push.
+  std::swap(ns[0], ns[1]);
+  EXPECT_LT((total_repulsive_force(ns, p) - nearest).norm(), 1e-15);
+  ns.push_back({4, 0.5, 1.0, 0.0});
+  const Eigen::Vector3d both = nearest + repulsive_force(offset_from_reading(ns[3]), p);
+  EXPECT_LT((total_repulsive_force(ns, p) - both).norm(), 1e-15);
+  // A bad reading is not the nearest.
+  ns.push_back({5, std::nan(""), 0.0, 0.0});
+  ns.push_back({6, -0.1, 0.0, 0.0});
+  EXPECT_LT((total_repulsive_force(ns, p) - both).norm(), 1e-15);
+  // Summed over all, the far ones count too.
+  p.neighbours = FieldNeighbours::kAll;
+  EXPECT_GT((total_repulsive_force(ns, p) - both).norm(), 1e-3);
+}
+
+TEST(PotentialField, RuleNamesRoundTrip) {
+  for (FieldNeighbours n : {FieldNeighbours::kAll, FieldNeighbours::kNearest})
+    EXPECT_EQ(field_neighbours_from_string(to_string(n)), n);
+  for (AfterField a : {AfterField::kFreshStep, AfterField::kResumeStep})
+    EXPECT_EQ(after_field_from_string(to_string(a)), a);
+  EXPECT_THROW(field_neighbours_from_string("sum"), std::invalid_argument);
+  EXPECT_THROW(after_field_from_string("resume"), std::invalid_argument);
 }
 
 TEST(PotentialField, SymmetricNeighboursCancel) {

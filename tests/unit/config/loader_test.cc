@@ -122,6 +122,25 @@ TEST(Loader, PheromoneModelsAndTheOldSwitch) {
   EXPECT_NE(error_of("controller: {potential_field: {k_rep: -1}}\n"), "");
 }
 
+TEST(Loader, TheDeparturesRulesAreKeys) {
+  const auto defaults = parse_run_config("", "e.yaml").controller;
+  EXPECT_EQ(defaults.turn.model, agents::TurnModel::kGaussian);
+  EXPECT_EQ(defaults.potential_field.neighbours, agents::FieldNeighbours::kAll);
+  EXPECT_EQ(defaults.potential_field.after, agents::AfterField::kFreshStep);
+  const auto set = parse_run_config(
+      "controller: {turn: {model: uniform}, potential_field: {neighbours: nearest, after: resume_step}}\n",
+      "d.yaml").controller;
+  EXPECT_EQ(set.turn.model, agents::TurnModel::kUniform);
+  EXPECT_EQ(set.potential_field.neighbours, agents::FieldNeighbours::kNearest);
+  EXPECT_EQ(set.potential_field.after, agents::AfterField::kResumeStep);
+  for (const char* bad : {"controller: {turn: {model: levy}}\n", "controller: {potential_field: {neighbours: sum}}\n",
+                          "controller: {potential_field: {after: resume}}\n"}) {
+    const std::string e = error_of(bad);
+    EXPECT_NE(e.find("bad.yaml:1"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+}
+
 TEST(Loader, ExplicitPlacements) {
   const RunConfig run = parse_run_config(R"(
 robots: 2
@@ -302,7 +321,7 @@ TEST(Loader, ABadSettingIsOneLineNamingIt) {
   EXPECT_EQ(set_error_of("{}", {{"controller.potential_field.k_rep", "-1"}}),
             "--set controller.potential_field.k_rep: expected a number >= 0, got -1");
   const std::pair<KeySetting, const char*> cases[] = {
-      {{"controller.potential_field.k_rpe", "1"}, "--set controller.potential_field.k_rpe: unknown key (allowed here: k_rep"},
+      {{"controller.potential_field.k_rpe", "1"}, "--set controller.potential_field.k_rpe: unknown key (allowed here: after, k_rep"},
       {{"controller.nowhere.k_rep", "1"}, "--set controller.nowhere.k_rep: controller.nowhere: unknown key"},
       {{"robots", "many"}, "--set robots: expected an integer in [1, 100000], got 'many'"},
       {{"robots.x", "1"}, "--set robots.x: robots holds a value, not a mapping"},

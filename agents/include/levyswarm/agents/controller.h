@@ -118,7 +118,13 @@ void validate(const ControllerParams& p);
 /// Counters for observers and results; never used to decide anything.
 struct ControllerCounters {
   uint64_t steps_started = 0;     ///< walking phases begun (generator draws)
-  uint64_t steps_cut_short = 0;   ///< walking phases ended early by an obstacle or robot
+  /// Walking phases ended with some of their step left, whatever ended them: the sum of the
+  /// four causes below.
+  uint64_t steps_cut_short = 0;
+  uint64_t steps_cut_by_obstacle = 0;   ///< a wall or obstacle ahead (3D: the seabed, the surface)
+  uint64_t steps_cut_by_field = 0;      ///< the potential field took over (after: fresh_step)
+  uint64_t steps_cut_by_pheromone = 0;  ///< a found target's signal (every model that reacts)
+  uint64_t steps_cut_by_target = 0;     ///< an approach to a detected target began
   uint64_t turns = 0;             ///< turn phases begun
   uint64_t field_entries = 0;     ///< entries into the potential-field routine
   uint64_t pheromone_entries = 0; ///< entries into pheromone avoidance

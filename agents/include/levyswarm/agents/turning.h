@@ -5,12 +5,26 @@
 // the on-phase comes from a step-length generator (Levy) or is constant (fixed-length walk).
 
 #include <cstdint>
+#include <string_view>
 
 #include "levyswarm/agents/rng.h"
 
 namespace levyswarm::agents {
 
+/// The turn between two steps (2D; a 3D step's direction is isotropic already).
+enum class TurnModel : uint8_t {
+  kGaussian,  ///< eq. 9: omega ~ N(0, sigma) for turn_duration_s (clamped at the turn rate's
+              ///< bound), so successive steps are correlated (E[cos] ~ 0.32 at the defaults)
+  kUniform,   ///< to a heading uniform on [-pi, pi) at the fastest rate: uncorrelated steps, the
+              ///< textbook Levy walk's turn (sigma and duration unused)
+};
+/// "gaussian", "uniform".
+std::string_view to_string(TurnModel m);
+/// Inverse of to_string; throws std::invalid_argument naming the allowed values.
+TurnModel turn_model_from_string(std::string_view name);
+
 struct TurnParams {
+  TurnModel model = TurnModel::kGaussian;
   /// Standard deviation of the turn rate omega drawn for each turn phase, in radians per second.
   double turn_rate_stddev_radps = 1.5;
   /// Duration of the L(t) = 0 phase, in seconds.

@@ -28,6 +28,8 @@ const std::vector<ReproduceItem>& reproduce_items() {
   static const std::vector<ReproduceItem> items = {
       {"fig8", "the paper's Fig. 8: search time vs targets, 10 robots", "", "", ""},
       {"fig9", "the paper's Fig. 9: search time vs robots, 8 targets", "", "", ""},
+      {"fig8-confirm", "Fig. 8 confirmed: 100 trials per cell on fresh seeds", "", "", ""},
+      {"fig9-confirm", "Fig. 9 confirmed: 100 trials per cell on fresh seeds", "", "", ""},
       {"alpha", "the Levy exponent alpha", "", "", ""},
       {"theory", "Viswanathan's idealised search, eta vs mu", "", "", ""},
       {"pheromone", "sensitivity: pheromone model x radius", "", "", ""},
@@ -36,6 +38,14 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"fl_step", "sensitivity: the fixed-length baseline's step", "", "", ""},
       {"occlusion", "sensitivity: line of sight on or off", "", "", ""},
       {"delay", "sensitivity: the robots' actuation delay d", "", "", ""},
+      {"turn_sigma", "departure: the turn rate's spread", "", "", ""},
+      {"turn_duration", "departure: the turn's duration", "", "", ""},
+      {"turn_model", "departure: a Gaussian turn or a uniform heading", "", "", ""},
+      {"step_unit", "departure: the Levy step's unit", "", "", ""},
+      {"step_cap", "departure: the Levy step's cap", "", "", ""},
+      {"field_neighbours", "departure: the field of all neighbours or the nearest", "", "", ""},
+      {"field_after", "departure: a fresh step or the rest of the old one after the field", "", "", ""},
+      {"avoid_floor", "departure: the avoidance turn's floor", "", "", ""},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
   };

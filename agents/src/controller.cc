@@ -403,6 +403,8 @@ class Planar final : public internal::Geometry {
   void begin_search_turn(const ControllerParams& p, ControllerState& s, Rng& rng) const override {
     if (p.turn.model == TurnModel::kUniform)
       begin_turn_to(p, s, rng.uniform(-std::numbers::pi, std::numbers::pi));
+    else if (p.turn.model == TurnModel::kWrappedCauchy)
+      begin_turn_to(p, s, draw_wrapped_cauchy(p.turn.mean_cosine, rng));
     else
       begin_turn(p, s, draw_turn_rate(p.turn, p.max_turn_rate_radps, rng));
   }

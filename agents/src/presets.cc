@@ -11,6 +11,9 @@ std::string_view to_string(Strategy s) {
     case Strategy::kLevyApf: return "levy+apf";
     case Strategy::kLevy: return "levy";
     case Strategy::kFixed: return "fixed";
+    case Strategy::kBrownian: return "brownian";
+    case Strategy::kCorrelated: return "crw";
+    case Strategy::kBallistic: return "ballistic";
   }
   return "?";
 }
@@ -19,6 +22,9 @@ Strategy strategy_from_string(std::string_view name) {
   if (name == "levy+apf" || name == "L+P") return Strategy::kLevyApf;
   if (name == "levy" || name == "L") return Strategy::kLevy;
   if (name == "fixed" || name == "FL") return Strategy::kFixed;
+  if (name == "brownian" || name == "BW") return Strategy::kBrownian;
+  if (name == "crw" || name == "CRW") return Strategy::kCorrelated;
+  if (name == "ballistic" || name == "BA") return Strategy::kBallistic;
   std::string allowed;
   for (auto n : strategy_names()) allowed += (allowed.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("unknown strategy '" + std::string(name) + "' (allowed: " + allowed + ")");
@@ -26,17 +32,27 @@ Strategy strategy_from_string(std::string_view name) {
 
 std::vector<std::string_view> strategy_names() {
   std::vector<std::string_view> names;
-  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed}) names.push_back(to_string(s));
+  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed, Strategy::kBrownian,
+                     Strategy::kCorrelated, Strategy::kBallistic})
+    names.push_back(to_string(s));
   return names;
 }
 
 ControllerParams preset(Strategy s) { return apply_strategy(ControllerParams{}, s); }
 
 ControllerParams apply_strategy(ControllerParams p, Strategy s) {
-  if (s == Strategy::kFixed) {
-    p.steps.generator = StepGenerator::kFixed;
-  } else if (p.steps.generator == StepGenerator::kFixed) {
-    p.steps.generator = StepGenerator::kMantegna;
+  switch (s) {
+    case Strategy::kFixed: p.steps.generator = StepGenerator::kFixed; break;
+    case Strategy::kBrownian: p.steps.generator = StepGenerator::kExponential; break;
+    case Strategy::kCorrelated:
+      p.steps.generator = StepGenerator::kFixed;
+      p.turn.model = TurnModel::kWrappedCauchy;
+      break;
+    case Strategy::kBallistic: p.steps.generator = StepGenerator::kBallistic; break;
+    case Strategy::kLevyApf:
+    case Strategy::kLevy:
+      if (!is_levy(p.steps.generator)) p.steps.generator = StepGenerator::kMantegna;
+      break;
   }
   p.potential_field.enabled = s == Strategy::kLevyApf;
   return p;
@@ -59,6 +75,8 @@ void validate(const ControllerParams& p) {
   validate(p.steps);
   non_negative(p.turn.turn_rate_stddev_radps, "turn.turn_rate_stddev_radps");
   positive(p.turn.turn_duration_s, "turn.turn_duration_s");
+  if (!(p.turn.mean_cosine >= 0.0 && p.turn.mean_cosine < 1.0))
+    throw std::invalid_argument("turn.mean_cosine must be in [0, 1)");
   non_negative(p.avoidance.ir_threshold_m, "avoidance.ir_threshold_m");
   positive(p.avoidance.forward_half_angle_rad, "avoidance.forward_half_angle_rad");
   non_negative(p.avoidance.min_avoid_turn_rate_radps, "avoidance.min_avoid_turn_rate_radps");

@@ -17,6 +17,8 @@ std::string_view to_string(StepGenerator g) {
     case StepGenerator::kCms: return "cms";
     case StepGenerator::kPowerLaw: return "power-law";
     case StepGenerator::kFixed: return "fixed";
+    case StepGenerator::kExponential: return "exponential";
+    case StepGenerator::kBallistic: return "ballistic";
   }
   return "?";
 }
@@ -26,8 +28,10 @@ StepGenerator step_generator_from_string(std::string_view name) {
   if (name == "cms") return StepGenerator::kCms;
   if (name == "power-law") return StepGenerator::kPowerLaw;
   if (name == "fixed") return StepGenerator::kFixed;
+  if (name == "exponential") return StepGenerator::kExponential;
+  if (name == "ballistic") return StepGenerator::kBallistic;
   throw std::invalid_argument("unknown step generator '" + std::string(name) +
-                              "' (allowed: mantegna, cms, power-law, fixed)");
+                              "' (allowed: mantegna, cms, power-law, fixed, exponential, ballistic)");
 }
 
 void validate(const StepLengthParams& p) {
@@ -96,14 +100,18 @@ double sample_raw(const StepLengthParams& p, Rng& rng) {
     case StepGenerator::kPowerLaw:
       return sample_power_law(p.mu, p.power_law_min, p.power_law_max, rng);
     case StepGenerator::kFixed: return 1.0;
+    case StepGenerator::kExponential: return rng.exponential();
+    case StepGenerator::kBallistic: return std::numeric_limits<double>::infinity();
   }
   return 1.0;
 }
 
 double sample_step_m(const StepLengthParams& p, Rng& rng) {
   if (p.generator == StepGenerator::kFixed) return std::min(p.fixed_step_m, p.max_step_m);
+  if (p.generator == StepGenerator::kBallistic) return std::numeric_limits<double>::infinity();
   const double z = std::abs(sample_raw(p, rng));
-  const double step = z * p.length_unit_m;
+  const double unit = p.generator == StepGenerator::kExponential ? p.fixed_step_m : p.length_unit_m;
+  const double step = z * unit;
   // A NaN (impossible for valid params) or huge value becomes the cap, never a bad command.
   if (!(step < p.max_step_m)) return p.max_step_m;
   return step;
@@ -111,6 +119,9 @@ double sample_step_m(const StepLengthParams& p, Rng& rng) {
 
 double mean_step_m(const StepLengthParams& p) {
   if (p.generator == StepGenerator::kFixed) return std::min(p.fixed_step_m, p.max_step_m);
+  if (p.generator == StepGenerator::kExponential)
+    return p.fixed_step_m * -std::expm1(-p.max_step_m / p.fixed_step_m);
+  if (p.generator == StepGenerator::kBallistic) return std::numeric_limits<double>::infinity();
   using Key = std::tuple<int, double, int, double, double, double, double, double>;
   const Key key{static_cast<int>(p.generator), p.alpha, p.mantegna_n, p.mu, p.power_law_min,
                 p.power_law_max, p.length_unit_m, p.max_step_m};

@@ -2,18 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
 namespace levyswarm::agents {
 
-std::string_view to_string(TurnModel m) { return m == TurnModel::kUniform ? "uniform" : "gaussian"; }
+std::string_view to_string(TurnModel m) {
+  switch (m) {
+    case TurnModel::kGaussian: return "gaussian";
+    case TurnModel::kUniform: return "uniform";
+    case TurnModel::kWrappedCauchy: return "wrapped_cauchy";
+  }
+  return "?";
+}
 
 TurnModel turn_model_from_string(std::string_view name) {
-  for (TurnModel m : {TurnModel::kGaussian, TurnModel::kUniform})
+  for (TurnModel m : {TurnModel::kGaussian, TurnModel::kUniform, TurnModel::kWrappedCauchy})
     if (name == to_string(m)) return m;
   throw std::invalid_argument("unknown turn model '" + std::string(name) +
-                              "' (allowed: gaussian, uniform)");
+                              "' (allowed: gaussian, uniform, wrapped_cauchy)");
+}
+
+double draw_wrapped_cauchy(double mean_cosine, Rng& rng) {
+  const double u = rng.uniform01();
+  const double spread = (1.0 - mean_cosine) / (1.0 + mean_cosine);
+  return 2.0 * std::atan(spread * std::tan(std::numbers::pi * (u - 0.5)));
 }
 
 void start_walk(SquareWave& wave, double step_m, double speed_mps) {

@@ -285,10 +285,11 @@ void read_controller(Section c, RunConfig& run) {
 
   Section turn = c.child("turn");
   std::string turn_model(agents::to_string(p.turn.model));
-  turn.read("model", turn_model, {"gaussian", "uniform"});
+  turn.read("model", turn_model, {"gaussian", "uniform", "wrapped_cauchy"});
   p.turn.model = agents::turn_model_from_string(turn_model);
   turn.read("turn_rate_stddev_radps", p.turn.turn_rate_stddev_radps, non_negative());
   turn.read("turn_duration_s", p.turn.turn_duration_s, positive());
+  turn.read("mean_cosine", p.turn.mean_cosine, internal::Range{0.0, 1.0, false, true});  // [0, 1)
   turn.finish();
 
   Section av = c.child("avoidance");
@@ -528,7 +529,7 @@ namespace {
 
 // An auto alpha resolved from target density (targets per arena area or volume) and r_v.
 void resolve_auto_alpha(const RunConfig& run, agents::ControllerParams& p) {
-  if (!run.alpha_auto || p.steps.generator == agents::StepGenerator::kFixed) return;
+  if (!run.alpha_auto || !agents::is_levy(p.steps.generator)) return;
   const auto& sc = run.scenario;
   const double area = sc.arena.width_m * sc.arena.height_m;
   const double r_v = sc.targets.sensing_range_m;
@@ -557,8 +558,11 @@ agents::ControllerParams levy_controller_for(const RunConfig& run) {
 
 agents::ControllerParams controller_for(const RunConfig& run) {
   agents::ControllerParams p = params_for(run, run.strategy);
-  // A fair baseline: FL walks the mean step of the Levy walk it is compared with (PAPER-NOTES).
-  if (p.steps.generator == agents::StepGenerator::kFixed && !run.fixed_step_given)
+  // A fair baseline: FL, CRW and BW walk the mean step of the Levy walk they are compared with
+  // (PAPER-NOTES), unless fixed_step_m is given.
+  if ((p.steps.generator == agents::StepGenerator::kFixed ||
+       p.steps.generator == agents::StepGenerator::kExponential) &&
+      !run.fixed_step_given)
     p.steps.fixed_step_m = agents::mean_step_m(levy_controller_for(run).steps);
   return p;
 }

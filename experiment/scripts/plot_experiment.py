@@ -22,8 +22,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_axes  # noqa: E402  (beside this script)
 
-LABELS = {"levy+apf": "L+P (Levy + potential field)", "levy": "L (Levy)", "fixed": "FL (fixed length)"}
-STYLE = {"levy+apf": ("tab:blue", "o"), "levy": ("tab:orange", "s"), "fixed": ("tab:gray", "^")}
+LABELS = {"levy+apf": "L+P (Levy + potential field)", "levy": "L (Levy)", "fixed": "FL (fixed length)",
+          "brownian": "BW (Brownian: exponential steps)", "crw": "CRW (correlated random walk)",
+          "ballistic": "BA (ballistic)"}
+STYLE = {"levy+apf": ("tab:blue", "o"), "levy": ("tab:orange", "s"), "fixed": ("tab:gray", "^"),
+         "brownian": ("tab:green", "v"), "crw": ("tab:purple", "D"), "ballistic": ("tab:brown", "P")}
 NOT_REACHED = r"$\uparrow$"  # marker of a KM median beyond the time limit
 X_LABELS = {"targets": "number of targets", "robots": "number of robots",
             "alpha": "stability index alpha of the step generator (mu = alpha + 1)"}

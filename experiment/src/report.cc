@@ -60,8 +60,9 @@ constexpr const char* kTestNote =
     "Primary effect: the RMST difference A - B (negative: A is faster). Paired (the same seeds, "
     "hence the same obstacles, targets and starts): a paired bootstrap 95% percentile CI "
     "(pairs resampled, seeded by the experiment file's analysis: seed) and a two-sided "
-    "permutation p that swaps the two trials of a pair (all 2^m sign flips of the pair "
-    "differences of min(T, tau), exact), censoring-aware because a censored trial's min(T, "
+    "permutation p that swaps the two trials of a pair (the sign flips of the m non-zero pair "
+    "differences of min(T, tau): all 2^m where m <= 22, 'exact' in the tables, else as many "
+    "seeded random flips as the bootstrap's resamples), censoring-aware because a censored trial's min(T, "
     "tau) is tau; equivalence by TOST (paired t on the same differences) against the declared "
     "margin, a fraction of B's RMST. Unpaired (different layouts, or missing trials): an "
     "unpaired bootstrap CI and Mann-Whitney's p. Each table is a family: Holm over its p, and "
@@ -758,6 +759,9 @@ std::string strategy_label(const std::string& strategy) {
   if (strategy == "levy+apf") return "L+P";
   if (strategy == "levy") return "L";
   if (strategy == "fixed") return "FL";
+  if (strategy == "brownian") return "BW";
+  if (strategy == "crw") return "CRW";
+  if (strategy == "ballistic") return "BA";
   return strategy;
 }
 

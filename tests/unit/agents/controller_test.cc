@@ -632,14 +632,91 @@ TEST(Controller, BoundCommandMapsNanToZero) {
   EXPECT_EQ(c.vertical_mps, p.max_vertical_mps);
 }
 
+TEST(Controller, BallisticWalksOnUntilSomethingCutsTheWalk) {
+  Dut dut(preset(Strategy::kBallistic));
+  for (int i = 0; i < 20000; ++i) {  // 640 s of open floor: one walk, never a turn
+    const MotionCommand c = dut.tick();
+    ASSERT_DOUBLE_EQ(c.linear_mps, dut.p.speed_mps);
+  }
+  EXPECT_EQ(dut.s.counters.steps_started, 1u);
+  EXPECT_EQ(dut.s.counters.turns, 0u);
+  SensorFrame wall = clear_frame();
+  wall.ir_ranges_m[0] = 0.05;
+  dut.tick(wall);
+  EXPECT_EQ(dut.s.mode, Mode::kTurning) << "contact: a random turn away";
+  EXPECT_EQ(dut.s.counters.steps_cut_by_obstacle, 1u);
+}
+
+TEST(Controller, BrownianStepsAreExponentialWithTheBaselineMean) {
+  ControllerParams p = preset(Strategy::kBrownian);
+  p.steps.fixed_step_m = 2.0;
+  Rng rng(3);
+  double sum = 0, sum2 = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double l = sample_step_m(p.steps, rng);
+    ASSERT_GE(l, 0.0);
+    ASSERT_LE(l, p.steps.max_step_m);
+    sum += l;
+    sum2 += l * l;
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 2.0, 0.02);
+  EXPECT_NEAR(std::sqrt(sum2 / n - mean * mean), 2.0, 0.03) << "an exponential's sd is its mean";
+  EXPECT_NEAR(mean_step_m(p.steps), 2.0 * (1.0 - std::exp(-28.28 / 2.0)), 1e-12);
+}
+
+TEST(Controller, CorrelatedWalkTurnsHaveTheDeclaredMeanCosine) {
+  for (double rho : {0.0, 0.5, 0.9}) {
+    ControllerParams p = preset(Strategy::kCorrelated);
+    p.steps.fixed_step_m = 0.6;
+    p.turn.mean_cosine = rho;
+    Dut dut(p);
+    std::vector<double> angles;
+    uint64_t turns = 0;
+    double angle = 0.0;
+    for (int i = 0; i < 400000 && angles.size() < 4000; ++i) {
+      const MotionCommand c = dut.tick();
+      if (dut.s.counters.turns != turns) {
+        if (turns > 0) angles.push_back(angle);
+        turns = dut.s.counters.turns;
+        angle = 0.0;
+      }
+      if (dut.s.mode == Mode::kTurning) angle += c.angular_radps * kDt;
+    }
+    ASSERT_EQ(angles.size(), 4000u);
+    double sum_cos = 0;
+    for (double a : angles) sum_cos += std::cos(a);
+    // The ticks round each turn up by at most one 32 ms tick at 3 rad/s (0.096 rad): a bias of
+    // about -0.03 at rho 0, plus a sampling error of about 0.011.
+    EXPECT_NEAR(sum_cos / 4000.0, rho, 0.06) << "rho " << rho;
+  }
+  // And the draw itself, without the ticks' rounding.
+  Rng rng(5);
+  double sum = 0;
+  for (int i = 0; i < 100000; ++i) sum += std::cos(draw_wrapped_cauchy(0.7, rng));
+  EXPECT_NEAR(sum / 100000, 0.7, 0.01);
+}
+
 TEST(Controller, PresetsAndStrategyNames) {
   EXPECT_TRUE(preset(Strategy::kLevyApf).potential_field.enabled);
   EXPECT_FALSE(preset(Strategy::kLevy).potential_field.enabled);
   EXPECT_EQ(preset(Strategy::kFixed).steps.generator, StepGenerator::kFixed);
   EXPECT_EQ(preset(Strategy::kLevy).steps.generator, StepGenerator::kMantegna);
-  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed})
+  for (Strategy s : {Strategy::kLevyApf, Strategy::kLevy, Strategy::kFixed, Strategy::kBrownian,
+                     Strategy::kCorrelated, Strategy::kBallistic})
     EXPECT_EQ(strategy_from_string(to_string(s)), s);
-  EXPECT_THROW(strategy_from_string("brownian"), std::invalid_argument);
+  EXPECT_EQ(strategy_names().size(), 6u);
+  EXPECT_THROW(strategy_from_string("random"), std::invalid_argument);
+  // The baselines: only L+P has the field; a Levy strategy after a baseline walks Levy steps.
+  EXPECT_EQ(preset(Strategy::kBrownian).steps.generator, StepGenerator::kExponential);
+  EXPECT_EQ(preset(Strategy::kCorrelated).steps.generator, StepGenerator::kFixed);
+  EXPECT_EQ(preset(Strategy::kCorrelated).turn.model, TurnModel::kWrappedCauchy);
+  EXPECT_EQ(preset(Strategy::kBallistic).steps.generator, StepGenerator::kBallistic);
+  for (Strategy s : {Strategy::kBrownian, Strategy::kCorrelated, Strategy::kBallistic}) {
+    EXPECT_FALSE(preset(s).potential_field.enabled);
+    EXPECT_EQ(apply_strategy(preset(s), Strategy::kLevy).steps.generator, StepGenerator::kMantegna);
+  }
   ControllerParams cms = preset(Strategy::kLevy);
   cms.steps.generator = StepGenerator::kCms;
   EXPECT_EQ(apply_strategy(cms, Strategy::kLevyApf).steps.generator, StepGenerator::kCms);

@@ -180,7 +180,7 @@ TEST(Loader, EachBadFileGivesOneClearLine) {
       {"arena: {width_m: big}\n", {"arena.width_m", "a number in (0, 10000]", "big"}},
       {"arena: 20\n", {"arena", "mapping", "bad.yaml:1"}},
       {"arena: {depth_m: 3}\n", {"arena.depth_m", "unknown key", "width_m"}},
-      {"strategy: brownian\n", {"strategy", "levy+apf, levy, fixed", "brownian"}},
+      {"strategy: random\n", {"strategy", "levy+apf, levy, fixed, brownian, crw, ballistic", "random"}},
       {"controller: {steps: {alpha: 2.5}}\n", {"controller.steps.alpha", "(0, 2]", "2.5"}},
       {"controller: {steps: {generator: gauss}}\n", {"controller.steps.generator", "mantegna", "gauss"}},
       {"controller: {pheromone: {enabled: maybe}}\n", {"controller.pheromone.enabled", "true or false", "maybe"}},

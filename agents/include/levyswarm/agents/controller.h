@@ -70,10 +70,19 @@ struct PheromoneParams {
   PheromoneModel model = PheromoneModel::kDisperse;
 };
 
-/// Which strategy a parameter set implements (the paper's L+P, L and FL).
-enum class Strategy { kLevyApf, kLevy, kFixed };
+/// Which strategy a parameter set implements: the paper's L+P, L and FL, and the baselines the
+/// search literature uses (docs/experiments.md, "Baselines").
+enum class Strategy {
+  kLevyApf,     ///< L+P: Levy steps, the potential field on
+  kLevy,        ///< L: Levy steps
+  kFixed,       ///< FL: constant steps of fixed_step_m
+  kBrownian,    ///< BW: exponential steps of mean fixed_step_m (a Brownian walk's)
+  kCorrelated,  ///< CRW: constant steps, each turn a wrapped Cauchy angle of E[cos] mean_cosine
+  kBallistic,   ///< BA: straight on until an obstacle, a robot, a signal or a target cuts the walk
+};
 std::string_view to_string(Strategy s);
-/// "levy+apf", "levy" or "fixed"; throws std::invalid_argument naming the allowed values.
+/// "levy+apf", "levy", "fixed", "brownian", "crw", "ballistic" (and the labels L+P, L, FL, BW,
+/// CRW, BA); throws std::invalid_argument naming the allowed values.
 Strategy strategy_from_string(std::string_view name);
 /// Every strategy's name, in the enum's order: the one list flags and files check against.
 std::vector<std::string_view> strategy_names();
@@ -104,12 +113,13 @@ struct ControllerParams {
   std::vector<double> ir_angles_rad{kJasmineIrAnglesRad.begin(), kJasmineIrAnglesRad.end()};
 };
 
-/// The paper's strategies: L+P (Levy steps, potential field on), L (Levy, field off), FL
-/// (fixed-length steps, field off). All keep the pheromone model, as in the paper's experiments.
+/// The strategies' presets: only L+P has the potential field; all keep the pheromone model, as in
+/// the paper's experiments.
 ControllerParams preset(Strategy s);
 
-/// p turned into strategy s: FL switches the generator to fixed; L and L+P keep p's Levy
-/// generator (mantegna when p's is fixed); the potential field is on only for L+P.
+/// p turned into strategy s: FL and CRW switch the generator to fixed (CRW also the turn to
+/// wrapped_cauchy), BW to exponential, BA to ballistic; L and L+P keep p's Levy generator
+/// (mantegna when p's is a baseline's); the potential field is on only for L+P.
 ControllerParams apply_strategy(ControllerParams p, Strategy s);
 
 /// Throws std::invalid_argument naming the field if p is out of range.

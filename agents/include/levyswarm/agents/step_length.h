@@ -13,10 +13,18 @@ enum class StepGenerator {
   kMantegna,  ///< the paper's form of Mantegna's algorithm, eqs. 10-11
   kCms,       ///< exact symmetric alpha-stable law (Chambers-Mallows-Stuck)
   kPowerLaw,  ///< truncated power law P(l) ~ l^-mu on [l_min, l_max]
-  kFixed,     ///< the fixed-length baseline (FL)
+  kFixed,     ///< the fixed-length baseline (FL), and the correlated random walk's steps
+  kExponential,  ///< exponential steps of mean fixed_step_m: the Brownian baseline
+  kBallistic,    ///< no length: a walk that only a cut ends (obstacle, robot, signal, target)
 };
 
-/// Name used in config and on the command line: "mantegna", "cms", "power-law", "fixed".
+/// Whether g draws Levy steps (mantegna, cms, power-law), not a baseline's.
+inline bool is_levy(StepGenerator g) {
+  return g == StepGenerator::kMantegna || g == StepGenerator::kCms || g == StepGenerator::kPowerLaw;
+}
+
+/// Name used in config and on the command line: "mantegna", "cms", "power-law", "fixed",
+/// "exponential", "ballistic".
 std::string_view to_string(StepGenerator g);
 /// Inverse of to_string; throws std::invalid_argument naming the allowed values.
 StepGenerator step_generator_from_string(std::string_view name);
@@ -41,7 +49,8 @@ struct StepLengthParams {
   double length_unit_m = 1.0;
   /// Cap on one step, in metres (default: the diagonal of the paper's 20 x 20 m arena).
   double max_step_m = 28.28;
-  /// Step of the fixed-length baseline, in metres. Scenario files default it to mean_step_m of
+  /// Step of the baselines, in metres: FL's and CRW's constant step, Brownian's mean step.
+  /// Scenario files default it to mean_step_m of
   /// the Levy generator FL is compared with (config::controller_for).
   double fixed_step_m = 1.0;
 };
@@ -70,16 +79,19 @@ double power_law_cdf(double l, double mu, double l_min, double l_max);
 /// power-law, and exactly 1 for fixed (one fixed step).
 double sample_raw(const StepLengthParams& p, Rng& rng);
 
-/// Length of one walking step in metres: |z| x length_unit_m capped at max_step_m, or
-/// fixed_step_m for the fixed generator. Always finite and in [0, max_step_m].
+/// Length of one walking step in metres: |z| x length_unit_m capped at max_step_m, fixed_step_m
+/// for the fixed generator, fixed_step_m x Exp(1) capped for the exponential one: in [0,
+/// max_step_m]; +infinity for ballistic (the walk goes on until something cuts it).
 double sample_step_m(const StepLengthParams& p, Rng& rng);
 
 /// Draws behind mean_step_m: its standard error is below 1% for the paper's generator.
 inline constexpr int kMeanStepSamples = 100000;
 
 /// Mean of sample_step_m(p) (the cap included), in metres: fixed_step_m for the fixed
-/// generator, else the average of kMeanStepSamples draws of one fixed stream, so every process
-/// gets the same bits. Remembered per parameter set (the first call for one costs ~0.2 s).
+/// generator, fixed_step_m (1 - exp(-max_step_m / fixed_step_m)) for the exponential one,
+/// +infinity for ballistic, else the average of kMeanStepSamples draws of one fixed stream, so
+/// every process gets the same bits. Remembered per parameter set (the first call for one costs
+/// ~0.2 s).
 double mean_step_m(const StepLengthParams& p);
 
 }  // namespace levyswarm::agents

@@ -17,14 +17,18 @@ enum class TurnModel : uint8_t {
               ///< bound), so successive steps are correlated (E[cos] ~ 0.32 at the defaults)
   kUniform,   ///< to a heading uniform on [-pi, pi) at the fastest rate: uncorrelated steps, the
               ///< textbook Levy walk's turn (sigma and duration unused)
+  kWrappedCauchy,  ///< to a heading drawn from the wrapped Cauchy law of mean cosine
+                   ///< mean_cosine, at the fastest rate: the correlated random walk's turn
 };
-/// "gaussian", "uniform".
+/// "gaussian", "uniform", "wrapped_cauchy".
 std::string_view to_string(TurnModel m);
 /// Inverse of to_string; throws std::invalid_argument naming the allowed values.
 TurnModel turn_model_from_string(std::string_view name);
 
 struct TurnParams {
   TurnModel model = TurnModel::kGaussian;
+  /// kWrappedCauchy: E[cos] of a turn, in [0, 1) (0: uniform; near 1: nearly straight on).
+  double mean_cosine = 0.9;
   /// Standard deviation of the turn rate omega drawn for each turn phase, in radians per second.
   double turn_rate_stddev_radps = 1.5;
   /// Duration of the L(t) = 0 phase, in seconds.
@@ -45,6 +49,10 @@ void start_turn(SquareWave& wave, double duration_s);
 
 /// Advances the wave by dt_s (clamped at the phase's end); returns true once the phase is over.
 bool advance(SquareWave& wave, double dt_s);
+
+/// A turn angle of the wrapped Cauchy law with E[cos] = mean_cosine (Fisher 1993: 2 atan of a
+/// scaled tan of a uniform angle), in (-pi, pi), in radians.
+double draw_wrapped_cauchy(double mean_cosine, Rng& rng);
 
 /// omega for one turn phase: N(0, turn_rate_stddev) (eq. 9), clamped to +-max_rate_radps.
 double draw_turn_rate(const TurnParams& p, double max_rate_radps, Rng& rng);

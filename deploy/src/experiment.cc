@@ -152,6 +152,12 @@ Json manifest(const ExperimentSpec& spec) {
   if (spec.kind == Kind::kSwarm) {
     m["scenario_file"] = spec.scenario_file.string();
     m["strategies"] = spec.strategies;
+    if (!spec.strategy_settings.empty()) {
+      Json settings = Json::object();
+      for (const auto& [strategy, list] : spec.strategy_settings)
+        for (const auto& s : list) settings[strategy][s.key] = Json::parse(s.json);
+      m["strategy_settings"] = settings;
+    }
     m["max_time_s"] = spec.max_time_s;
     if (spec.control_period_steps) m["control_period_steps"] = *spec.control_period_steps;
   } else {
@@ -180,11 +186,12 @@ Json manifest(const ExperimentSpec& spec) {
   return m;
 }
 
-// The scenario file a condition runs (a derived copy in DIR/scenarios when it sets alpha or a
-// key of factors:).
-fs::path scenario_for(const ExperimentSpec& spec, const Condition& c, const fs::path& out) {
-  if (!has_derived_scenario(c)) return fs::absolute(spec.scenario_file);
-  return fs::absolute(out / "scenarios" / (c.id + ".yaml"));
+// The scenario file a trial of `strategy` in condition c runs (a derived copy in DIR/scenarios
+// when the condition sets alpha or a key of factors:, or the strategy has settings of its own).
+fs::path scenario_for(const ExperimentSpec& spec, const Condition& c, const std::string& strategy,
+                      const fs::path& out) {
+  if (!has_derived_scenario(spec, c, strategy)) return fs::absolute(spec.scenario_file);
+  return fs::absolute(out / "scenarios" / (scenario_id(spec, c, strategy) + ".yaml"));
 }
 
 // Creates DIR and its manifest, or checks that DIR belongs to this experiment.
@@ -212,11 +219,12 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
   sim::write_file_atomically(out / "experiment.yaml", spec.text);
   if (spec.kind == Kind::kSwarm) {
     sim::write_file_atomically(out / "scenario.yaml", spec.scenario_text);
-    for (const auto& c : spec.conditions) {
-      if (!has_derived_scenario(c)) continue;
-      fs::create_directories(out / "scenarios");
-      sim::write_file_atomically(scenario_for(spec, c, out), condition_scenario_text(spec, c));
-    }
+    for (const auto& c : spec.conditions)
+      for (const auto& s : spec.strategies) {
+        if (!has_derived_scenario(spec, c, s)) continue;
+        fs::create_directories(out / "scenarios");
+        sim::write_file_atomically(scenario_for(spec, c, s, out), condition_scenario_text(spec, c, s));
+      }
   }
   // A kill between write and rename leaves "<file>.tmp.<pid>"; it was never a result.
   for (const auto& e : fs::directory_iterator(trials_dir(out)))
@@ -323,7 +331,7 @@ std::vector<uint64_t> resolved_hashes(const ExperimentSpec& spec, const std::vec
       TrialSpec first = t;
       first.seed = 0;
       const fs::path scenario =
-          spec.kind == Kind::kSwarm ? scenario_for(spec, spec.conditions[t.condition], out) : fs::path();
+          spec.kind == Kind::kSwarm ? scenario_for(spec, spec.conditions[t.condition], t.strategy, out) : fs::path();
       it = per_group.emplace(group, resolved_hash(spec, first, scenario)).first;
     }
     out_hashes.push_back(mix64(it->second ^ mix64(t.seed + 0x9e3779b97f4a7c15ULL)));
@@ -495,7 +503,7 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
           // Each trial's `levyswarm run` takes a free domain of this host (and its lock, which
           // ends with it), so parallel jobs never share one.
           std::vector<std::string> args = {cli::bin_dir() + "/levyswarm", "run",
-                                           scenario_for(spec, c, out).string(), "-q"};
+                                           scenario_for(spec, c, t.strategy, out).string(), "-q"};
           for (const auto& a : trial_overrides(spec, t).as_args()) args.push_back(a);
           fs::create_directories(out / "logs");
           const fs::path err_file = out / "logs" / (t.key + ".stderr");
@@ -508,7 +516,7 @@ int run_experiment_command(const ExperimentOptions& o, const std::atomic<bool>& 
           fs::remove(err_file);
         } else {
           const config::RunConfig run =
-              config::resolve_run_config(scenario_for(spec, c, out).string(), trial_overrides(spec, t));
+              config::resolve_run_config(scenario_for(spec, c, t.strategy, out).string(), trial_overrides(spec, t));
           sim::EmbeddedRunOptions eo;
           eo.stop_requested = &stop;
           const sim::RunResult r = sim::run_embedded(sim::make_trial(run), eo);

@@ -227,6 +227,9 @@ std::string swarm_block(const Json& s) {
     o << "|";
     for (const auto& k : keys) o << " " << factor_text(c["factors"].value(k, Json())) << " |";
   };
+  if (s.contains("strategy_settings"))
+    o << "_Each strategy's own settings (`strategy_settings:` of " << file << "): " << strategy_settings_text(s)
+      << "._\n\n";
   head(keys, {"strategy", "finished", "KM median [95% CI] s", "RMST [95% CI] s", "mean s"});
   for (const auto& c : conditions)
     for (const auto& st : strategies) {

@@ -292,6 +292,44 @@ std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool
   return out;
 }
 
+// `strategy_settings:`: for strategies of the list, a mapping of scenario keys to one value each;
+// no key a factor sets, or the experiment's own keys.
+void read_strategy_settings(Section& root, ExperimentSpec& spec, bool alpha_swept) {
+  YAML::Node map = root.raw("strategy_settings");
+  if (!map) return;
+  if (!map.IsMap() || map.size() == 0)
+    root.fail("strategy_settings", "expected a mapping of strategies to their keys, e.g. "
+                                   "fixed: {controller.steps.fixed_step_m: 5}");
+  Section section(map, root.file(), "strategy_settings");  // refuses a strategy given twice
+  for (const auto& kv : map) {
+    const std::string strategy = kv.first.Scalar();
+    if (std::find(spec.strategies.begin(), spec.strategies.end(), strategy) == spec.strategies.end())
+      section.fail(strategy, "not in strategies:");
+    const YAML::Node keys = kv.second;
+    if (!keys.IsMap() || keys.size() == 0)
+      section.fail(strategy, "expected a mapping of scenario keys to values, e.g. {controller.steps.fixed_step_m: 5}");
+    Section inner(keys, root.file(), section.key_path(strategy));
+    std::vector<FactorSetting> settings;
+    for (const auto& k : keys) {
+      const std::string key = k.first.Scalar();
+      try {
+        config::internal::split_key_path(key);
+      } catch (const ConfigError& e) {
+        inner.fail(key, e.problem());
+      }
+      if (const std::string why = reserved_reason(key, spec, alpha_swept); !why.empty()) inner.fail(key, why);
+      for (const std::string& f : spec.factor_keys)
+        if (overlaps(f, key)) inner.fail(key, "overlaps factors." + f + ": set each key once");
+      for (const FactorSetting& s : settings)
+        if (overlaps(s.key, key)) inner.fail(key, "overlaps " + s.key + ": set each key once");
+      const YAML::Node v = k.second;
+      config::internal::check_unique_keys(v, *root.file(), inner.key_path(key));
+      settings.push_back({key, flow_text(v), sim::json_text(json_of(v)), v.Mark().line + 1});
+    }
+    spec.strategy_settings[strategy] = settings;
+  }
+}
+
 // Loads a condition's derived scenario with its trials' overrides, for every strategy; an error
 // is reported at the line of the experiment's value it is about.
 void check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
@@ -309,17 +347,23 @@ void check_condition(Section& root, const ExperimentSpec& spec, const config::Ru
     names.push_back("factors." + s.key);
     lines.push_back(s.line);
   }
+  for (const auto& [strategy, settings] : spec.strategy_settings)
+    for (const FactorSetting& s : settings) {
+      keys.push_back(s.key);
+      names.push_back("strategy_settings." + strategy + "." + s.key);
+      lines.push_back(s.line);
+    }
   try {
-    config::RunConfig run =
-        has_derived_scenario(c)
-            ? config::parse_run_config(condition_scenario_text(spec, c),
-                                       spec.scenario_file.string() + " (condition " + c.id + ")")
-            : base;
-    run.scenario.robot_count = c.robots;
-    run.scenario.target_count = c.targets;
-    run.scenario.max_time_s = spec.max_time_s;
-    if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
     for (const std::string& strategy : spec.strategies) {
+      config::RunConfig run =
+          has_derived_scenario(spec, c, strategy)
+              ? config::parse_run_config(condition_scenario_text(spec, c, strategy),
+                                         spec.scenario_file.string() + " (condition " + scenario_id(spec, c, strategy) + ")")
+              : base;
+      run.scenario.robot_count = c.robots;
+      run.scenario.target_count = c.targets;
+      run.scenario.max_time_s = spec.max_time_s;
+      if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
       run.strategy = agents::strategy_from_string(strategy);
       config::validate(run);
     }
@@ -363,6 +407,7 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
   if (!sweep_alpha) alphas.push_back({});
   const std::vector<Factor> factors = read_factors(root, spec, sweep_alpha);
   for (const Factor& f : factors) spec.factor_keys.push_back(f.key);
+  read_strategy_settings(root, spec, sweep_alpha);
 
   spec.x_factor = robots.size() > 1 ? "robots" : targets.size() > 1 ? "targets" : sweep_alpha ? "alpha" : "robots";
   if (robots.size() == 1 && targets.size() == 1 && !sweep_alpha)
@@ -523,8 +568,20 @@ std::vector<TrialSpec> enumerate_trials(const ExperimentSpec& spec) {
 
 bool has_derived_scenario(const Condition& c) { return c.alpha || c.alpha_auto || !c.settings.empty(); }
 
+bool has_derived_scenario(const ExperimentSpec& spec, const Condition& c, const std::string& strategy) {
+  return has_derived_scenario(c) || spec.strategy_settings.count(strategy) > 0;
+}
+
+std::string scenario_id(const ExperimentSpec& spec, const Condition& c, const std::string& strategy) {
+  return spec.strategy_settings.count(strategy) ? c.id + "-" + strategy : c.id;
+}
+
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c) {
-  if (!has_derived_scenario(c)) return spec.scenario_text;
+  return condition_scenario_text(spec, c, "");
+}
+
+std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c, const std::string& strategy) {
+  if (!has_derived_scenario(spec, c, strategy)) return spec.scenario_text;
   YAML::Node doc = YAML::Load(spec.scenario_text);
   std::string sets;
   if (c.alpha || c.alpha_auto) {
@@ -535,10 +592,18 @@ std::string condition_scenario_text(const ExperimentSpec& spec, const Condition&
     config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
     sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
   }
+  std::string whose;
+  if (const auto it = spec.strategy_settings.find(strategy); it != spec.strategy_settings.end()) {
+    for (const FactorSetting& s : it->second) {
+      config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
+      sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
+    }
+    whose = ", strategy " + strategy;
+  }
   YAML::Emitter out;
   out << doc;
   return std::string("# ") + spec.scenario_file.filename().string() + " with " + sets + " (experiment " +
-         spec.name + ")\n" + out.c_str() + "\n";
+         spec.name + whose + ")\n" + out.c_str() + "\n";
 }
 
 config::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t) {

@@ -543,6 +543,7 @@ Json summary_head(const Json& manifest, bool swarm, const std::string& x, const 
   out["strategies"] = strategies;
   out["trials_per_group"] = manifest["trials"];
   if (swarm) out["max_time_s"] = manifest["max_time_s"];
+  if (manifest.contains("strategy_settings")) out["strategy_settings"] = manifest["strategy_settings"];
   if (!swarm) out["theory_params"] = manifest["theory"];
   out["censoring"] = kCensoringNote;
   if (swarm) out["survival_note"] = kSurvivalNote;
@@ -755,6 +756,18 @@ Json theory_optimum(const Json& conditions, Groups& groups) {
 
 }  // namespace
 
+std::string strategy_settings_text(const Json& summary) {
+  std::string out;
+  const Json settings = summary.value("strategy_settings", Json::object());  // items() needs it alive
+  for (const auto& [strategy, keys] : settings.items()) {
+    std::string set;
+    for (const auto& [key, value] : keys.items())
+      set += (set.empty() ? "" : ", ") + key + " = " + (value.is_string() ? value.get<std::string>() : sim::json_text(value));
+    out += (out.empty() ? "" : "; ") + strategy_label(strategy) + ": " + set;
+  }
+  return out;
+}
+
 std::string strategy_label(const std::string& strategy) {
   if (strategy == "levy+apf") return "L+P";
   if (strategy == "levy") return "L";
@@ -942,6 +955,7 @@ std::string markdown_report(const std::string& summary_text) {
      << " trials per group";
   if (swarm) md << ", time limit " << s["max_time_s"] << " s";
   md << ". Trials: " << s["totals"]["trials"] << ", censored: " << s["totals"]["censored"] << ".\n\n";
+  if (s.contains("strategy_settings")) md << "**Strategy settings.** " << strategy_settings_text(s) << ".\n\n";
   if (swarm) md << "**Censoring.** " << s["censoring"].get<std::string>() << "\n\n";
   if (swarm) md << "**Survival.** " << s["survival_note"].get<std::string>() << "\n\n";
   md << "**Tests.** " << s["tests_note"].get<std::string>() << "\n\n";

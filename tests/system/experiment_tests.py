@@ -214,6 +214,39 @@ def test_stale_trials_refused(r, tmp):
     return 1
 
 
+def test_strategy_settings_reach_the_trial(r, tmp):
+    """A strategy's own settings: its trials equal `levyswarm run --set` of them; the other's do not see them."""
+    exp = os.path.join(tmp, "tuned.yaml")
+    with open(TINY) as f:
+        text = f.read().replace("name: tiny", "name: tuned").replace("[levy+apf, fixed]", "[crw, fixed]")
+    text = text.replace("scenario: ../../../config/paper.yaml", "scenario: " + os.path.join(HERE, "..", "..", "config", "paper.yaml"))
+    text += "strategy_settings:\n  fixed: {controller.steps.fixed_step_m: 5}\n  crw: {controller.turn.mean_cosine: 0.5}\n"
+    with open(exp, "w") as f:
+        f.write(text)
+    out = os.path.join(tmp, "o")
+    r.run(["experiment", exp, "--out", out, "-j", "2", "-q"])
+    scen = sorted(os.listdir(os.path.join(out, "scenarios")))
+    check(scen == ["r4-t2-crw.yaml", "r4-t2-fixed.yaml", "r4-t3-crw.yaml", "r4-t3-fixed.yaml"], f"scenarios {scen}")
+    paper = os.path.join(HERE, "..", "..", "config", "paper.yaml")
+    checked = 0
+    for name in trial_files(out):
+        with open(os.path.join(out, "trials", name)) as f:
+            run = json.load(f)["run"]
+        strategy, setting = (("fixed", "controller.steps.fixed_step_m=5") if "-fixed-" in name
+                             else ("crw", "controller.turn.mean_cosine=0.5"))
+        common = ["run", paper, "--embedded", "-q", "--seed", str(run["seed"]), "--robots", "4",
+                  "--targets", str(run["targets"]), "--strategy", strategy, "--max-time", "120"]
+        _, line, _ = r.run(common + ["--set", setting])
+        check(json.loads(line)["hash"] == run["hash"], f"{name}: the trial is not the run with {setting}")
+        _, plain, _ = r.run(common)
+        check(json.loads(plain)["hash"] != run["hash"], f"{name}: {setting} changed nothing")
+        checked += 1
+    md = report_md(r, out)
+    check("**Strategy settings.** CRW: controller.turn.mean_cosine = 0.5; FL: controller.steps.fixed_step_m = 5" in md,
+          md[:1500])
+    return checked
+
+
 def test_fig8_matches_docs(r, tmp):
     """fig8 from an empty folder: its generated tables equal docs/experiments.md's (stamp aside)."""
     rc, _, err = r.run(["reproduce", "--only", "fig8", "--out", os.path.join(tmp, "r"), "--check-docs", "-q"],

@@ -245,6 +245,33 @@ TEST(ExperimentConfig, FactorIdsStayReadableAndUnique) {
   EXPECT_DOUBLE_EQ(run.controller.max_turn_rate_radps, 1.5);
 }
 
+TEST(ExperimentConfig, StrategySettingsGiveOneStrategyAScenarioOfItsOwn) {
+  const ExperimentSpec s = parse_experiment(
+      sweep("factors:\n  controller.potential_field.k_rep: [0.5, 2]\n"
+            "strategy_settings:\n  levy: {controller.steps.length_unit_m: 2, controller.steps.alpha: 1.5}\n"),
+      kDir / "sweep.yaml");
+  ASSERT_EQ(s.conditions.size(), 2u);
+  ASSERT_EQ(s.strategy_settings.count("levy"), 1u);
+  const Condition& c = s.conditions[1];
+  EXPECT_EQ(scenario_id(s, c, "levy"), c.id + "-levy");
+  EXPECT_EQ(scenario_id(s, c, "levy+apf"), c.id);
+  const std::string levy = condition_scenario_text(s, c, "levy");
+  const std::string lp = condition_scenario_text(s, c, "levy+apf");
+  EXPECT_EQ(lp, condition_scenario_text(s, c)) << "a strategy without settings runs the condition's";
+  const config::RunConfig rl = config::parse_run_config(levy, "levy.yaml");
+  const config::RunConfig rp = config::parse_run_config(lp, "lp.yaml");
+  EXPECT_EQ(rl.controller.steps.length_unit_m, 2.0);
+  EXPECT_EQ(rl.controller.steps.alpha, 1.5);
+  EXPECT_EQ(rp.controller.steps.length_unit_m, 1.0);
+  EXPECT_EQ(rl.controller.potential_field.k_rep, 2.0) << "the condition's keys too";
+  EXPECT_NE(levy.find("strategy levy"), std::string::npos) << levy.substr(0, 200);
+  // Without factors: only the strategy with settings gets a derived scenario.
+  const ExperimentSpec one = parse_experiment(sweep("strategy_settings:\n  levy: {controller.steps.alpha: 1.5}\n"),
+                                              kDir / "sweep.yaml");
+  EXPECT_FALSE(has_derived_scenario(one, one.conditions[0], "levy+apf"));
+  EXPECT_TRUE(has_derived_scenario(one, one.conditions[0], "levy"));
+}
+
 TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
   const std::pair<std::string, std::vector<std::string>> cases[] = {
       // line 6 is the first line after sweep()'s five
@@ -275,6 +302,13 @@ TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
       {"factors:\n  controller.potential_field.k_rep: [2]\nx: k_rep\n",
        {"sweep.yaml:8: x: expected one of: robots, targets, alpha, controller.potential_field.k_rep"}},
       {"trials: 4\n", {"sweep.yaml:6: trials: key given twice in one mapping (first on line 4)"}},
+      {"strategy_settings:\n  crw: {controller.turn.mean_cosine: 0.5}\n", {"sweep.yaml:7: strategy_settings.crw: not in strategies:"}},
+      {"strategy_settings:\n  levy: {controller.turn.mean_cosine: 1.5}\n",
+       {"sweep.yaml:7: strategy_settings.levy.controller.turn.mean_cosine:", "[0, 1)"}},
+      {"strategy_settings:\n  levy: {seed: 3}\n", {"sweep.yaml:7: strategy_settings.levy.seed:", "first_seed"}},
+      {"factors:\n  controller.steps.alpha: [1, 1.5]\nstrategy_settings:\n  levy: {controller.steps: {alpha: 2}}\n",
+       {"sweep.yaml:9: strategy_settings.levy.controller.steps: overlaps factors.controller.steps.alpha"}},
+      {"strategy_settings:\n  levy: 5\n", {"sweep.yaml:7: strategy_settings.levy: expected a mapping"}},
   };
   for (const auto& [lines, parts] : cases) {
     std::string msg;

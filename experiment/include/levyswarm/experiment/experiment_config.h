@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -77,6 +78,10 @@ struct ExperimentSpec {
   double max_time_s = 3600;             ///< each trial's time limit, in simulated seconds
   std::optional<int> control_period_steps;
   std::vector<std::string> factor_keys;  ///< the scenario keys of `factors:`, in the file's order
+  /// `strategy_settings:`: scenario keys set for one strategy alone (e.g. each strategy at its
+  /// tuned parameter), after the condition's; a trial of that strategy runs a scenario of its
+  /// own. Keyed by strategy name, each in the file's order.
+  std::map<std::string, std::vector<FactorSetting>> strategy_settings;
 
   // Theory experiments: every param except mu and lambda/r_v, which the conditions set.
   TheoryParams theory;
@@ -101,11 +106,20 @@ std::vector<TrialSpec> enumerate_trials(const ExperimentSpec& spec);
 
 /// Whether a swarm condition runs a derived scenario (it sets alpha or a key of factors:).
 bool has_derived_scenario(const Condition& c);
+/// Whether a trial of `strategy` in condition c runs a derived scenario (c's, or the strategy's
+/// settings).
+bool has_derived_scenario(const ExperimentSpec& spec, const Condition& c, const std::string& strategy);
+
+/// The stem of that derived scenario's file in DIR/scenarios: c.id, or c.id-STRATEGY when the
+/// strategy has settings of its own.
+std::string scenario_id(const ExperimentSpec& spec, const Condition& c, const std::string& strategy);
 
 /// The scenario YAML a swarm condition runs: the base scenario's YAML with controller.steps.alpha
 /// and the condition's factor keys set (maps created where absent), under a comment that says
 /// so; the base scenario's text unchanged when the condition sets nothing.
 std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c);
+/// The same for a trial of `strategy`: its `strategy_settings:` set after the condition's.
+std::string condition_scenario_text(const ExperimentSpec& spec, const Condition& c, const std::string& strategy);
 
 /// The command-line overrides of a swarm trial (seed, robots, targets, strategy, max time).
 config::RunOverrides trial_overrides(const ExperimentSpec& spec, const TrialSpec& t);

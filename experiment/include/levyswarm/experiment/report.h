@@ -26,8 +26,11 @@ CLI::App* add_report(CLI::App& app, ReportOptions& options);
 /// gives the same layout, and they are paired by seed.
 bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets);
 
-/// A strategy's short name in tables and verdicts: L+P, L, FL (others as they are).
+/// A strategy's short name in tables and verdicts: L+P, L, FL, BW, CRW, BA (others as they are).
 std::string strategy_label(const std::string& strategy);
+
+/// A summary's `strategy_settings` as text: "FL: controller.steps.fixed_step_m = 5; ..."; "" if none.
+std::string strategy_settings_text(const nlohmann::ordered_json& summary);
 
 /// The summary of DIR as JSON text (pure function of the trial files and the manifest).
 std::string summarize_dir(const std::filesystem::path& dir);

@@ -46,6 +46,10 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"field_neighbours", "departure: the field of all neighbours or the nearest", "", "", ""},
       {"field_after", "departure: a fresh step or the rest of the old one after the field", "", "", ""},
       {"avoid_floor", "departure: the avoidance turn's floor", "", "", ""},
+      {"tune_levy", "tuning: the Levy walks' alpha and step unit", "", "", ""},
+      {"tune_steps", "tuning: the step of FL and BW", "", "", ""},
+      {"tune_crw", "tuning: the correlated random walk's turn and step", "", "", ""},
+      {"baselines", "every strategy at its tuned parameter, fresh seeds", "", "tuned_picks.py", "baselines-tuning.png"},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
   };

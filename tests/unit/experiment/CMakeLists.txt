@@ -22,6 +22,11 @@ add_test(NAME plot_axes_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_axes_test.py
                  ${PROJECT_SOURCE_DIR}/experiment/scripts)
 set_tests_properties(plot_axes_test PROPERTIES LABELS unit TIMEOUT 120)
+# The tuning picks behind baselines.yaml, checked (experiment/scripts/tuned_picks.py).
+add_test(NAME tuned_picks_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tuned_picks_test.py
+                 ${PROJECT_SOURCE_DIR}/experiment/scripts)
+set_tests_properties(tuned_picks_test PROPERTIES LABELS unit TIMEOUT 120)
 # The comparisons behind the verdicts against scipy and statsmodels (comparison.h).
 add_executable(comparison_dump comparison_dump.cc)
 target_link_libraries(comparison_dump PRIVATE levyswarm::stats nlohmann_json::nlohmann_json)

@@ -70,11 +70,13 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::fprintf(stderr,
                    "%s: %llu frames, %llu commands (%llu rejected, %llu stale), %llu watchdog stops, "
-                   "robot lost %llu times\n",
+                   "robot lost %llu times; sense to act (a frame's reading to its command's arrival): "
+                   "median %.0f ms, p99 %.0f ms\n",
                    who.c_str(), static_cast<unsigned long long>(s.loop.frames),
                    static_cast<unsigned long long>(s.loop.commands), static_cast<unsigned long long>(s.loop.rejected),
                    static_cast<unsigned long long>(s.loop.stale), static_cast<unsigned long long>(s.loop.watchdog_stops),
-                   static_cast<unsigned long long>(s.robot_lost));
+                   static_cast<unsigned long long>(s.robot_lost), s.loop.sense_to_act.quantile_ms(0.5),
+                   s.loop.sense_to_act.quantile_ms(0.99));
     return bus::kExitOk;
   });
 }

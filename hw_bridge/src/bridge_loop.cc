@@ -53,6 +53,23 @@ BridgeLoop::FrameId BridgeLoop::next_frame(int64_t now_ns) {
   return {next_step_++, now_ns};
 }
 
+void LatencyHistogram::add(int64_t age_ns) {
+  const int64_t ms = std::clamp<int64_t>(age_ns / 1000000, 0, static_cast<int64_t>(bins_ms.size()) - 1);
+  ++bins_ms[static_cast<std::size_t>(ms)];
+  ++count;
+}
+
+double LatencyHistogram::quantile_ms(double q) const {
+  if (count == 0) return 0.0;
+  const auto rank = static_cast<uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count)));
+  uint64_t seen = 0;
+  for (std::size_t i = 0; i < bins_ms.size(); ++i) {
+    seen += bins_ms[i];
+    if (seen >= std::max<uint64_t>(rank, 1)) return static_cast<double>(i + 1);
+  }
+  return static_cast<double>(bins_ms.size());
+}
+
 bool BridgeLoop::offer(const BodyCommand& c, int64_t answers_ns, int64_t now_ns) {
   if (!std::isfinite(c.linear_mps) || !std::isfinite(c.angular_radps) || !std::isfinite(c.vertical_mps) ||
       !first_stamp_ns_ || answers_ns < *first_stamp_ns_ || answers_ns > *last_stamp_ns_) {
@@ -70,6 +87,7 @@ bool BridgeLoop::offer(const BodyCommand& c, int64_t answers_ns, int64_t now_ns)
   k.vertical_mps = std::clamp(c.vertical_mps, -params_.max_vertical_mps, params_.max_vertical_mps);
   latest_ = Latest{k, now_ns};
   ++counters_.commands;
+  counters_.sense_to_act.add(now_ns - answers_ns);
   return true;
 }
 

@@ -84,6 +84,29 @@ TEST(BridgeLoop, StopsWhenTheWorldsClockGoesSilentThoughCommandsGoOn) {
   EXPECT_EQ(dut.state(), MotorState::kCommanded);
 }
 
+TEST(BridgeLoop, SenseToActIsTheAgeOfEachAcceptedCommandsFrame) {
+  BridgeLoop dut({});
+  // Ten frames answered 20..29 ms after their reading, one 150 ms late, one rejected.
+  for (int i = 0; i < 10; ++i) {
+    const auto f = dut.next_frame(kT0 + i * 100 * kMs);
+    ASSERT_TRUE(dut.offer(forward(0.1), f.stamp_ns, f.stamp_ns + (20 + i) * kMs + kMs / 2));
+  }
+  const auto late = dut.next_frame(kT0 + 2000 * kMs);
+  ASSERT_TRUE(dut.offer(forward(0.1), late.stamp_ns, late.stamp_ns + 150 * kMs));
+  EXPECT_FALSE(dut.offer(forward(NAN), late.stamp_ns, late.stamp_ns + 1 * kMs));
+  const LatencyHistogram& h = dut.counters().sense_to_act;
+  EXPECT_EQ(h.count, 11u);
+  EXPECT_EQ(h.quantile_ms(0.5), 26.0) << "the 6th of 11 (25.5 ms) is in [25, 26)";
+  EXPECT_EQ(h.quantile_ms(0.99), 151.0);
+  EXPECT_EQ(h.quantile_ms(0.0), 21.0);
+  EXPECT_EQ(LatencyHistogram{}.quantile_ms(0.5), 0.0);
+  LatencyHistogram far;
+  far.add(5000 * kMs);  // past the last bin: counted there
+  far.add(-kMs);        // a clock step back: the first bin
+  EXPECT_EQ(far.quantile_ms(1.0), 1001.0);
+  EXPECT_EQ(far.quantile_ms(0.5), 1.0);
+}
+
 TEST(BridgeLoop, RejectsCommandsOfNoFrameOfThisSessionAndStaleOnes) {
   BridgeLoop dut({});
   EXPECT_FALSE(dut.offer(forward(0.1), kT0, kT0));  // before any frame: a previous session's

@@ -3,6 +3,7 @@
 // from any robot: frames at a fixed rate, the latest command applied, and a watchdog that stops
 // the motors. Time is passed in (wall-clock nanoseconds), so tests drive it step by step.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -32,12 +33,23 @@ void validate(const BridgeParams& p);
 enum class MotorState { kCommanded, kNoCommandYet, kCommandTimeout, kBusLost, kWorldLost };
 const char* to_string(MotorState s);
 
+/// Sense to act: how old each accepted command's frame was when the command came (the reading,
+/// the trip to the brain, its step and the trip back), in 1 ms bins up to 1 s.
+struct LatencyHistogram {
+  std::array<uint32_t, 1001> bins_ms{};  ///< [i, i + 1) ms; the last bin holds >= 1000 ms
+  uint64_t count = 0;
+  void add(int64_t age_ns);
+  /// The q-quantile (0..1) in ms, to the bin's upper edge; 0 when empty.
+  double quantile_ms(double q) const;
+};
+
 struct BridgeCounters {
   uint64_t frames = 0;            ///< sensor frames handed out
   uint64_t commands = 0;          ///< commands accepted
   uint64_t rejected = 0;          ///< not finite, or answering no frame of this session
   uint64_t stale = 0;             ///< answering a frame older than the timeout
   uint64_t watchdog_stops = 0;    ///< motor stops: command timeout, lost bus or lost world
+  LatencyHistogram sense_to_act;  ///< of the accepted commands
 };
 
 class BridgeLoop {

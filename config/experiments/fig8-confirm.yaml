@@ -3,7 +3,7 @@
 # which no other experiment file, test, benchmark or preview has used. Declared before any of its
 # trials ran; docs/experiments.md's verdicts on the paper's claims come from this set.
 name: fig8-confirm
-description: search time vs number of targets, 10 robots (paper Fig. 8); confirmatory, 100 fresh seeds
+description: "Fig. 8 confirmed: search time vs targets, 10 robots, 100 fresh seeds"
 kind: swarm
 scenario: ../paper.yaml     # relative to this file
 strategies: [levy+apf, levy, fixed]

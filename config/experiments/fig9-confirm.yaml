@@ -3,7 +3,7 @@
 # which no other experiment file, test, benchmark or preview has used. Declared before any of its
 # trials ran; docs/experiments.md's verdicts on the paper's claims come from this set.
 name: fig9-confirm
-description: search time vs number of robots, 8 targets (paper Fig. 9); confirmatory, 100 fresh seeds
+description: "Fig. 9 confirmed: search time vs robots, 8 targets, 100 fresh seeds"
 kind: swarm
 scenario: ../paper.yaml
 strategies: [levy+apf, levy, fixed]

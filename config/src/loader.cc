@@ -274,7 +274,11 @@ void read_controller(Section c, RunConfig& run) {
   st.read("power_law_min", p.steps.power_law_min, positive());
   st.read("power_law_max", p.steps.power_law_max, positive());
   st.read("length_unit_m", p.steps.length_unit_m, positive());
-  st.read("max_step_m", p.steps.max_step_m, positive());
+  // "diagonal": the arena's (params_for), so that a sweep over arena sizes keeps the cap's meaning.
+  if (st.has("max_step_m") && st.raw("max_step_m").IsScalar() && st.raw("max_step_m").Scalar() == "diagonal")
+    run.max_step_diagonal = true;
+  else
+    st.read("max_step_m", p.steps.max_step_m, positive());
   // Absent or "mean": the mean step of the Levy generator FL is compared with (controller_for).
   if (st.has("fixed_step_m") &&
       !(st.raw("fixed_step_m").IsScalar() && st.raw("fixed_step_m").Scalar() == "mean")) {
@@ -546,6 +550,11 @@ void resolve_auto_alpha(const RunConfig& run, agents::ControllerParams& p) {
 agents::ControllerParams params_for(const RunConfig& run, agents::Strategy s) {
   agents::ControllerParams p = agents::apply_strategy(run.controller, s);
   p.three_d = run.scenario.underwater.enabled;
+  if (run.max_step_diagonal) {
+    const auto& a = run.scenario.arena;
+    const double depth = p.three_d ? run.scenario.underwater.depth_m : 0.0;
+    p.steps.max_step_m = std::sqrt(a.width_m * a.width_m + a.height_m * a.height_m + depth * depth);
+  }
   resolve_auto_alpha(run, p);
   return p;
 }

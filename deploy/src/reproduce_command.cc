@@ -50,6 +50,7 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"tune_steps", "tuning: the step of FL and BW", "", "", ""},
       {"tune_crw", "tuning: the correlated random walk's turn and step", "", "", ""},
       {"baselines", "every strategy at its tuned parameter, fresh seeds", "", "tuned_picks.py", "baselines-tuning.png"},
+      {"map", "where Levy pays off: arena size x target density", "", "", ""},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
   };
@@ -113,17 +114,6 @@ std::string p_value(const Json& v) {
   if (p < 0.001) return "<0.001";
   std::snprintf(buf, sizeof buf, p < 0.1 ? "%.3f" : "%.2f", p);
   return buf;
-}
-
-std::string factor_text(const Json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number()) {
-    std::ostringstream s;
-    s << v.get<double>();
-    return s.str();
-  }
-  return v.dump();
 }
 
 // The factors that vary between an experiment's conditions, in the order of the first one's.

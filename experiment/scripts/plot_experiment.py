@@ -76,6 +76,8 @@ def value_text(v):
         return f"{v:g}"
     if isinstance(v, str):
         return v
+    if isinstance(v, dict):  # a map, as the report writes it: "width_m 50\nheight_m 50"
+        return "\n".join(f"{k} {value_text(x)}" for k, x in v.items())
     return json.dumps(v, separators=(",", ":"))
 
 
@@ -120,7 +122,7 @@ def set_x_axis(s, ax, scale):
     x = s["x"]
     plain = sorted({c["x_value"] for c in s["conditions"] if c["factors"].get("alpha") != "auto"})
     if scale == "categorical":
-        labels = s["x_labels"]
+        labels = [str(lab).replace(", ", "\n") for lab in s["x_labels"]]  # a map: a line per key
         ax.set_xticks(range(len(labels)))
         ax.set_xticklabels(labels)
         ax.set_xlim(-0.5, len(labels) - 0.5)
@@ -235,6 +237,11 @@ def swarm_figure(s):
             ax.set_title(", ".join(setting_text(k, conditions[0]) for k in others), fontsize=9)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
+    # A panel's set_ylim(bottom=0) froze the shared y axis at the panels drawn so far: the top
+    # from every panel's data (and the limit line), the bottom at 0.
+    top = max(max(a.dataLim.y1, a.get_ylim()[1]) for a in axes.flat[:n])
+    for ax in axes.flat[:n]:
+        ax.set_ylim(0, max(ax.get_ylim()[1], top * 1.04))
     for ax in axes[:, 0]:
         ax.set_ylabel("time until all targets are found (s)")
     if n > 1:

@@ -33,6 +33,22 @@ namespace levyswarm::experiment {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
+std::string factor_text(const Json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v.get<double>());
+    return buf;
+  }
+  if (v.is_object()) {
+    std::string out;
+    for (const auto& [k, x] : v.items()) out += (out.empty() ? "" : ", ") + k + " " + factor_text(x);
+    return out;
+  }
+  return sim::json_text(v);
+}
+
 namespace {
 
 constexpr const char* kCensoringNote =
@@ -211,17 +227,6 @@ Json compare(const std::vector<Trial>& a, const std::vector<Trial>& b, bool pair
     j["median_difference"] = stats::summarize(xa).median - stats::summarize(xb).median;
   }
   return j;
-}
-
-// A factor's value as text: strings as they are, numbers shortest (%g), others as JSON.
-std::string factor_text(const Json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number()) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v.get<double>());
-    return buf;
-  }
-  return sim::json_text(v);
 }
 
 // The x axis: a number per condition, or (a value that is not a number: text, true/false, a

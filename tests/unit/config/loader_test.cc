@@ -122,6 +122,20 @@ TEST(Loader, PheromoneModelsAndTheOldSwitch) {
   EXPECT_NE(error_of("controller: {potential_field: {k_rep: -1}}\n"), "");
 }
 
+TEST(Loader, TheStepCapCanBeTheArenasDiagonal) {
+  const auto big = parse_run_config("arena: {width_m: 50, height_m: 30}\ncontroller: {steps: {max_step_m: diagonal}}\n",
+                                    "d.yaml");
+  EXPECT_TRUE(big.max_step_diagonal);
+  EXPECT_DOUBLE_EQ(controller_for(big).steps.max_step_m, std::sqrt(50.0 * 50.0 + 30.0 * 30.0));
+  // FL's default step, the Levy walk's mean, is the mean under that cap too.
+  RunConfig fl = big;
+  fl.strategy = agents::Strategy::kFixed;
+  agents::StepLengthParams capped = controller_for(big).steps;
+  EXPECT_DOUBLE_EQ(controller_for(fl).steps.fixed_step_m, agents::mean_step_m(capped));
+  EXPECT_EQ(parse_run_config("", "e.yaml").controller.steps.max_step_m, 28.28) << "a number otherwise";
+  EXPECT_NE(error_of("controller: {steps: {max_step_m: long}}\n").find("max_step_m"), std::string::npos);
+}
+
 TEST(Loader, TheDeparturesRulesAreKeys) {
   const auto defaults = parse_run_config("", "e.yaml").controller;
   EXPECT_EQ(defaults.turn.model, agents::TurnModel::kGaussian);

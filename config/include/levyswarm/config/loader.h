@@ -71,6 +71,9 @@ struct RunConfig {
   /// controller.steps.fixed_step_m given as a number; otherwise FL walks the mean step of the
   /// Levy generator (controller_for).
   bool fixed_step_given = false;
+  /// controller.steps.max_step_m: diagonal in the file: the cap is the arena's diagonal (the
+  /// box's, underwater), resolved for every strategy (controller_for).
+  bool max_step_diagonal = false;
   /// Physics steps per control step: sensors are read and commands given every
   /// control_period_steps x dt_s (like Webots' controller step); 1 = every physics step.
   int control_period_steps = 1;

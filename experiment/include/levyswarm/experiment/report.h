@@ -29,6 +29,10 @@ bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets);
 /// A strategy's short name in tables and verdicts: L+P, L, FL, BW, CRW, BA (others as they are).
 std::string strategy_label(const std::string& strategy);
 
+/// A factor's value as text: strings as they are, numbers shortest (%g), true/false, a map as
+/// "key value, key value" ("width_m 50, height_m 50"), a list as JSON.
+std::string factor_text(const nlohmann::ordered_json& v);
+
 /// A summary's `strategy_settings` as text: "FL: controller.steps.fixed_step_m = 5; ..."; "" if none.
 std::string strategy_settings_text(const nlohmann::ordered_json& summary);
 

@@ -37,6 +37,25 @@ struct Dut {
   Rng rng;
 };
 
+// The heading change of each of the first n turns after the first (on open floor), each turn
+// at the rate bound (a turn to a drawn heading at the fastest rate).
+std::vector<double> turn_angles(Dut& dut, std::size_t n, double bound_radps) {
+  std::vector<double> angles;
+  uint64_t turns = 0;
+  double angle = 0.0;
+  for (int i = 0; i < 400000 && angles.size() < n; ++i) {
+    const MotionCommand c = dut.tick();
+    if (dut.s.counters.turns != turns) {
+      if (turns > 0) angles.push_back(angle);
+      turns = dut.s.counters.turns;
+      angle = 0.0;
+      EXPECT_DOUBLE_EQ(std::abs(dut.s.turn_rate_radps), bound_radps);
+    }
+    if (dut.s.mode == Mode::kTurning) angle += c.angular_radps * kDt;
+  }
+  return angles;
+}
+
 TEST(Controller, StartsWalkingAStepAtSpeedK) {
   Dut dut(fixed_params());
   const MotionCommand c = dut.tick();
@@ -216,20 +235,8 @@ TEST(Controller, UniformTurnFacesAUniformHeadingAtTheFastestRate) {
   ControllerParams p = fixed_params();
   p.turn.model = TurnModel::kUniform;
   Dut dut(p);
-  // The heading change of each turn: |omega| is the bound, the duration |angle| / bound.
-  std::vector<double> angles;
-  uint64_t turns = 0;
-  double angle = 0.0;
-  for (int i = 0; i < 400000 && angles.size() < 4000; ++i) {
-    const MotionCommand c = dut.tick();
-    if (dut.s.counters.turns != turns) {
-      if (turns > 0) angles.push_back(angle);
-      turns = dut.s.counters.turns;
-      angle = 0.0;
-      ASSERT_DOUBLE_EQ(std::abs(dut.s.turn_rate_radps), p.max_turn_rate_radps);
-    }
-    if (dut.s.mode == Mode::kTurning) angle += c.angular_radps * kDt;
-  }
+  // |omega| is the bound, the duration |angle| / bound.
+  const std::vector<double> angles = turn_angles(dut, 4000, p.max_turn_rate_radps);
   ASSERT_EQ(angles.size(), 4000u);
   // Uniform on [-pi, pi): mean 0, mean |angle| pi/2, E[cos] 0 (the Gaussian turn's is ~0.32).
   double sum = 0, sum_abs = 0, sum_cos = 0;
@@ -672,18 +679,7 @@ TEST(Controller, CorrelatedWalkTurnsHaveTheDeclaredMeanCosine) {
     p.steps.fixed_step_m = 0.6;
     p.turn.mean_cosine = rho;
     Dut dut(p);
-    std::vector<double> angles;
-    uint64_t turns = 0;
-    double angle = 0.0;
-    for (int i = 0; i < 400000 && angles.size() < 4000; ++i) {
-      const MotionCommand c = dut.tick();
-      if (dut.s.counters.turns != turns) {
-        if (turns > 0) angles.push_back(angle);
-        turns = dut.s.counters.turns;
-        angle = 0.0;
-      }
-      if (dut.s.mode == Mode::kTurning) angle += c.angular_radps * kDt;
-    }
+    const std::vector<double> angles = turn_angles(dut, 4000, p.max_turn_rate_radps);
     ASSERT_EQ(angles.size(), 4000u);
     double sum_cos = 0;
     for (double a : angles) sum_cos += std::cos(a);

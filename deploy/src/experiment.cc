@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -219,11 +220,14 @@ void prepare_out_dir(const ExperimentSpec& spec, const fs::path& out) {
   sim::write_file_atomically(out / "experiment.yaml", spec.text);
   if (spec.kind == Kind::kSwarm) {
     sim::write_file_atomically(out / "scenario.yaml", spec.scenario_text);
+    std::set<fs::path> written;  // strategies without settings of their own share one file
     for (const auto& c : spec.conditions)
       for (const auto& s : spec.strategies) {
         if (!has_derived_scenario(spec, c, s)) continue;
+        const fs::path file = scenario_for(spec, c, s, out);
+        if (!written.insert(file).second) continue;
         fs::create_directories(out / "scenarios");
-        sim::write_file_atomically(scenario_for(spec, c, s, out), condition_scenario_text(spec, c, s));
+        sim::write_file_atomically(file, condition_scenario_text(spec, c, s));
       }
   }
   // A kill between write and rename leaves "<file>.tmp.<pid>"; it was never a result.

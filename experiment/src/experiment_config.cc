@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -249,6 +251,21 @@ std::vector<std::string> id_parts(const std::string& name, const std::vector<YAM
   return out;
 }
 
+// A scenario key the experiment sets (a factor, a strategy's setting): a dotted path that the
+// experiment's own keys do not set and that overlaps none set before it (each a key and how an
+// error names it: "factors.KEY" or KEY).
+void check_set_key(Section& s, const std::string& key, const ExperimentSpec& spec, bool alpha_swept,
+                   const std::vector<std::pair<std::string, std::string>>& before) {
+  try {
+    config::internal::split_key_path(key);
+  } catch (const ConfigError& e) {
+    s.fail(key, e.problem());
+  }
+  if (const std::string why = reserved_reason(key, spec, alpha_swept); !why.empty()) s.fail(key, why);
+  for (const auto& [other, named] : before)
+    if (overlaps(other, key)) s.fail(key, "overlaps " + named + ": set each key once");
+}
+
 std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool alpha_swept) {
   std::vector<Factor> out;
   YAML::Node map = root.raw("factors");
@@ -261,14 +278,9 @@ std::vector<Factor> read_factors(Section& root, const ExperimentSpec& spec, bool
   for (const auto& kv : map) {
     Factor f;
     f.key = kv.first.Scalar();
-    try {
-      config::internal::split_key_path(f.key);
-    } catch (const ConfigError& e) {
-      section.fail(f.key, e.problem());
-    }
-    if (const std::string why = reserved_reason(f.key, spec, alpha_swept); !why.empty()) section.fail(f.key, why);
-    for (const Factor& g : out)
-      if (overlaps(g.key, f.key)) section.fail(f.key, "overlaps factors." + g.key + ": set each key once");
+    std::vector<std::pair<std::string, std::string>> before;
+    for (const Factor& g : out) before.emplace_back(g.key, "factors." + g.key);
+    check_set_key(section, f.key, spec, alpha_swept, before);
     const YAML::Node list = kv.second;
     if (!list.IsSequence() || list.size() == 0)
       section.fail(f.key, "expected a list of values, e.g. [0.5, 2] (one condition each)");
@@ -312,16 +324,10 @@ void read_strategy_settings(Section& root, ExperimentSpec& spec, bool alpha_swep
     std::vector<FactorSetting> settings;
     for (const auto& k : keys) {
       const std::string key = k.first.Scalar();
-      try {
-        config::internal::split_key_path(key);
-      } catch (const ConfigError& e) {
-        inner.fail(key, e.problem());
-      }
-      if (const std::string why = reserved_reason(key, spec, alpha_swept); !why.empty()) inner.fail(key, why);
-      for (const std::string& f : spec.factor_keys)
-        if (overlaps(f, key)) inner.fail(key, "overlaps factors." + f + ": set each key once");
-      for (const FactorSetting& s : settings)
-        if (overlaps(s.key, key)) inner.fail(key, "overlaps " + s.key + ": set each key once");
+      std::vector<std::pair<std::string, std::string>> before;
+      for (const std::string& f : spec.factor_keys) before.emplace_back(f, "factors." + f);
+      for (const FactorSetting& s : settings) before.emplace_back(s.key, s.key);
+      check_set_key(inner, key, spec, alpha_swept, before);
       const YAML::Node v = k.second;
       config::internal::check_unique_keys(v, *root.file(), inner.key_path(key));
       settings.push_back({key, flow_text(v), sim::json_text(json_of(v)), v.Mark().line + 1});
@@ -330,8 +336,9 @@ void read_strategy_settings(Section& root, ExperimentSpec& spec, bool alpha_swep
   }
 }
 
-// Loads a condition's derived scenario with its trials' overrides, for every strategy; an error
-// is reported at the line of the experiment's value it is about.
+// Loads a condition's derived scenario with its trials' overrides, for every strategy (one parse
+// for the strategies that share it); an error is reported at the line of the experiment's value
+// it is about, the strategy's own settings included.
 void check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
                      const Condition& c, int alpha_line) {
   std::vector<std::string> keys;
@@ -347,39 +354,50 @@ void check_condition(Section& root, const ExperimentSpec& spec, const config::Ru
     names.push_back("factors." + s.key);
     lines.push_back(s.line);
   }
-  for (const auto& [strategy, settings] : spec.strategy_settings)
-    for (const FactorSetting& s : settings) {
-      keys.push_back(s.key);
-      names.push_back("strategy_settings." + strategy + "." + s.key);
-      lines.push_back(s.line);
-    }
-  try {
-    for (const std::string& strategy : spec.strategies) {
-      config::RunConfig run =
-          has_derived_scenario(spec, c, strategy)
-              ? config::parse_run_config(condition_scenario_text(spec, c, strategy),
-                                         spec.scenario_file.string() + " (condition " + scenario_id(spec, c, strategy) + ")")
-              : base;
-      run.scenario.robot_count = c.robots;
-      run.scenario.target_count = c.targets;
-      run.scenario.max_time_s = spec.max_time_s;
-      if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
+  const std::size_t condition_keys = keys.size();
+  std::map<std::string, config::RunConfig> loaded;  // by scenario_id
+  for (const std::string& strategy : spec.strategies) {
+    keys.resize(condition_keys);
+    names.resize(condition_keys);
+    lines.resize(condition_keys);
+    if (const auto it = spec.strategy_settings.find(strategy); it != spec.strategy_settings.end())
+      for (const FactorSetting& s : it->second) {
+        keys.push_back(s.key);
+        names.push_back("strategy_settings." + strategy + "." + s.key);
+        lines.push_back(s.line);
+      }
+    try {
+      const std::string id = scenario_id(spec, c, strategy);
+      auto at = loaded.find(id);
+      if (at == loaded.end()) {
+        config::RunConfig run =
+            has_derived_scenario(spec, c, strategy)
+                ? config::parse_run_config(condition_scenario_text(spec, c, strategy),
+                                           spec.scenario_file.string() + " (condition " + id + ")")
+                : base;
+        run.scenario.robot_count = c.robots;
+        run.scenario.target_count = c.targets;
+        run.scenario.max_time_s = spec.max_time_s;
+        if (spec.control_period_steps) run.control_period_steps = *spec.control_period_steps;
+        at = loaded.emplace(id, std::move(run)).first;
+      }
+      config::RunConfig run = at->second;
       run.strategy = agents::strategy_from_string(strategy);
       config::validate(run);
+    } catch (const ConfigError& e) {
+      const int i = config::error_key_index(e, keys);
+      std::string problem = e.problem();
+      if (!e.key().empty() && (i < 0 || e.key() != keys[static_cast<std::size_t>(i)]))
+        problem = e.key() + ": " + problem;
+      // A constraint between keys may hold for other combinations: name this one.
+      if (e.key().empty() || i < 0) problem += " (condition " + c.id + ")";
+      if (i >= 0) {
+        const auto k = static_cast<std::size_t>(i);
+        throw ConfigError(*root.file(), lines[k], names[k], problem);
+      }
+      // Not about a key the experiment sets: the robot or target count with the base scenario.
+      root.fail(root.has("robots") ? "robots" : root.has("targets") ? "targets" : "scenario", problem);
     }
-  } catch (const ConfigError& e) {
-    const int i = config::error_key_index(e, keys);
-    std::string problem = e.problem();
-    if (!e.key().empty() && (i < 0 || e.key() != keys[static_cast<std::size_t>(i)]))
-      problem = e.key() + ": " + problem;
-    // A constraint between keys may hold for other combinations: name this one.
-    if (e.key().empty() || i < 0) problem += " (condition " + c.id + ")";
-    if (i >= 0) {
-      const auto k = static_cast<std::size_t>(i);
-      throw ConfigError(*root.file(), lines[k], names[k], problem);
-    }
-    // Not about a key the experiment sets: the robot or target count with the base scenario.
-    root.fail(root.has("robots") ? "robots" : root.has("targets") ? "targets" : "scenario", problem);
   }
 }
 

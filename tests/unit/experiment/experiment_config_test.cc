@@ -305,6 +305,8 @@ TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
       {"strategy_settings:\n  crw: {controller.turn.mean_cosine: 0.5}\n", {"sweep.yaml:7: strategy_settings.crw: not in strategies:"}},
       {"strategy_settings:\n  levy: {controller.turn.mean_cosine: 1.5}\n",
        {"sweep.yaml:7: strategy_settings.levy.controller.turn.mean_cosine:", "[0, 1)"}},
+      {"strategy_settings:\n  levy: {controller.turn.mean_cosine: 0.5}\n  levy+apf: {controller.turn.mean_cosine: 1.5}\n",
+       {"sweep.yaml:8: strategy_settings.levy+apf.controller.turn.mean_cosine:"}},  // the bad one's line
       {"strategy_settings:\n  levy: {seed: 3}\n", {"sweep.yaml:7: strategy_settings.levy.seed:", "first_seed"}},
       {"factors:\n  controller.steps.alpha: [1, 1.5]\nstrategy_settings:\n  levy: {controller.steps: {alpha: 2}}\n",
        {"sweep.yaml:9: strategy_settings.levy.controller.steps: overlaps factors.controller.steps.alpha"}},

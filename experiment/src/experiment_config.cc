@@ -606,16 +606,16 @@ std::string condition_scenario_text(const ExperimentSpec& spec, const Condition&
     doc["controller"]["steps"]["alpha"] = c.alpha_auto ? std::string("auto") : number_id(*c.alpha);
     sets = std::string("controller.steps.alpha: ") + (c.alpha_auto ? "auto" : number_id(*c.alpha));
   }
-  for (const FactorSetting& s : c.settings) {
-    config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
-    sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
-  }
-  std::string whose;
-  if (const auto it = spec.strategy_settings.find(strategy); it != spec.strategy_settings.end()) {
-    for (const FactorSetting& s : it->second) {
+  auto apply = [&](const std::vector<FactorSetting>& settings) {
+    for (const FactorSetting& s : settings) {
       config::internal::set_key_path(doc, s.key, YAML::Load(s.yaml));
       sets += (sets.empty() ? "" : ", ") + s.key + ": " + config::internal::printable(s.yaml);
     }
+  };
+  apply(c.settings);
+  std::string whose;
+  if (const auto it = spec.strategy_settings.find(strategy); it != spec.strategy_settings.end()) {
+    apply(it->second);
     whose = ", strategy " + strategy;
   }
   YAML::Emitter out;

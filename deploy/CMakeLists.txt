@@ -9,6 +9,7 @@ add_library(levyswarm_cli STATIC
   src/playback.cc
   src/run_command.cc
   src/sample_steps.cc
+  src/survey_command.cc
 )
 add_library(levyswarm::cli ALIAS levyswarm_cli)
 target_include_directories(levyswarm_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

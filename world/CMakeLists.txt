@@ -17,6 +17,7 @@ add_library(levyswarm_world STATIC
   src/sensors.cc
   src/underwater.cc
   src/underwater_world.cc
+  src/survey.cc
 )
 add_library(levyswarm::world ALIAS levyswarm_world)
 target_include_directories(levyswarm_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -210,6 +210,7 @@ void begin_turn_3d(const ControllerParams& p, ControllerState& s, Rng& rng, int 
   const Direction3 d = sample_isotropic_direction(rng);
   double dz = d.z;
   if (away != 0) dz = away * std::abs(dz);
+  if (p.survey_altitude_m > 0.0) dz = 0.0;  // level: the altitude hold keeps the height
   s.dir_z = dz;
   const double azimuth = std::isnan(azimuth_rad) ? std::atan2(d.y, d.x) : azimuth_rad;
   s.mode = Mode::kTurning;
@@ -649,6 +650,12 @@ MotionCommand fig4_step(const internal::Geometry& g, const ControllerParams& p, 
   return g.walk(p, s);
 }
 
+// The survey's heave toward its altitude over the seabed; without an altimeter reading, none.
+double hold_altitude(const ControllerParams& p, double clearance_below_m) {
+  if (clearance_below_m >= 1e9) return 0.0;
+  return p.altitude_gain_per_s * (p.survey_altitude_m - clearance_below_m);
+}
+
 // Everything of a step around the state machine: the frame cleaned, the clocks, the bounds.
 MotionCommand run_step(const internal::Geometry& g, const ControllerParams& p, ControllerState& s,
                        const SensorFrame& frame, double dt_s, Rng& rng) {
@@ -659,7 +666,10 @@ MotionCommand run_step(const internal::Geometry& g, const ControllerParams& p, C
   const CleanFrame f = sanitize(frame, s.counters);
   s.time_s += dt_s;
   std::erase_if(s.ignored_until_s, [&](const auto& e) { return e.second <= s.time_s; });
-  const MotionCommand c = bound_command(fig4_step(g, p, s, f, dt_s, rng), p);
+  MotionCommand c = fig4_step(g, p, s, f, dt_s, rng);
+  if (p.survey_altitude_m > 0.0 && s.mode != Mode::kCatchingTarget)
+    c.vertical_mps = hold_altitude(p, f.clearance_below_m);
+  c = bound_command(c, p);
   s.counters.time_in_mode_s[static_cast<int>(s.mode)] += dt_s;
   return c;
 }

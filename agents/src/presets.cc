@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -72,6 +73,17 @@ void validate(const ControllerParams& p) {
   non_negative(p.max_vertical_mps, "max_vertical_mps");
   positive(p.heading_gain_per_s, "heading_gain_per_s");
   non_negative(p.depth_margin_m, "depth_margin_m");
+  non_negative(p.survey_altitude_m, "survey_altitude_m");
+  positive(p.altitude_gain_per_s, "altitude_gain_per_s");
+  if (p.survey_altitude_m > 0.0 && !p.three_d)
+    throw std::invalid_argument("survey_altitude_m is for the 3D (underwater) search only");
+  if (p.survey_altitude_m > 0.0 && p.survey_altitude_m <= p.depth_margin_m) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "survey_altitude_m (%g) must exceed depth_margin_m (%g), or the seabed ends "
+                  "every step", p.survey_altitude_m, p.depth_margin_m);
+    throw std::invalid_argument(text);
+  }
   validate(p.steps);
   non_negative(p.turn.turn_rate_stddev_radps, "turn.turn_rate_stddev_radps");
   positive(p.turn.turn_duration_s, "turn.turn_duration_s");

@@ -259,6 +259,8 @@ void read_controller(Section c, RunConfig& run) {
   c.read("heading_gain_per_s", p.heading_gain_per_s, positive());
   read_degrees(c, "align_tolerance_deg", p.align_tolerance_rad, left_open(0.0, 180.0));
   c.read("depth_margin_m", p.depth_margin_m, non_negative());
+  c.read("survey_altitude_m", p.survey_altitude_m, non_negative());
+  c.read("altitude_gain_per_s", p.altitude_gain_per_s, positive());
 
   Section st = c.child("steps");
   std::string generator(agents::to_string(p.steps.generator));

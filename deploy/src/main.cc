@@ -25,6 +25,7 @@
 #include "reproduce_command.h"
 #include "run_command.h"
 #include "sample_steps.h"
+#include "survey_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"levyswarm: multi-robot search with Levy flight and an artificial potential field"};
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   CLI::App* foxglove_cmd = levyswarm::cli::add_foxglove(app, foxglove);
   levyswarm::cli::ReplayCommandOptions replay;
   CLI::App* replay_cmd = levyswarm::cli::add_replay(app, replay);
+  levyswarm::cli::SurveyOptions survey;
+  CLI::App* survey_cmd = levyswarm::cli::add_survey(app, survey);
   levyswarm::cli::KeysOptions keys;
   CLI::App* keys_cmd = levyswarm::cli::add_keys(app, keys);
   // A word that names no subcommand is named back in one line, before CLI11 reads the rest
@@ -76,6 +79,7 @@ int main(int argc, char** argv) {
     if (*view_cmd) return levyswarm::cli::run_view_command(view, stop);
     if (*foxglove_cmd) return levyswarm::cli::run_foxglove_command(foxglove, stop);
     if (*replay_cmd) return levyswarm::cli::run_replay_command(replay, stop);
+    if (*survey_cmd) return levyswarm::cli::run_survey_command(survey, std::cout);
     if (*keys_cmd) return levyswarm::cli::run_keys_command(*keys_cmd, keys);
     return levyswarm::bus::kExitOk;
   });

@@ -53,6 +53,7 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"map", "where Levy pays off: arena size x target density", "", "", ""},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
+      {"underwater-survey", "the 3D search at a survey altitude: trials that end", "", "", ""},
   };
   return items;
 }

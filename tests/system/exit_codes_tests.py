@@ -65,6 +65,13 @@ def test_usage_errors_exit_2(r):
     expect_usage(r, [r.exe("levyswarm-world"), PAPER, "--domain", d, "--scene", "x.png"],
                  "levyswarm-world --scene x.png", "x.png")
     n += 1
+    # A survey of a planar scenario, bad seeds, an altitude the controller refuses.
+    underwater = os.path.join(os.path.dirname(PAPER), "underwater.yaml")
+    for args, what in (([PAPER, "--altitude", "1"], "underwater scenario"),
+                       ([underwater, "--altitude", "1", "--seeds", "x"], "--seeds 'x'"),
+                       ([underwater, "--set", "controller.survey_altitude_m=0.5"], "depth_margin_m")):
+        expect_usage(r, [r.exe("levyswarm"), "survey"] + args, "survey " + " ".join(args[1:]), what)
+        n += 1
     # A bad scenario file: a key that does not exist, named with its file and line.
     with tempfile.TemporaryDirectory() as tmp:
         bad = os.path.join(tmp, "bad.yaml")

@@ -247,6 +247,30 @@ def test_strategy_settings_reach_the_trial(r, tmp):
     return checked
 
 
+def test_underwater_survey_targets_detectable(r, tmp):
+    """Every target of every trial of underwater-survey.yaml is detectable at its survey altitude
+    (a lawnmower over each seed's arena finds it), and none is from 2 m, where the free walk spends
+    most of its time: the experiment's design rests on both."""
+    path = os.path.join(HERE, "..", "..", "config", "experiments", "underwater-survey.yaml")
+    with open(path) as f:
+        text = f.read()
+    first = int(re.search(r"^first_seed: (\d+)", text, re.M).group(1))
+    trials = int(re.search(r"^trials: (\d+)", text, re.M).group(1))
+    altitude = re.search(r"controller\.survey_altitude_m: \[([0-9.]+)\]", text).group(1)
+    targets = re.search(r"^targets: \[(\d+)\]", text, re.M).group(1)
+    scenario = os.path.join(HERE, "..", "..", "config", "underwater.yaml")
+    seeds = f"{first}-{first + trials - 1}"
+    common = ["survey", scenario, "--seeds", seeds, "--targets", targets]
+    _, out, _ = r.run(common + ["--set", f"controller.survey_altitude_m={altitude}"], timeout=300)
+    rows = [l for l in out.splitlines() if re.match(r"\| \d+ \|", l)]
+    check(len(rows) == trials, f"{len(rows)} rows for {trials} seeds:\n{out}")
+    check(all(f"| {targets} of {targets} |" in l for l in rows) and "every target was detected" in out, out)
+    _, high, _ = r.run(common + ["--altitude", "2"], timeout=300, expect_rc=1)
+    high_rows = [l for l in high.splitlines() if re.match(r"\| \d+ \|", l)]
+    check(len(high_rows) == trials and all(f"| 0 of {targets} |" in l for l in high_rows), high)
+    return trials
+
+
 def test_fig8_matches_docs(r, tmp):
     """fig8 from an empty folder: its generated tables equal docs/experiments.md's (stamp aside)."""
     rc, _, err = r.run(["reproduce", "--only", "fig8", "--out", os.path.join(tmp, "r"), "--check-docs", "-q"],

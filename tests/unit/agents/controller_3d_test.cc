@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "levyswarm/agents/controller.h"
 
@@ -139,6 +141,54 @@ TEST(Walk3d, ThePlanarControllerNeverHeaves) {
   ControllerState s;
   Rng rng(9);
   for (int k = 0; k < 5000; ++k) EXPECT_EQ(step(p, s, open_water(), kDt, rng).vertical_mps, 0.0);
+}
+
+// controller.survey_altitude_m: level walks and turns, the heave holding the altitude over what
+// lies below, except while catching a target.
+TEST(SurveyAltitude, WalksLevelAndHoldsTheAltitude) {
+  ControllerParams p = params_3d(Strategy::kLevyApf);
+  p.survey_altitude_m = 1.5;
+  p.altitude_gain_per_s = 0.5;
+  validate(p);
+  ControllerState s;
+  Rng rng(5);
+  int walking = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const double below = 1.5 + 0.4 * std::sin(0.01 * k);  // above and below the altitude
+    const MotionCommand c = step(p, s, open_water(below, 5.0), kDt, rng);
+    ASSERT_EQ(s.dir_z, 0.0);
+    EXPECT_NEAR(c.vertical_mps, 0.5 * (1.5 - below), 1e-12) << "step " << k;
+    if (s.mode == Mode::kCollisionAvoidance) {
+      ++walking;
+      EXPECT_NEAR(c.linear_mps, s.walk_speed_mps, 1e-12);
+      EXPECT_EQ(s.walk_speed_mps, p.speed_mps);
+    }
+  }
+  EXPECT_GT(walking, 1000);
+  // Far above the altitude the heave is bounded; without an altimeter reading there is none.
+  EXPECT_EQ(step(p, s, open_water(8.0, 1.5), kDt, rng).vertical_mps, -p.max_vertical_mps);
+  SensorFrame blind = open_water();
+  blind.clearance_below_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(step(p, s, blind, kDt, rng).vertical_mps, 0.0);
+  // Catching a target dives to it whatever the altitude.
+  SensorFrame f = open_water(1.5, 5.0);
+  f.beacons.push_back({4, 1.2, 0.0, -1.0, false});
+  const MotionCommand c = step(p, s, f, kDt, rng);
+  EXPECT_EQ(s.mode, Mode::kCatchingTarget);
+  EXPECT_LT(c.vertical_mps, 0.0);
+}
+
+TEST(SurveyAltitude, IsRefusedIn2dAndAtOrBelowTheDepthMargin) {
+  ControllerParams p = params_3d();
+  p.survey_altitude_m = 1.0;  // = depth_margin_m: the seabed would end every step
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p.survey_altitude_m = 1.2;
+  EXPECT_NO_THROW(validate(p));
+  p.three_d = false;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p.three_d = true;
+  p.altitude_gain_per_s = 0.0;
+  EXPECT_THROW(validate(p), std::invalid_argument);
 }
 
 }  // namespace

@@ -15,3 +15,4 @@ target_include_directories(world_line_of_sight_test PRIVATE ${CMAKE_CURRENT_SOUR
 levyswarm_add_test(NAME world_lockstep_inbox_test SOURCES lockstep_inbox_test.cc LIBS levyswarm::world_node)
 # The world process's lines about peers that never deliver or never match.
 levyswarm_add_test(NAME world_peer_notice_test SOURCES peer_notice_test.cc LIBS levyswarm::world_node)
+levyswarm_add_test(NAME world_survey_test SOURCES survey_test.cc LIBS levyswarm::world)

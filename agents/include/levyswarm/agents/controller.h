@@ -103,6 +103,12 @@ struct ControllerParams {
   /// 3D: clearance to the seabed or the surface below which the robot treats it as an
   /// obstacle (ends the step and heads away), in metres.
   double depth_margin_m = 1.0;
+  /// 3D: > 0 flies the search as survey AUVs do, at this altitude over the seabed (the
+  /// altimeter's clearance below, rock tops included): every walk and turn is level and the
+  /// heave holds the altitude, except while catching a target; in metres, 0 = the free 3D walk.
+  double survey_altitude_m = 0.0;
+  /// The altitude hold's heave per metre of altitude error, in 1/s.
+  double altitude_gain_per_s = 1.0;
   StepLengthParams steps;
   TurnParams turn;
   AvoidanceParams avoidance;

@@ -10,7 +10,7 @@
 # 500001-500020 (used nowhere else); a look at seeds 1-20 with 10 AUVs (L+P 0, L 1, FL 0 of 20
 # censored) chose the design, and those seeds are not used here.
 name: underwater-survey
-description: 3D search time vs number of AUVs at a 1 m survey altitude, 6 targets near the seabed
+description: 3D search time vs AUVs at a 1 m survey altitude, 6 targets
 kind: swarm
 scenario: ../underwater.yaml
 strategies: [levy+apf, levy, fixed]

@@ -5,8 +5,8 @@
 # (max_step_m: diagonal), so a big arena does not cut Levy's long steps. The 20 obstacles stay 20
 # (sparser in a bigger arena). Exploratory: 20 seeds per cell, 400001-400020, used by no other
 # file; the limit, 4 h simulated, lets the 100 m searches end. Declared before any trial ran.
-# Not here (yet): clustered targets and revisitable ones (finds per unit time), which need the
-# world to place and re-arm targets (docs/experiments.md, "Where Levy pays off").
+# Clustered targets are patches.yaml's (target_patches); revisitable ones (finds per unit time)
+# are not simulated yet (docs/experiments.md, "Where Levy pays off").
 name: map
 description: "where Levy pays off: arena 20 / 50 / 100 m x 2 or 8 targets, L, FL, BW, CRW, BA, 10 robots"
 kind: swarm

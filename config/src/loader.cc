@@ -191,6 +191,10 @@ void read_underwater(Section u, world::UnderwaterConfig& w, bool present) {
 void read_scenario(Section& root, world::ScenarioConfig& sc) {
   root.read("robots", sc.robot_count, closed(1, 100000));
   root.read("targets", sc.target_count, closed(0, 100000));
+  Section patches = root.child("target_patches");
+  patches.read("count", sc.target_patches.count, closed(0, 100000));
+  patches.read("radius_m", sc.target_patches.radius_m, left_open(0.0, 10000.0));
+  patches.finish();
   root.read("dt_s", sc.dt_s, left_open(0.0, 1.0));
   root.read("max_time_s", sc.max_time_s, positive());
 

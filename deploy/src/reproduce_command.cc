@@ -51,6 +51,8 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"tune_crw", "tuning: the correlated random walk's turn and step", "", "", ""},
       {"baselines", "every strategy at its tuned parameter, fresh seeds", "", "tuned_picks.py", "baselines-tuning.png"},
       {"map", "where Levy pays off: arena size x target density", "", "", ""},
+      {"patches", "where Levy pays off: clustered targets, and the map's figure", "", "plot_map.py",
+       "map-regimes.png"},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
       {"underwater-survey", "the 3D search at a survey altitude: trials that end", "", "", ""},

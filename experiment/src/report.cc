@@ -304,7 +304,7 @@ Pairing x_pairing(const std::string& x, bool robots_clear_of_targets) {
     return {false, "unpaired: the number of " + x + " changes the layout a seed produces"};
   if (changes_seed_layout(x, robots_clear_of_targets))
     return {false, "unpaired: " + x + " changes the layout a seed produces (the arena, obstacles, "
-                   "targets or starts: keys under robots, targets, arena, obstacles, placements, "
+                   "targets or starts: keys under robots, targets, target_patches, arena, obstacles, placements, "
                    "robot.radius_m, the underwater depths, and sensors.targets.sensing_range_m "
                    "where robots start clear of targets)"};
   return {true, "paired by seed: " + x + " leaves the layout a seed produces (obstacles, targets, "
@@ -339,7 +339,7 @@ bool changes_seed_layout(const std::string& key, bool robots_clear_of_targets) {
     return a == b || (b.size() > a.size() && b.compare(0, a.size(), a) == 0 && b[a.size()] == '.');
   };
   // What world::build_scenario reads (the planar layout; add_depths for the 3D one).
-  std::vector<std::string> layout = {"robots", "targets", "arena", "obstacles", "placements",
+  std::vector<std::string> layout = {"robots", "targets", "target_patches", "arena", "obstacles", "placements",
                                      "robot.radius_m", "underwater.enabled", "underwater.depth_m",
                                      "underwater.rocks", "underwater.targets", "underwater.start_depth"};
   if (robots_clear_of_targets) layout.push_back("sensors.targets.sensing_range_m");

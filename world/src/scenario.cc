@@ -206,11 +206,39 @@ Scenario build_scenario(const ScenarioConfig& config, uint64_t seed) {
     sc.targets.push_back(t);
   }
   Rng target_rng = Rng::for_stream(seed, "world/targets");
-  while (static_cast<int>(sc.targets.size()) < config.target_count) {
+  // Patches (target_patches): centres first, over the free space; none without patches, so the
+  // uniform draws stay the ones of before.
+  const TargetPatchConfig& patches = config.target_patches;
+  std::vector<Point3> centres;
+  while (static_cast<int>(centres.size()) < patches.count) {
     bool placed = false;
     for (int attempt = 0; attempt < kSpawnAttempts && !placed; ++attempt) {
       const double x = target_rng.uniform(0.0, a.width_m);
       const double y = target_rng.uniform(0.0, a.height_m);
+      if (!body.free_at(x, y)) continue;
+      centres.push_back({x, y, 0.0});
+      placed = true;
+    }
+    if (!placed) throw std::runtime_error("build_scenario: no free space for target patch " +
+                                          std::to_string(centres.size()));
+  }
+  const size_t first_drawn = sc.targets.size();
+  while (static_cast<int>(sc.targets.size()) < config.target_count) {
+    bool placed = false;
+    const Point3* centre =
+        centres.empty() ? nullptr : &centres[(sc.targets.size() - first_drawn) % centres.size()];
+    for (int attempt = 0; attempt < kSpawnAttempts && !placed; ++attempt) {
+      double x, y;
+      if (centre) {  // uniform over the disc
+        const double rho = patches.radius_m * std::sqrt(target_rng.uniform01());
+        const double phi = target_rng.uniform(0.0, 2.0 * std::numbers::pi);
+        x = centre->x_m + rho * std::cos(phi);
+        y = centre->y_m + rho * std::sin(phi);
+        if (x < 0.0 || x > a.width_m || y < 0.0 || y > a.height_m) continue;
+      } else {
+        x = target_rng.uniform(0.0, a.width_m);
+        y = target_rng.uniform(0.0, a.height_m);
+      }
       if (!body.free_at(x, y)) continue;
       sc.targets.push_back({x, y, 0.0});
       placed = true;

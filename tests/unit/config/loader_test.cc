@@ -155,6 +155,23 @@ TEST(Loader, TheDeparturesRulesAreKeys) {
   }
 }
 
+TEST(Loader, TargetPatchesAndTheSurveyAltitudeAreKeys) {
+  const auto d = parse_run_config("", "e.yaml");
+  EXPECT_EQ(d.scenario.target_patches.count, 0) << "uniform by default";
+  EXPECT_EQ(d.controller.survey_altitude_m, 0.0) << "the free 3D walk by default";
+  const auto set = parse_run_config("target_patches: {count: 2, radius_m: 3}\n", "p.yaml");
+  EXPECT_EQ(set.scenario.target_patches.count, 2);
+  EXPECT_EQ(set.scenario.target_patches.radius_m, 3.0);
+  for (const char* bad : {"target_patches: {count: -1}\n", "target_patches: {radius_m: 0}\n",
+                          "target_patches: {size: 2}\n"}) {
+    const std::string e = error_of(bad);
+    EXPECT_NE(e.find("bad.yaml:1"), std::string::npos) << e;
+    EXPECT_NE(e.find("target_patches."), std::string::npos) << e;
+  }
+  const std::string flat = error_of("controller: {survey_altitude_m: 1}\n");
+  EXPECT_NE(flat.find("survey_altitude_m"), std::string::npos) << flat;
+}
+
 TEST(Loader, ExplicitPlacements) {
   const RunConfig run = parse_run_config(R"(
 robots: 2

@@ -263,7 +263,8 @@ TEST(Report, CategoricalXIsPlacedAtItsIndexWithItsLabels) {
 }
 
 TEST(Report, KeysThatShapeASeedsLayoutAreTheOnesNotPaired) {
-  for (const char* key : {"robots", "targets", "arena.width_m", "obstacles.count", "obstacles",
+  for (const char* key : {"robots", "targets", "target_patches", "target_patches.count", "arena.width_m",
+                          "obstacles.count", "obstacles",
                           "placements.robots_clear_of_targets", "placements.targets", "robot.radius_m",
                           "robot", "underwater", "underwater.depth_m", "underwater.rocks.max_height_m",
                           "underwater.start_depth.min_m"})

@@ -215,6 +215,36 @@ TEST(BuildScenario, MoreRobotsKeepTheSameObstaclesAndTargets) {
   for (size_t i = 0; i < a.targets.size(); ++i) EXPECT_EQ(a.targets[i].x_m, b.targets[i].x_m);
 }
 
+TEST(BuildScenario, TargetPatchesGatherTheDrawnTargets) {
+  ScenarioConfig c;
+  c.arena.width_m = 30;
+  c.arena.height_m = 30;
+  c.target_count = 8;
+  const Scenario uniform = build_scenario(c, 4);
+  c.target_patches = {.count = 2, .radius_m = 3.0};
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const Scenario sc = build_scenario(c, seed);
+    ASSERT_EQ(sc.targets.size(), 8u);
+    // Target j lies in patch j mod 2: any two of one patch are within its diameter.
+    for (size_t i = 0; i < 8; ++i)
+      for (size_t j = i + 2; j < 8; j += 2)
+        EXPECT_LE(std::hypot(sc.targets[i].x_m - sc.targets[j].x_m, sc.targets[i].y_m - sc.targets[j].y_m),
+                  6.0 + 1e-12) << "seed " << seed;
+  }
+  // The check can fail: uniform targets in a 30 m arena are not that close.
+  double widest = 0.0;
+  for (size_t i = 0; i < 8; ++i)
+    for (size_t j = i + 2; j < 8; j += 2)
+      widest = std::max(widest, std::hypot(uniform.targets[i].x_m - uniform.targets[j].x_m,
+                                           uniform.targets[i].y_m - uniform.targets[j].y_m));
+  EXPECT_GT(widest, 6.0);
+  // Without patches the draws are the ones of before (config default): the same scenario.
+  c.target_patches = {};
+  EXPECT_EQ(build_scenario(c, 4).targets[5].x_m, uniform.targets[5].x_m);
+  c.target_patches = {.count = 1, .radius_m = 0.0};
+  EXPECT_THROW(build_scenario(c, 1), std::invalid_argument);
+}
+
 TEST(BuildScenario, UsesExplicitListsFirst) {
   ScenarioConfig c;
   c.obstacles.count = 0;

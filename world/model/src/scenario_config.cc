@@ -173,6 +173,10 @@ void ScenarioConfig::validate() const {
           "must be in [0, 100000]");
   require(explicit_robots.size() <= static_cast<size_t>(robot_count), "explicit_robots (size)",
           static_cast<double>(explicit_robots.size()), "must be <= robot_count");
+  require(target_patches.count >= 0 && target_patches.count <= 100000, "target_patches.count",
+          target_patches.count, "must be in [0, 100000]");
+  require(target_patches.radius_m > 0.0 && std::isfinite(target_patches.radius_m),
+          "target_patches.radius_m", target_patches.radius_m, "must be > 0 and finite");
   require(explicit_targets.size() <= static_cast<size_t>(target_count), "explicit_targets (size)",
           static_cast<double>(explicit_targets.size()), "must be <= target_count");
   for (size_t i = 0; i < explicit_obstacles.size(); ++i) {

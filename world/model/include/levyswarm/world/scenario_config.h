@@ -81,6 +81,14 @@ struct NeighbourSensorConfig {
   bool line_of_sight = true;
 };
 
+/// Where the drawn targets lie: uniformly over the free space (count 0), or in `count` patches,
+/// each a disc of `radius_m` about a centre drawn uniformly over the free space, drawn target j
+/// in patch j mod count, uniformly over the disc's free part.
+struct TargetPatchConfig {
+  int count = 0;          ///< patches, >= 0; 0: no patches
+  double radius_m = 2.0;  ///< of each patch, in metres
+};
+
 /// Target beacons as heard by a robot.
 struct TargetSensorConfig {
   double sensing_range_m = 1.0;     ///< r_v: an unfound target is detected within it, in metres
@@ -161,6 +169,7 @@ struct ScenarioConfig {
   UnderwaterConfig underwater;  ///< disabled: the planar world
   int robot_count = 10;      ///< number of robots, >= 1
   int target_count = 8;      ///< number of targets, >= 0
+  TargetPatchConfig target_patches;  ///< how the drawn targets are spread
   double dt_s = 0.032;       ///< fixed physics and sensing step, in seconds
   double max_time_s = 3600;  ///< a run stops after this simulated time, in seconds
 

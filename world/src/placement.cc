@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace levyswarm::world::internal {
@@ -26,7 +27,10 @@ OccupancyGrid::OccupancyGrid(double width_m, double height_m, double cell_m, dou
   }
 }
 
-void OccupancyGrid::block(const StaticShape& shape) {
+void OccupancyGrid::block(const StaticShape& shape) { block_new(shape); }
+
+std::vector<int> OccupancyGrid::block_new(const StaticShape& shape) {
+  std::vector<int> added;
   const Aabb2 box = shape_aabb(shape);
   const int i0 = std::max(0, static_cast<int>(std::floor((box.min_x - inflation_) / cell_)));
   const int j0 = std::max(0, static_cast<int>(std::floor((box.min_y - inflation_) / cell_)));
@@ -36,9 +40,60 @@ void OccupancyGrid::block(const StaticShape& shape) {
     for (int i = i0; i <= i1; ++i) {
       uint8_t& cell = blocked_[static_cast<size_t>(j) * nx_ + i];
       if (cell) continue;
-      if (signed_distance(shape, (i + 0.5) * cell_, (j + 0.5) * cell_) <= inflation_) cell = 1;
+      if (signed_distance(shape, (i + 0.5) * cell_, (j + 0.5) * cell_) <= inflation_) {
+        cell = 1;
+        added.push_back(j * nx_ + i);
+      }
     }
   }
+  return added;
+}
+
+void OccupancyGrid::unblock(const std::vector<int>& cells) {
+  for (int c : cells) blocked_[c] = 0;
+}
+
+bool OccupancyGrid::still_connected(const std::vector<int>& added) const {
+  if (added.empty()) return true;  // nothing changed
+  if (stamp_.size() != blocked_.size() || search_ > UINT32_MAX - 2) {
+    stamp_.assign(blocked_.size(), 0);
+    search_ = 0;
+  }
+  const uint32_t edge_stamp = ++search_;  // a free cell next to the added ones
+  const uint32_t seen = ++search_;        // reached by the search
+  auto neighbours = [&](int c, auto&& fn) {
+    const int i = c % nx_, j = c / nx_;
+    if (i > 0) fn(c - 1);
+    if (i + 1 < nx_) fn(c + 1);
+    if (j > 0) fn(c - nx_);
+    if (j + 1 < ny_) fn(c + nx_);
+  };
+  size_t edges = 0;
+  int start = -1;
+  for (int c : added)
+    neighbours(c, [&](int n) {
+      if (!blocked_[n] && stamp_[n] != edge_stamp) {
+        stamp_[n] = edge_stamp;
+        ++edges;
+        start = n;
+      }
+    });
+  if (edges == 0) return false;  // the shape took the last free cells
+  // From one edge cell until every edge cell is met (or its component is exhausted).
+  size_t met = 1;
+  std::vector<int> stack{start};
+  stamp_[start] = seen;
+  while (!stack.empty() && met < edges) {
+    const int c = stack.back();
+    stack.pop_back();
+    neighbours(c, [&](int n) {
+      if (blocked_[n] || stamp_[n] == seen) return;
+      if (stamp_[n] == edge_stamp) ++met;
+      stamp_[n] = seen;
+      stack.push_back(n);
+    });
+  }
+  return met == edges;
 }
 
 int OccupancyGrid::free_count() const {

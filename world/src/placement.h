@@ -19,8 +19,18 @@ class OccupancyGrid {
   OccupancyGrid(double width_m, double height_m, double cell_m, double inflation_m);
 
   void block(const StaticShape& shape);
+  /// Blocks the shape's cells and returns the indices of those that were free, for
+  /// still_connected() and unblock().
+  std::vector<int> block_new(const StaticShape& shape);
+  /// Frees the cells block_new() returned (undoes it).
+  void unblock(const std::vector<int>& cells);
   /// True if the free cells form one 4-connected component (and there is at least one).
   bool connected() const;
+  /// connected(), given that the grid was connected before `added` were blocked: then it still
+  /// is iff the free cells next to `added` lie in one component (a path of the old free space
+  /// between two free cells leaves `added` next to one of them). A search from one of them
+  /// stops once it has met them all, so it stays near the shape unless the shape cuts a passage.
+  bool still_connected(const std::vector<int>& added) const;
   /// True if the cell holding (x, y) is free.
   bool free_at(double x_m, double y_m) const;
 
@@ -30,6 +40,9 @@ class OccupancyGrid {
   int nx_, ny_;
   double cell_, inflation_;
   std::vector<uint8_t> blocked_;
+  // still_connected()'s scratch: a cell is seen when its stamp equals the search's.
+  mutable std::vector<uint32_t> stamp_;
+  mutable uint32_t search_ = 0;
 };
 
 }  // namespace levyswarm::world::internal

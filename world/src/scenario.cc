@@ -176,14 +176,18 @@ Scenario build_scenario(const ScenarioConfig& config, uint64_t seed) {
     for (int attempt = 0; attempt < config.obstacles.max_attempts && !placed; ++attempt) {
       const Obstacle o = draw_obstacle(config, obstacle_rng);
       const auto s = internal::make_static_shape(o);
-      internal::OccupancyGrid corridor_try = corridor;
-      corridor_try.block(s);
-      if (!corridor_try.connected()) continue;
-      internal::OccupancyGrid body_try = body;
-      body_try.block(s);
-      if (!body_try.connected()) continue;
-      corridor = std::move(corridor_try);
-      body = std::move(body_try);
+      // Both grids are connected here, so the check needs only the cells the shape takes.
+      const std::vector<int> corridor_cells = corridor.block_new(s);
+      if (!corridor.still_connected(corridor_cells)) {
+        corridor.unblock(corridor_cells);
+        continue;
+      }
+      const std::vector<int> body_cells = body.block_new(s);
+      if (!body.still_connected(body_cells)) {
+        body.unblock(body_cells);
+        corridor.unblock(corridor_cells);
+        continue;
+      }
       sc.obstacles.push_back(o);
       shapes.push_back(s);
       placed = true;

@@ -16,3 +16,6 @@ levyswarm_add_test(NAME world_lockstep_inbox_test SOURCES lockstep_inbox_test.cc
 # The world process's lines about peers that never deliver or never match.
 levyswarm_add_test(NAME world_peer_notice_test SOURCES peer_notice_test.cc LIBS levyswarm::world_node)
 levyswarm_add_test(NAME world_survey_test SOURCES survey_test.cc LIBS levyswarm::world)
+# The occupancy grid is internal (world/src).
+levyswarm_add_test(NAME world_placement_test SOURCES placement_test.cc LIBS levyswarm::world)
+target_include_directories(world_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../world/src)

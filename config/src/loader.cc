@@ -498,6 +498,10 @@ void validate(const RunConfig& run) {
   if (c.pheromone.model == agents::PheromoneModel::kDecay && !(sc.targets.pheromone_half_life_s > 0.0))
     throw ConfigError("controller.pheromone.model: decay needs sensors.targets.pheromone_half_life_s > 0 "
                       "(the signal's half-life, in seconds)");
+  if (sc.underwater.enabled && c.survey_altitude_m > 0.0 &&
+      c.survey_altitude_m + c.depth_margin_m >= sc.underwater.depth_m)
+    throw ConfigError("controller.survey_altitude_m plus controller.depth_margin_m must be less than "
+                      "underwater.depth_m: the AUVs would hold an altitude inside the surface's margin");
   if (c.speed_mps > sc.robot.max_speed_mps)
     throw ConfigError("controller.speed_mps must not exceed robot.max_speed_mps");
   if (c.avoidance.ir_threshold_m > sc.ir.max_range_m)

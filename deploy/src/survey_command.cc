@@ -28,8 +28,8 @@ CLI::App* add_survey(CLI::App& app, SurveyOptions& o) {
                   "hull clearance over the seabed or rock, in metres; repeatable (default: the "
                   "scenario's controller.survey_altitude_m)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--spacing", o.spacing_m, "between lanes and between points, in metres")
-      ->check(CLI::PositiveNumber)
+  sub->add_option("--spacing", o.spacing_m, "between lanes and between points, in metres (>= 0.01)")
+      ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   sub->add_option("--targets", o.overrides.targets, "number of targets")->check(CLI::Range(0, 100000));
   sub->add_option("--set", o.overrides.sets, "KEY=VALUE: set a scenario key, as for `run`; repeatable")
@@ -89,8 +89,9 @@ int run_survey_command(const SurveyOptions& o, std::ostream& out) {
                      {"points_skipped", r.points_skipped}, {"targets", tj}});
       } else {
         char row[160];
-        std::snprintf(row, sizeof row, "| %d | %g | %d of %zu | %d | %d (%d) | ", seed, a, seen,
-                      r.targets.size(), std::max(fewest, 0), r.points, r.points_skipped);
+        std::snprintf(row, sizeof row, "| %d | %g | %d of %zu | %d | %lld (%lld) | ", seed, a, seen,
+                      r.targets.size(), std::max(fewest, 0), static_cast<long long>(r.points),
+                      static_cast<long long>(r.points_skipped));
         out << row << (missed.empty() ? "-" : missed) << " |\n";
       }
     }

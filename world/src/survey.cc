@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 
 #include "levyswarm/world/sensors.h"
 #include "levyswarm/world/world.h"
@@ -16,11 +18,16 @@
 
 namespace levyswarm::world {
 
+namespace {
+constexpr double kMinSpacing_m = 0.01;
+constexpr int64_t kMaxPoints = 100'000'000;
+}  // namespace
+
 SurveyResult lawnmower_survey(const Scenario& scenario, const SurveyPlan& plan) {
   if (!scenario.config.underwater.enabled)
     throw std::invalid_argument("a lawnmower survey needs an underwater scenario");
-  if (!(plan.spacing_m > 0.0) || !std::isfinite(plan.spacing_m))
-    throw std::invalid_argument("the survey's spacing must be a positive number of metres");
+  if (!(plan.spacing_m >= kMinSpacing_m) || !std::isfinite(plan.spacing_m))
+    throw std::invalid_argument("the survey's spacing must be a number of metres >= 0.01");
   if (!(plan.altitude_m >= 0.0) || !std::isfinite(plan.altitude_m))
     throw std::invalid_argument("the survey's altitude must be a finite number of metres >= 0");
 
@@ -45,9 +52,17 @@ SurveyResult lawnmower_survey(const Scenario& scenario, const SurveyPlan& plan) 
     sense(one, state, beacons, 0, frame);
   };
   const double width = one.config.arena.width_m, height = one.config.arena.height_m;
-  int lane = 0;
-  for (double y = 0.5 * plan.spacing_m; y < height; y += plan.spacing_m, ++lane) {
-    for (double s = 0.5 * plan.spacing_m; s < width; s += plan.spacing_m) {
+  // Points by index, not by adding up the spacing (which stops moving once it is below the
+  // coordinate's precision).
+  const auto count = [&](double extent) { return static_cast<int64_t>(std::ceil(extent / plan.spacing_m - 0.5)); };
+  const int64_t lanes = count(height), per_lane = count(width);
+  if (lanes * per_lane > kMaxPoints)
+    throw std::invalid_argument("a survey of " + std::to_string(lanes * per_lane) +
+                                " points: give a wider spacing (at most " + std::to_string(kMaxPoints) + ")");
+  for (int64_t lane = 0; lane < lanes; ++lane) {
+    const double y = (static_cast<double>(lane) + 0.5) * plan.spacing_m;
+    for (int64_t k = 0; k < per_lane; ++k) {
+      const double s = (static_cast<double>(k) + 0.5) * plan.spacing_m;
       const double x = lane % 2 == 0 ? s : width - s;  // back and forth
       ++out.points;
       read_at(x, y, top_z);

@@ -151,6 +151,7 @@ py::dict params_dict(const agents::ControllerParams& p, double deadline_s) {
   d["three_d"] = p.three_d;
   d["depth_margin_m"] = p.depth_margin_m;
   d["survey_altitude_m"] = p.survey_altitude_m;
+  d["altitude_gain_per_s"] = p.altitude_gain_per_s;
   d["ir_angles_rad"] = py::tuple(py::cast(p.ir_angles_rad));  // immutable: the dict's copy is shallow
   d["ir_threshold_m"] = p.avoidance.ir_threshold_m;
   d["catch_range_m"] = p.catching.catch_range_m;

@@ -170,6 +170,11 @@ TEST(Loader, TargetPatchesAndTheSurveyAltitudeAreKeys) {
   }
   const std::string flat = error_of("controller: {survey_altitude_m: 1}\n");
   EXPECT_NE(flat.find("survey_altitude_m"), std::string::npos) << flat;
+  // In the water, the altitude must leave the surface's margin free.
+  const std::string wet = "underwater: {depth_m: 5}\ncontroller: {depth_margin_m: 0.8, survey_altitude_m: ";
+  EXPECT_EQ(parse_run_config(wet + "4.1}\n", "w.yaml").controller.survey_altitude_m, 4.1);
+  const std::string shallow = error_of(wet + "4.2}\n");
+  EXPECT_NE(shallow.find("underwater.depth_m"), std::string::npos) << shallow;
 }
 
 TEST(Loader, ExplicitPlacements) {

@@ -238,7 +238,8 @@ TEST(BuildScenario, TargetPatchesGatherTheDrawnTargets) {
       widest = std::max(widest, std::hypot(uniform.targets[i].x_m - uniform.targets[j].x_m,
                                            uniform.targets[i].y_m - uniform.targets[j].y_m));
   EXPECT_GT(widest, 6.0);
-  // Without patches the draws are the ones of before (config default): the same scenario.
+  // Back to no patches, the same targets as the config that never had any (that these are the
+  // draws of before patches existed is what the golden hashes of the README's runs check).
   c.target_patches = {};
   EXPECT_EQ(build_scenario(c, 4).targets[5].x_m, uniform.targets[5].x_m);
   c.target_patches = {.count = 1, .radius_m = 0.0};

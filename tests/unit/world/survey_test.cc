@@ -79,6 +79,7 @@ TEST(LawnmowerSurvey, RefusesAPlanarScenarioAndABadPlan) {
   ScenarioConfig c = patch();
   const Scenario wet = build_scenario(c, 1);
   EXPECT_THROW(lawnmower_survey(wet, {.altitude_m = 1.0, .spacing_m = 0.0}), std::invalid_argument);
+  EXPECT_THROW(lawnmower_survey(wet, {.altitude_m = 1.0, .spacing_m = 1e-9}), std::invalid_argument);
   EXPECT_THROW(lawnmower_survey(wet, {.altitude_m = -1.0, .spacing_m = 0.25}), std::invalid_argument);
   c.underwater.enabled = false;
   c.explicit_targets = {{3.0, 3.0, 0.0}, {7.0, 7.0, 0.0}};

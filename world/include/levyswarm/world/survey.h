@@ -6,6 +6,7 @@
 // target sensor at every point: its radius, its detection probability and the rocks' line of
 // sight are those of the search.
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -27,12 +28,12 @@ struct TargetSighting {
 
 struct SurveyResult {
   std::vector<TargetSighting> targets;  ///< by target id
-  int points = 0;          ///< points flown
-  int points_skipped = 0;  ///< where the hull would meet a rock or the column is too shallow
+  int64_t points = 0;          ///< points flown
+  int64_t points_skipped = 0;  ///< where the hull would meet a rock or the column is too shallow
 };
 
 /// Flies the plan over `scenario` (which must be underwater). Throws std::invalid_argument for
-/// a planar scenario, a spacing that is not positive or a negative altitude.
+/// a planar scenario, a spacing below 1 cm, more than 10^8 points or a negative altitude.
 SurveyResult lawnmower_survey(const Scenario& scenario, const SurveyPlan& plan);
 
 }  // namespace levyswarm::world

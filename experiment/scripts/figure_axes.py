@@ -1,7 +1,20 @@
-"""The numeric x axis of the experiment figures, chosen from the values (plot_experiment.py and
-plot_underwater.py share it): log only where positive values span at least a factor of
-LOG_SPAN, else linear; ticks are plain numbers ("5", "10", "0.25"), never "6x10^0"."""
+"""What the experiment figures share (the scripts beside this file import it): the numeric x
+axis, chosen from the values: log only where positive values span at least a factor of LOG_SPAN,
+else linear; ticks are plain numbers ("5", "10", "0.25"), never "6x10^0"; the strategies' short
+labels; and a figure written whole or not at all."""
+import os
+
 import matplotlib.ticker
+
+# The strategies' short names, as the report prints them.
+SHORT_LABEL = {"levy+apf": "L+P", "levy": "L", "fixed": "FL", "brownian": "BW", "crw": "CRW", "ballistic": "BA"}
+
+
+def save_figure(fig, path, dpi):
+    """Writes fig to path atomically (a temporary file of the same type, then a rename)."""
+    tmp = path + ".tmp" + os.path.splitext(path)[1]
+    fig.savefig(tmp, dpi=dpi)
+    os.replace(tmp, path)
 
 LOG_SPAN = 10.0  # max / min from which a log axis reads better than a linear one
 MAX_VALUE_TICKS = 10  # more values than this: matplotlib's own tick positions (plain labels)

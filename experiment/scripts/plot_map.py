@@ -21,7 +21,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-LABEL = {"levy+apf": "L+P", "levy": "L", "fixed": "FL", "brownian": "BW", "crw": "CRW", "ballistic": "BA"}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_axes  # noqa: E402  (beside this script)
+
+LABEL = figure_axes.SHORT_LABEL
 
 
 def load(path):
@@ -113,9 +116,7 @@ def main():
                  "colour: RMST / the row's lowest; dashed: the row's fastest is faster (Holm)", fontsize=8)
     fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02).set_label("RMST / fastest", fontsize=7)
     fig.tight_layout()
-    tmp = out_png + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, out_png)
+    figure_axes.save_figure(fig, out_png, dpi=130)
 
 
 if __name__ == "__main__":

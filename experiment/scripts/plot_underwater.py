@@ -25,7 +25,7 @@ import figure_axes  # noqa: E402  (beside this script)
 
 warnings.simplefilter("ignore", UserWarning)  # small paired samples: scipy says so, we know
 
-LABEL = {"levy+apf": "L+P", "levy": "L", "fixed": "FL"}
+LABEL = figure_axes.SHORT_LABEL
 
 
 def underwater_figure(results):
@@ -108,9 +108,7 @@ def holm_adjust(p):
 def main(results, out_file):
     fig, lines = underwater_figure(results)
     print("\n".join(lines))
-    tmp = out_file + ".tmp" + os.path.splitext(out_file)[1]
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, out_file)
+    figure_axes.save_figure(fig, out_file, dpi=110)
 
 
 if __name__ == "__main__":

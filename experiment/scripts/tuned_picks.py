@@ -19,8 +19,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_axes  # noqa: E402  (beside this script)
+
 TUNING = ["tune_levy", "tune_steps", "tune_crw"]
-LABEL = {"levy+apf": "L+P", "levy": "L", "fixed": "FL", "brownian": "BW", "crw": "CRW", "ballistic": "BA"}
+LABEL = figure_axes.SHORT_LABEL
 # A tuning condition's factor as a scenario key (alpha: is controller.steps.alpha).
 KEY = {"alpha": "controller.steps.alpha"}
 NOT_TUNED = {"robots", "targets"}
@@ -140,9 +143,7 @@ def main():
     ax.set_ylabel("RMST (s), 95% CI", fontsize=7)
     ax.tick_params(axis="y", labelsize=7)
     fig.tight_layout()
-    tmp = out_png + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, out_png)
+    figure_axes.save_figure(fig, out_png, dpi=130)
 
 
 if __name__ == "__main__":

@@ -251,6 +251,7 @@ void read_scenario(Section& root, world::ScenarioConfig& sc) {
   tg.read("pheromone_radius_m", sc.targets.pheromone_radius_m, non_negative());
   tg.read("line_of_sight", sc.targets.line_of_sight);
   tg.read("pheromone_half_life_s", sc.targets.pheromone_half_life_s, non_negative());
+  tg.read("regrow_s", sc.targets.regrow_s, non_negative());
   tg.finish();
   sensors.finish();
 }

@@ -160,6 +160,7 @@ Json manifest(const ExperimentSpec& spec) {
       m["strategy_settings"] = settings;
     }
     m["max_time_s"] = spec.max_time_s;
+    if (spec.revisitable) m["measure"] = "finds_per_hour";  // only then: other manifests unchanged
     if (spec.control_period_steps) m["control_period_steps"] = *spec.control_period_steps;
   } else {
     Json t;
@@ -344,7 +345,8 @@ std::vector<uint64_t> resolved_hashes(const ExperimentSpec& spec, const std::vec
 }
 
 bool is_censored(const ExperimentSpec& spec, const Json& run) {
-  if (spec.kind == Kind::kSwarm) return !run.value("all_found", false);
+  // Where targets regrow a trial runs to its limit by design: its rate is measured, not cut.
+  if (spec.kind == Kind::kSwarm) return !run.contains("revisit") && !run.value("all_found", false);
   return run.value("budget_exhausted", false);
 }
 

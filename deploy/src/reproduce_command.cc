@@ -51,8 +51,9 @@ const std::vector<ReproduceItem>& reproduce_items() {
       {"tune_crw", "tuning: the correlated random walk's turn and step", "", "", ""},
       {"baselines", "every strategy at its tuned parameter, fresh seeds", "", "tuned_picks.py", "baselines-tuning.png"},
       {"map", "where Levy pays off: arena size x target density", "", "", ""},
-      {"patches", "where Levy pays off: clustered targets, and the map's figure", "", "plot_map.py",
-       "map-regimes.png"},
+      {"patches", "where Levy pays off: clustered targets", "", "", ""},
+      {"revisit", "where Levy pays off: revisitable targets (finds per hour), and the map's figure", "",
+       "plot_map.py", "map-regimes.png"},
       {"underwater", "the 3D underwater search vs AUVs", "underwater-experiment", "plot_underwater.py",
        "underwater.png"},
       {"underwater-survey", "the 3D search at a survey altitude: trials that end", "", "", ""},
@@ -137,11 +138,12 @@ std::string family_line(const Json& s, const std::string& name, const std::strin
   for (const auto& f : s.value("families", Json::array())) {
     if (f["name"] != name) continue;
     const double margin = f["equivalence_margin"].get<double>();
+    const bool rate = s.value("measure", "") == "finds_per_hour";
     char buf[512];
     std::snprintf(buf, sizeof buf, "_Family: the %d comparisons of this table, Holm at alpha = %g; %s (`analysis:` of %s)._",
                   f["members"].get<int>(), f["alpha"].get<double>(),
                   margin > 0 ? ("equivalence margin " + seconds(Json(100 * margin)) +
-                                "% of B's RMST, tested on paired comparisons").c_str()
+                                (rate ? "% of B's mean, " : "% of B's RMST, ") + "tested on paired comparisons").c_str()
                              : "no equivalence margin",
                   file.c_str());
     return buf;
@@ -168,7 +170,7 @@ std::string condition_words(const Json& c, const std::vector<std::string>& keys,
 
 // One paragraph under the tables that the prose can quote: how many trials were censored and
 // where, and every comparison whose verdict is not "inconclusive".
-std::string digest(const Json& s, const std::vector<std::string>& keys) {
+std::string digest(const Json& s, const std::vector<std::string>& keys, bool censoring) {
   int trials = 0;
   int censored = 0;
   std::string where;
@@ -191,8 +193,9 @@ std::string digest(const Json& s, const std::vector<std::string>& keys) {
       decided += (decided.empty() ? "" : "; ") + condition_words(c, keys, keys) + ", " + strategy_label(t["a"]) + " vs " +
                  strategy_label(t["b"]) + ": " + v;
     }
-  std::string out = "**Censored:** " + std::to_string(censored) + " of " + std::to_string(trials) + " trials" +
-                    (where.empty() ? "." : " (" + where + ").");
+  std::string out = censoring ? "**Censored:** " + std::to_string(censored) + " of " + std::to_string(trials) +
+                                    " trials" + (where.empty() ? "." : " (" + where + ").")
+                              : "**Trials:** " + std::to_string(trials) + ", each run to its limit.";
   if (comparisons > 0)
     out += " **Not inconclusive:** " + (decided.empty() ? std::string("none") : decided) + " (of " +
            std::to_string(comparisons) + " comparisons; every other verdict is inconclusive).";
@@ -203,6 +206,10 @@ std::string digest(const Json& s, const std::vector<std::string>& keys) {
 // and strategy; the strategies within each condition; the neighbours along x.
 std::string swarm_block(const Json& s) {
   const Json& conditions = s["conditions"];
+  // Targets that regrow: the measure is finds per hour (higher is better), never censored.
+  const bool rate = s.value("measure", "") == "finds_per_hour";
+  const std::string diff_head = rate ? "mean A - B [95% CI] finds/h" : "RMST A - B [95% CI] s";
+  const char* diff_format = rate ? "%.1f" : "%.0f";  // finds/h to a tenth, seconds whole
   std::vector<std::string> keys = varying_factors(conditions);
   if (keys.empty()) keys.push_back(s.value("x", std::string("condition")));
   const std::string x = s.value("x", std::string());
@@ -227,11 +234,26 @@ std::string swarm_block(const Json& s) {
   if (s.contains("strategy_settings"))
     o << "_Each strategy's own settings (`strategy_settings:` of " << file << "): " << strategy_settings_text(s)
       << "._\n\n";
-  head(keys, {"strategy", "finished", "KM median [95% CI] s", "RMST [95% CI] s", "mean s"});
+  if (rate) {
+    head(keys, {"strategy", "trials", "mean finds/h [95% CI]", "median finds/h", "sd"});
+  } else {
+    head(keys, {"strategy", "finished", "KM median [95% CI] s", "RMST [95% CI] s", "mean s"});
+  }
   for (const auto& c : conditions)
     for (const auto& st : strategies) {
       const Json& g = c["groups"].value(st, Json::object());
       if (g.empty()) continue;
+      if (rate) {
+        row_start(c);
+        const auto tenth = [&g](const char* key) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.1f", g.value(key, 0.0));
+          return std::string(buf);
+        };
+        o << " " << strategy_label(st) << " | " << g.value("n", 0) << " | " << tenth("mean") << " [" << tenth("ci95_low")
+          << ", " << tenth("ci95_high") << "] | " << tenth("median") << " | " << tenth("sd") << " |\n";
+        continue;
+      }
       const int n = g.value("n", 0);
       const int censored = g.value("censored", 0);
       row_start(c);
@@ -244,22 +266,24 @@ std::string swarm_block(const Json& s) {
   for (const auto& c : conditions) any_pair = any_pair || !c["tests"].empty();
   if (any_pair) {
     o << "\n" << family_line(s, "strategies", file) << "\n\n";
-    head(keys, {"comparison", "first faster in", "RMST A - B [95% CI] s", "p", "Holm p", "margin s",
-                "TOST Holm p", "verdict"});
+    head(keys, {"comparison", rate ? "first finds more in" : "first faster in", diff_head, "p", "Holm p",
+                rate ? "margin finds/h" : "margin s", "TOST Holm p", "verdict"});
+    const char* better_in = rate ? "a_higher_in" : "a_lower_in";
     for (const auto& c : conditions)
       for (const auto& t : c["tests"]) {
         row_start(c);
         o << " " << strategy_label(t["a"]) << " vs " << strategy_label(t["b"]) << " | ";
-        if (t.contains("a_lower_in")) o << t["a_lower_in"].get<int>() << "/" << t.value("pairs", 0);
+        if (t.contains(better_in)) o << t[better_in].get<int>() << "/" << t.value("pairs", 0);
         else o << "-";
         const Json& e = t["equivalence"];
-        o << " | " << rmst_difference_text(t, "%.0f") << " | " << p_value(t.value("p", Json())) << " | "
-          << p_value(t.value("p_holm", Json())) << " | " << margin_text(t, "%.0f") << " | "
+        o << " | " << rmst_difference_text(t, diff_format) << " | " << p_value(t.value("p", Json())) << " | "
+          << p_value(t.value("p_holm", Json())) << " | " << margin_text(t, diff_format) << " | "
           << (e.value("tested", false) ? p_value(e.value("p_holm", Json())) : std::string("-")) << " | "
           << t["verdict"].get<std::string>() << " |\n";
       }
   }
-  o << "\n" << digest(s, keys) << "\n";
+  // Nothing is censored where targets regrow: the digest's count would say nothing.
+  o << "\n" << digest(s, keys, !rate) << "\n";
   const Json& trends = s.value("trends", Json::array());
   if (trends.empty()) return o.str();
   std::vector<std::string> others;
@@ -268,7 +292,7 @@ std::string swarm_block(const Json& s) {
   o << "\n" << family_line(s, "trends", file) << "\n\n";
   std::vector<std::string> lead = {"strategy"};
   lead.insert(lead.end(), others.begin(), others.end());
-  head(lead, {"A: " + x, "B: " + x, "test", "RMST A - B [95% CI] s", "p", "Holm p", "verdict"});
+  head(lead, {"A: " + x, "B: " + x, "test", diff_head, "p", "Holm p", "verdict"});
   for (const auto& t : trends) {
     const Json& fa = by_id[t["a"]]["factors"];
     const Json& fb = by_id[t["b"]]["factors"];
@@ -276,7 +300,7 @@ std::string swarm_block(const Json& s) {
     for (const auto& k : others) o << " " << factor_text(fa.value(k, Json())) << " |";
     o << " " << factor_text(fa.value(x, Json())) << " | " << factor_text(fb.value(x, Json())) << " | "
       << (t.value("test", "") == "mann-whitney-u" ? "unpaired" : "paired") << " | "
-      << rmst_difference_text(t, "%.0f") << " | " << p_value(t.value("p", Json())) << " | "
+      << rmst_difference_text(t, diff_format) << " | " << p_value(t.value("p", Json())) << " | "
       << p_value(t.value("p_holm", Json())) << " | " << t["verdict"].get<std::string>() << " |\n";
   }
   std::string decided;

@@ -199,7 +199,8 @@ def swarm_panel(s, ax, conditions, scale):
     ax.set_ylim(bottom=0)
     if median_not_reached:
         ax.set_ylim(top=limit * 1.08)
-    if limit and any(g["max"] >= limit for c in conditions for g in c["groups"].values()):
+    rate = s.get("measure") == "finds_per_hour"  # targets regrow: no limit on the y axis
+    if limit and not rate and any(g["max"] >= limit for c in conditions for g in c["groups"].values()):
         ax.axhline(limit, color="k", lw=0.8, ls=":", label=f"time limit {limit:g} s (censored: 'Nc')")
         ax.set_ylim(top=max(ax.get_ylim()[1], limit * 1.04))  # the limit line in sight
     ax.grid(alpha=0.3)
@@ -243,7 +244,7 @@ def swarm_figure(s):
     for ax in axes.flat[:n]:
         ax.set_ylim(0, max(ax.get_ylim()[1], top * 1.04))
     for ax in axes[:, 0]:
-        ax.set_ylabel("time until all targets are found (s)")
+        ax.set_ylabel(s.get("value_label", "time until all targets are found (s)"))
     if n > 1:
         for ax in axes.flat:
             ax.label_outer()  # shared axes: labels on the outer panels only

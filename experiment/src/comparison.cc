@@ -210,6 +210,38 @@ UnpairedRmst unpaired_rmst(const Arm& a, const Arm& b, double tau, const Resampl
   return r;
 }
 
+namespace {
+
+// Values observed in every trial as an arm, and a horizon beyond all of them.
+Arm observed_arm(const std::vector<double>& v, const char* what) {
+  Arm a;
+  for (double x : v) {
+    if (!(x >= 0) || !std::isfinite(x)) throw std::invalid_argument(std::string(what) + ": values must be finite and >= 0");
+    a.time.push_back(x);
+    a.finished.push_back(true);
+  }
+  return a;
+}
+
+double beyond(const std::vector<double>& a, const std::vector<double>& b) {
+  double top = 0;
+  for (double x : a) top = std::max(top, x);
+  for (double x : b) top = std::max(top, x);
+  return 2 * top + 1;
+}
+
+}  // namespace
+
+PairedRmst paired_mean(const std::vector<double>& a, const std::vector<double>& b, const ResampleSpec& spec,
+                       const std::string& name) {
+  return paired_rmst(observed_arm(a, "paired_mean"), observed_arm(b, "paired_mean"), beyond(a, b), spec, name);
+}
+
+UnpairedRmst unpaired_mean(const std::vector<double>& a, const std::vector<double>& b, const ResampleSpec& spec,
+                           const std::string& name) {
+  return unpaired_rmst(observed_arm(a, "unpaired_mean"), observed_arm(b, "unpaired_mean"), beyond(a, b), spec, name);
+}
+
 Equivalence tost_paired(const std::vector<double>& d, double margin) {
   Equivalence e;
   e.margin = margin;
@@ -265,15 +297,16 @@ std::string p_text(double p) {
 }
 
 std::string verdict(const std::string& faster, double holm_p, bool equivalence_tested,
-                    double holm_p_equivalence, double margin_s, double alpha) {
+                    double holm_p_equivalence, double margin_s, double alpha, const std::string& better,
+                    const std::string& unit) {
   if (holm_p < alpha) {
     const std::string p = p_text(holm_p);
-    return faster + " faster (Holm p " + (p[0] == '<' ? p.substr(0, 1) + " " + p.substr(1) : "= " + p) + ")";
+    return faster + " " + better + " (Holm p " + (p[0] == '<' ? p.substr(0, 1) + " " + p.substr(1) : "= " + p) + ")";
   }
   if (equivalence_tested && holm_p_equivalence < alpha) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "equivalent within +/- %.0f s", margin_s);
-    return buf;
+    std::snprintf(buf, sizeof buf, "equivalent within +/- %.0f ", margin_s);
+    return buf + unit;
   }
   return "inconclusive";
 }

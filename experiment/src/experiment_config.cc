@@ -339,8 +339,11 @@ void read_strategy_settings(Section& root, ExperimentSpec& spec, bool alpha_swep
 // Loads a condition's derived scenario with its trials' overrides, for every strategy (one parse
 // for the strategies that share it); an error is reported at the line of the experiment's value
 // it is about, the strategy's own settings included.
-void check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
+// Returns whether its trials' targets regrow (the same for every strategy: strategy settings
+// cannot change the measure).
+bool check_condition(Section& root, const ExperimentSpec& spec, const config::RunConfig& base,
                      const Condition& c, int alpha_line) {
+  std::set<bool> regrows;
   std::vector<std::string> keys;
   std::vector<std::string> names;
   std::vector<int> lines;
@@ -384,6 +387,7 @@ void check_condition(Section& root, const ExperimentSpec& spec, const config::Ru
       config::RunConfig run = at->second;
       run.strategy = agents::strategy_from_string(strategy);
       config::validate(run);
+      regrows.insert(run.scenario.targets.regrow_s > 0);
     } catch (const ConfigError& e) {
       const int i = config::error_key_index(e, keys);
       std::string problem = e.problem();
@@ -399,6 +403,10 @@ void check_condition(Section& root, const ExperimentSpec& spec, const config::Ru
       root.fail(root.has("robots") ? "robots" : root.has("targets") ? "targets" : "scenario", problem);
     }
   }
+  if (regrows.size() > 1)
+    root.fail("strategy_settings", "sensors.targets.regrow_s: some strategies' targets regrow and others' do not "
+                                   "(condition " + c.id + "); the measure must be one");
+  return regrows.count(true) > 0;
 }
 
 void read_swarm(Section& root, ExperimentSpec& spec) {
@@ -480,7 +488,15 @@ void read_swarm(Section& root, ExperimentSpec& spec) {
     }
     if (!ids.insert(c.id).second)
       root.fail("factors", "two conditions get the id '" + c.id + "': give the values distinct names");
-    check_condition(root, spec, base, c, a.line);
+    const bool regrows = check_condition(root, spec, base, c, a.line);
+    if (spec.conditions.empty()) {
+      spec.revisitable = regrows;
+    } else if (regrows != spec.revisitable) {
+      root.fail(root.has("factors") ? "factors" : "scenario",
+                "sensors.targets.regrow_s: the targets of condition " + c.id + (regrows ? " regrow" : " do not regrow") +
+                    " and those of " + spec.conditions.front().id + (regrows ? " do not" : " do") +
+                    "; an experiment measures finds per hour (targets regrow) or search times, not both");
+    }
     spec.conditions.push_back(c);
     // The next grid point, the last axis of `order` fastest.
     more = false;

@@ -85,6 +85,20 @@ constexpr const char* kTestNote =
     "over its TOST p. Verdicts: 'X faster (Holm p = ...)' where Holm p < alpha, else "
     "'equivalent within +/- m s' where the Holm-corrected TOST p < alpha, else 'inconclusive'.";
 
+constexpr const char* kRateCensoringNote =
+    "None: the targets regrow (sensors.targets.regrow_s), so every trial runs to its time limit "
+    "by design and its finds per hour (accepted claims x 3600 / simulated seconds) are observed.";
+
+constexpr const char* kRateTestNote =
+    "Primary effect: the difference of mean finds per hour A - B (positive: A finds more). "
+    "Paired (the same seeds): a paired bootstrap 95% percentile CI of the mean pair difference "
+    "(pairs resampled, seeded by the experiment file's analysis: seed) and a two-sided sign-flip "
+    "permutation p (all 2^m flips of the m non-zero pair differences where m <= 22, 'exact' in "
+    "the tables); equivalence by TOST (paired t) against the declared margin, a fraction of B's "
+    "mean. Unpaired: an unpaired bootstrap CI and Mann-Whitney's p. Each table is a family: Holm "
+    "over its p, and over its TOST p. Verdicts: 'X finds more (Holm p = ...)' where Holm p < "
+    "alpha, else 'equivalent within +/- m finds/h', else 'inconclusive'.";
+
 constexpr const char* kTheoryTestNote =
     "Two-sided rank tests of eta x lambda (no censoring: a trial stops after a number of finds). "
     "Paired (the same seeds share the target field): Wilcoxon signed-rank, zero differences "
@@ -353,6 +367,9 @@ namespace {
 // How the comparisons are tested: the experiment file's analysis: section, as the manifest
 // records it (an older manifest without one: no equivalence claims).
 struct Analysis {
+  // The measure: search times (lower is better, censored at the limit), or where targets
+  // regrow finds per hour (higher is better, observed in every trial).
+  bool rate = false;
   double alpha = 0.05;
   double margin = 0;  // fraction of B's RMST
   bool declared = false;
@@ -361,6 +378,7 @@ struct Analysis {
 
 Analysis analysis_of(const Json& manifest) {
   Analysis a;
+  a.rate = manifest.value("measure", "") == "finds_per_hour";
   if (!manifest.contains("analysis")) return a;
   const Json& j = manifest["analysis"];
   a.declared = j.value("declared", false);
@@ -383,6 +401,7 @@ struct LoadedTrials {
 // Every trial file of DIR, grouped, and the fingerprints and commits that made them.
 LoadedTrials load_trials(const fs::path& dir, const Json& manifest, bool swarm) {
   LoadedTrials out;
+  const bool rate = analysis_of(manifest).rate;
   std::map<std::tuple<std::string, std::string, bool, std::string>, int> makers;
   int without = 0;
   if (fs::exists(dir / "trials"))
@@ -394,6 +413,13 @@ LoadedTrials load_trials(const fs::path& dir, const Json& manifest, bool swarm) 
       tr.seed = t.value("seed", uint64_t{0});
       tr.censored = t.value("censored", false);
       tr.value = swarm ? run.value("search_time_s", 0.0) : run.value("eta_lambda", 0.0);
+      if (rate) {
+        if (!run.contains("revisit"))
+          throw std::runtime_error(e.path().string() + ": a trial without finds per hour in an experiment "
+                                   "whose targets regrow");
+        tr.value = run["revisit"].value("finds_per_hour", 0.0);
+        tr.censored = false;
+      }
       tr.wall_time_s = run.value("wall_time_s", 0.0);
       out.groups[t.value("condition", "")][t.value("strategy", "")].push_back(tr);
       if (t.contains("code") && t["code"].is_object()) {
@@ -438,6 +464,25 @@ bool same_seeds(const std::vector<Trial>& a, const std::vector<Trial>& b) {
   return true;
 }
 
+// A comparison with a group that holds no trial: nothing to test.
+Json no_comparison() {
+  return {{"test", "none"}, {"why", "a group holds no trial"}, {"p", 1.0},
+          {"equivalence", {{"tested", false}, {"why_not", "a group holds no trial"}, {"p", 1.0}}}};
+}
+
+// A TOST's fields; the margin under margin_key ("margin_s" for seconds, "margin" for finds/h).
+Json equivalence_json(const stats::Equivalence& e, const char* margin_key, double margin) {
+  Json q = {{margin_key, margin}, {"tested", e.tested}, {"p", e.p}};
+  if (e.tested) {
+    q["t_lower"] = e.t_lower;
+    q["t_upper"] = e.t_upper;
+    q["dof"] = e.dof;
+  } else {
+    q["why_not"] = e.why_not;
+  }
+  return q;
+}
+
 // The RMST comparison of two groups of search times (docs/experiments.md, "Statistics"): paired
 // by seed, the paired RMST difference with its bootstrap CI, the sign-flip permutation p and
 // TOST against the declared margin; unpaired, the RMST difference with its bootstrap CI and
@@ -445,13 +490,7 @@ bool same_seeds(const std::vector<Trial>& a, const std::vector<Trial>& b) {
 Json rmst_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, bool paired_design,
                      double tau, const Analysis& an, const std::string& name) {
   Json j;
-  if (a.empty() || b.empty()) {
-    j["test"] = "none";
-    j["why"] = "a group holds no trial";
-    j["p"] = 1.0;
-    j["equivalence"] = {{"tested", false}, {"why_not", "a group holds no trial"}, {"p", 1.0}};
-    return j;
-  }
+  if (a.empty() || b.empty()) return no_comparison();
   const stats::Arm xa = arm_of(a);
   const stats::Arm xb = arm_of(b);
   if (paired_design && same_seeds(a, b)) {
@@ -480,14 +519,7 @@ Json rmst_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, b
     } else {
       e = stats::tost_paired(d, margin);
     }
-    j["equivalence"] = {{"margin_s", margin}, {"tested", e.tested}, {"p", e.p}};
-    if (e.tested) {
-      j["equivalence"]["t_lower"] = e.t_lower;
-      j["equivalence"]["t_upper"] = e.t_upper;
-      j["equivalence"]["dof"] = e.dof;
-    } else {
-      j["equivalence"]["why_not"] = e.why_not;
-    }
+    j["equivalence"] = equivalence_json(e, "margin_s", margin);
   } else {
     const stats::UnpairedRmst r = stats::unpaired_rmst(xa, xb, tau, an.resample, name);
     std::vector<double> va;
@@ -504,6 +536,51 @@ Json rmst_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, b
     j["equivalence"] = {{"tested", false}, {"why_not", "unpaired: equivalence is tested on pairs"}, {"p", 1.0}};
   }
   return j;
+}
+
+// The comparison of two groups of finds per hour, as rmst_comparison's (higher is better; the
+// same keys, the difference in finds/h).
+Json rate_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, bool paired_design,
+                     const Analysis& an, const std::string& name) {
+  Json j;
+  if (a.empty() || b.empty()) return no_comparison();
+  std::vector<double> va;
+  std::vector<double> vb;
+  for (const auto& t : a) va.push_back(t.value);
+  for (const auto& t : b) vb.push_back(t.value);
+  if (paired_design && same_seeds(a, b)) {
+    const stats::PairedRmst r = stats::paired_mean(va, vb, an.resample, name);
+    j["test"] = "paired-mean-permutation";
+    j["pairs"] = r.pairs;
+    j["a_higher_in"] = r.b_faster;  // pairs where a's value is the larger
+    j["b_higher_in"] = r.a_faster;
+    j["mean_a"] = r.rmst_a;
+    j["mean_b"] = r.rmst_b;
+    j["difference"] = r.difference;
+    j["difference_ci"] = Json::array({r.ci_low, r.ci_high});
+    j["ci_widened"] = r.ci_widened;
+    j["exact"] = r.exact;
+    j["p"] = r.p;
+    const double margin = an.margin * r.rmst_b;
+    const stats::Equivalence e = stats::tost_paired(r.pair_differences, margin);
+    j["equivalence"] = equivalence_json(e, "margin", margin);
+  } else {
+    const stats::UnpairedRmst r = stats::unpaired_mean(va, vb, an.resample, name);
+    j = test_json(stats::mann_whitney_u(va, vb));
+    j["mean_a"] = r.rmst_a;
+    j["mean_b"] = r.rmst_b;
+    j["difference"] = r.difference;
+    j["difference_ci"] = Json::array({r.ci_low, r.ci_high});
+    j["ci_widened"] = r.ci_widened;
+    j["equivalence"] = {{"tested", false}, {"why_not", "unpaired: equivalence is tested on pairs"}, {"p", 1.0}};
+  }
+  return j;
+}
+
+// Either comparison, by the experiment's measure.
+Json measure_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, bool paired_design, double tau,
+                        const Analysis& an, const std::string& name) {
+  return an.rate ? rate_comparison(a, b, paired_design, an, name) : rmst_comparison(a, b, paired_design, tau, an, name);
 }
 
 // A family of comparisons: Holm over their p, and over their equivalence p (untested ones count
@@ -523,6 +600,12 @@ void decide_family(const std::vector<Json*>& family, const std::vector<std::pair
     Json& t = *family[i];
     t["p_holm"] = holm[i];
     t["equivalence"]["p_holm"] = holm_e[i];
+    if (an.rate) {
+      const std::string& more = t.value("difference", 0.0) > 0 ? names[i].first : names[i].second;
+      t["verdict"] = stats::verdict(more, holm[i], t["equivalence"].value("tested", false), holm_e[i],
+                                    t["equivalence"].value("margin", 0.0), an.alpha, "finds more", "finds/h");
+      continue;
+    }
     const double diff = t.value("rmst_difference_s", 0.0);
     const std::string& faster = diff < 0 ? names[i].first : names[i].second;
     t["verdict"] = stats::verdict(faster, holm[i], t["equivalence"].value("tested", false), holm_e[i],
@@ -542,17 +625,20 @@ Json summary_head(const Json& manifest, bool swarm, const std::string& x, const 
   out["description"] = manifest.value("description", "");
   out["kind"] = manifest["kind"];
   out["x"] = x;
-  out["value"] = swarm ? "search_time_s" : "eta_lambda";
-  out["value_label"] = swarm ? "time until all targets are found (s)"
-                             : "search efficiency eta x lambda (targets per lambda travelled)";
+  const bool rate = analysis_of(manifest).rate;
+  out["value"] = rate ? "finds_per_hour" : swarm ? "search_time_s" : "eta_lambda";
+  out["value_label"] = rate    ? "finds per hour of simulated time (targets regrow)"
+                       : swarm ? "time until all targets are found (s)"
+                               : "search efficiency eta x lambda (targets per lambda travelled)";
+  if (rate) out["measure"] = "finds_per_hour";
   out["strategies"] = strategies;
   out["trials_per_group"] = manifest["trials"];
   if (swarm) out["max_time_s"] = manifest["max_time_s"];
   if (manifest.contains("strategy_settings")) out["strategy_settings"] = manifest["strategy_settings"];
   if (!swarm) out["theory_params"] = manifest["theory"];
-  out["censoring"] = kCensoringNote;
-  if (swarm) out["survival_note"] = kSurvivalNote;
-  out["tests_note"] = swarm ? kTestNote : kTheoryTestNote;
+  out["censoring"] = rate ? kRateCensoringNote : kCensoringNote;
+  if (swarm && !rate) out["survival_note"] = kSurvivalNote;
+  out["tests_note"] = rate ? kRateTestNote : swarm ? kTestNote : kTheoryTestNote;
   return out;
 }
 
@@ -582,7 +668,7 @@ Json condition_groups(const Groups& groups, const std::string& id, const std::ve
     Json g = summary_json(stats::summarize(v, 0.95, 0.0));
     g["censored"] = censored;
     g["expected"] = manifest["trials"];
-    if (swarm) add_survival(g, trials, manifest["max_time_s"].get<double>());
+    if (swarm && !analysis_of(manifest).rate) add_survival(g, trials, manifest["max_time_s"].get<double>());
     jg[s.empty() ? "theory" : s] = g;
   }
   return jg;
@@ -597,12 +683,12 @@ Json strategy_tests(Groups& groups, const std::string& experiment, const std::st
     for (std::size_t k = i + 1; k < strategies.size(); ++k) {
       const auto& ga = groups[id][strategies[i]];
       const auto& gb = groups[id][strategies[k]];
-      Json t = swarm ? rmst_comparison(ga, gb, true, manifest["max_time_s"].get<double>(), an,
-                                       experiment + " " + id + " " + strategies[i] + " vs " + strategies[k])
+      Json t = swarm ? measure_comparison(ga, gb, true, manifest["max_time_s"].get<double>(), an,
+                                          experiment + " " + id + " " + strategies[i] + " vs " + strategies[k])
                      : compare(ga, gb, true);
       t["a"] = strategies[i];
       t["b"] = strategies[k];
-      if (swarm) add_log_rank(t, ga, gb);
+      if (swarm && !an.rate) add_log_rank(t, ga, gb);
       tests.push_back(t);
     }
   return tests;
@@ -640,9 +726,9 @@ Json trend_tests(const fs::path& dir, Groups& groups, const Json& manifest, cons
         for (const auto& s : strategies) {
           const auto& ga = groups[mc[i]["id"]][s];
           const auto& gb = groups[mc[k]["id"]][s];
-          Json t = swarm ? rmst_comparison(ga, gb, pairing.paired, manifest["max_time_s"].get<double>(), an,
-                                           manifest["name"].get<std::string>() + " " + s + " " +
-                                               mc[i]["id"].get<std::string>() + " vs " + mc[k]["id"].get<std::string>())
+          Json t = swarm ? measure_comparison(ga, gb, pairing.paired, manifest["max_time_s"].get<double>(), an,
+                                              manifest["name"].get<std::string>() + " " + s + " " +
+                                                  mc[i]["id"].get<std::string>() + " vs " + mc[k]["id"].get<std::string>())
                          : compare(ga, gb, pairing.paired);
           t["strategy"] = s.empty() ? "theory" : s;
           t["a"] = mc[i]["id"];
@@ -909,6 +995,7 @@ struct ConditionColumns {
 std::string test_name(const Json& t) {
   const std::string name = t.value("test", "");
   if (name == "paired-rmst-permutation") return t.value("exact", false) ? "paired RMST, exact" : "paired RMST";
+  if (name == "paired-mean-permutation") return t.value("exact", false) ? "paired mean, exact" : "paired mean";
   if (name == "wilcoxon-signed-rank") return "Wilcoxon";
   if (name == "mann-whitney-u") return "Mann-Whitney";
   return name;
@@ -917,22 +1004,26 @@ std::string test_name(const Json& t) {
 }  // namespace
 
 std::string rmst_difference_text(const Json& t, const char* format) {
-  if (!t.contains("rmst_difference_s")) return "-";
+  // A rate comparison's difference (finds/h) has keys of its own.
+  const bool rate = t.contains("difference");
+  const char* key = rate ? "difference" : "rmst_difference_s";
+  if (!t.contains(key)) return "-";
   // A value that rounds to zero prints as 0, never as -0.
   const auto number = [format](const Json& v) {
     std::string text = fmt(format, v.get<double>());
     if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
     return text;
   };
-  const Json& ci = t["rmst_difference_ci_s"];
-  return number(t["rmst_difference_s"]) + " [" + number(ci[0]) + ", " + number(ci[1]) + "]" +
+  const Json& ci = t[rate ? "difference_ci" : "rmst_difference_ci_s"];
+  return number(t[key]) + " [" + number(ci[0]) + ", " + number(ci[1]) + "]" +
          (t.value("ci_widened", false) ? "^" : "");
 }
 
 std::string margin_text(const Json& t, const char* format) {
   const Json& e = t.value("equivalence", Json::object());
-  if (!e.contains("margin_s") || !(e["margin_s"].get<double>() > 0)) return "-";
-  return fmt(format, e["margin_s"].get<double>());
+  const char* key = e.contains("margin") ? "margin" : "margin_s";  // finds/h, or s
+  if (!e.contains(key) || !(e[key].get<double>() > 0)) return "-";
+  return fmt(format, e[key].get<double>());
 }
 
 std::string provenance_text(const Json& summary) {
@@ -951,6 +1042,7 @@ std::string provenance_text(const Json& summary) {
 std::string markdown_report(const std::string& summary_text) {
   const Json s = Json::parse(summary_text);
   const bool swarm = s["kind"] == "swarm";
+  const bool rate = s.value("measure", "") == "finds_per_hour";  // a swarm whose targets regrow
   const std::string x = s["x"];
   const ConditionColumns columns{s.value("varying_factors", std::vector<std::string>{})};
   std::ostringstream md;
@@ -962,23 +1054,24 @@ std::string markdown_report(const std::string& summary_text) {
   md << ". Trials: " << s["totals"]["trials"] << ", censored: " << s["totals"]["censored"] << ".\n\n";
   if (s.contains("strategy_settings")) md << "**Strategy settings.** " << strategy_settings_text(s) << ".\n\n";
   if (swarm) md << "**Censoring.** " << s["censoring"].get<std::string>() << "\n\n";
-  if (swarm) md << "**Survival.** " << s["survival_note"].get<std::string>() << "\n\n";
+  if (s.contains("survival_note")) md << "**Survival.** " << s["survival_note"].get<std::string>() << "\n\n";
   md << "**Tests.** " << s["tests_note"].get<std::string>() << "\n\n";
   md << "**Provenance.** Trials " << provenance_text(s) << ".\n\n";
   for (const auto& fam : s.value("families", Json::array()))
     md << "**Family '" << fam["name"].get<std::string>() << "'** (" << fam["members"] << " comparisons): "
        << fam["what"].get<std::string>() << "; Holm at alpha " << fam["alpha"] << "; equivalence margin "
        << (fam["equivalence_margin"].get<double>() > 0 ? fmt("%g", 100 * fam["equivalence_margin"].get<double>()) +
-                                                             "% of B's RMST"
+                                                             (rate ? "% of B's mean" : "% of B's RMST")
                                                        : std::string("none declared"))
        << (fam["analysis_declared"].get<bool>() ? "" : " (no analysis: section in the experiment file)") << ".\n\n";
 
-  const std::string unit = swarm ? " (s)" : "";
+  const bool survival = swarm && !rate;
+  const std::string unit = rate ? " (finds/h)" : swarm ? " (s)" : "";
   md << "## Per condition\n\n";
   md << columns.header() << "| " << (swarm ? "strategy | " : "") << "n | mean" << unit << " | median" << unit
-     << " | sd | 95% CI of the mean (t) | censored" << (swarm ? " (counted at the limit)" : "")
-     << (swarm ? " | KM median [95% CI] (s) | RMST to the limit [95% CI] (s)" : "") << " |\n";
-  md << columns.rule() << "|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (swarm ? "---|---|" : "")
+     << " | sd | 95% CI of the mean (t) | censored" << (survival ? " (counted at the limit)" : "")
+     << (survival ? " | KM median [95% CI] (s) | RMST to the limit [95% CI] (s)" : "") << " |\n";
+  md << columns.rule() << "|" << (swarm ? "---|" : "") << "---|---|---|---|---|---|" << (survival ? "---|---|" : "")
      << "\n";
   const char* f = swarm ? "%.1f" : "%.4f";
   bool any_cut = false;
@@ -992,7 +1085,7 @@ std::string markdown_report(const std::string& summary_text) {
          << " | [" << fmt(f, g["ci95_low"]) << (g.value("ci95_low_cut", false) ? "*" : "") << ", "
          << fmt(f, g["ci95_high"]) << "] | "
          << g["censored"].get<int>() << " |";
-      if (swarm)
+      if (survival)
         md << " " << with_ci(g["km_median_s"], g["km_median_ci_s"]) << " | "
            << (g["rmst_s"].is_null() ? std::string("-")
                                      : fmt("%.1f", g["rmst_s"]) + " [" + fmt("%.1f", g["rmst_ci_s"][0]) +
@@ -1006,20 +1099,24 @@ std::string markdown_report(const std::string& summary_text) {
   if (swarm) {
     md << "\n## Strategies compared within each condition\n\n";
     md << columns.header()
-       << "| A | B | test | n | A faster in | RMST A - B [95% CI] (s) | p | Holm p | margin (s) | TOST Holm p "
-          "| verdict | log-rank p (secondary) |\n";
-    md << columns.rule() << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << (rate ? "| A | B | test | n | A finds more in | mean A - B [95% CI] (finds/h) | p | Holm p | margin (finds/h) "
+                  "| TOST Holm p | verdict |\n"
+                : "| A | B | test | n | A faster in | RMST A - B [95% CI] (s) | p | Holm p | margin (s) | TOST Holm p "
+                  "| verdict | log-rank p (secondary) |\n");
+    md << columns.rule() << "|---|---|---|---|---|---|---|---|---|---|---|" << (rate ? "" : "---|") << "\n";
+    const char* better_in = rate ? "a_higher_in" : "a_lower_in";
     for (const auto& c : s["conditions"])
       for (const auto& t : c["tests"]) {
         md << columns.cells(c) << "| " << t["a"].get<std::string>() << " | " << t["b"].get<std::string>()
            << " | " << test_name(t) << " | " << t.value("pairs", t.value("n", 0)) << " | "
-           << (t.contains("a_lower_in") ? std::to_string(t["a_lower_in"].get<int>()) + "/" +
-                                              std::to_string(t["pairs"].get<int>())
-                                        : std::string("-"))
+           << (t.contains(better_in) ? std::to_string(t[better_in].get<int>()) + "/" +
+                                           std::to_string(t["pairs"].get<int>())
+                                     : std::string("-"))
            << " | " << rmst_difference_text(t, "%.1f") << " | " << p_text(t["p"]) << " | "
            << p_text(t["p_holm"]) << " | " << margin_text(t, "%.1f") << " | "
            << (t["equivalence"].value("tested", false) ? p_text(t["equivalence"]["p_holm"]) : std::string("-"))
-           << " | " << t["verdict"].get<std::string>() << " | " << p_text(t["logrank_p"]) << " |\n";
+           << " | " << t["verdict"].get<std::string>() << " |"
+           << (rate ? std::string() : " " + p_text(t["logrank_p"]) + " |") << "\n";
       }
   }
   // A trend's conditions share every factor but x: those columns once, then x of A and of B.
@@ -1046,7 +1143,8 @@ std::string markdown_report(const std::string& summary_text) {
     head.insert(head.end(), {"A", "B"});
   }
   if (swarm) {
-    head.insert(head.end(), {"test", "n", "RMST A - B [95% CI] (s)", "p", "Holm p", "verdict"});
+    head.insert(head.end(), {"test", "n", rate ? "mean A - B [95% CI] (finds/h)" : "RMST A - B [95% CI] (s)", "p",
+                             "Holm p", "verdict"});
   } else {
     head.insert(head.end(), {"test", "n", "median A - B", "p", "Holm p"});
   }

@@ -17,6 +17,8 @@ Lockstep::Lockstep(const Trial& trial)
 void Lockstep::step(const Decide& decide) {
   const world::Scenario& sc = trial_.scenario;
   if (at_control_step()) {
+    // The beacon process re-arms at the same control steps, before it judges their claims.
+    beacons_.rearm(state_.step);
     world::sense_all(sc, state_, beacons_, frames_);
     for (auto& f : frames_) f.dt_s = control_dt_s();
     decide(frames_, commands_);

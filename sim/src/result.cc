@@ -92,9 +92,13 @@ std::string to_json_line(const RunResult& r) {
     e["found"] = t.found;
     e["found_by"] = t.found_by;
     e["found_at_s"] = time_as_written(t.found_at_s);
+    if (r.revisitable) e["times_found"] = t.finds;  // only there: every other line is unchanged
     found.push_back(e);
   }
   j["finds"] = found;
+  if (r.revisitable)
+    j["revisit"] = {{"finds", r.finds},
+                    {"finds_per_hour", r.sim_time_s > 0 ? static_cast<double>(r.finds) * 3600.0 / r.sim_time_s : 0.0}};
   j["held_commands"] = r.held_commands;
   nlohmann::ordered_json held = nlohmann::ordered_json::array();
   for (const auto& h : r.held_robots)

@@ -1,5 +1,6 @@
 #include "levyswarm/sim/trial.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -26,15 +27,22 @@ uint64_t final_hash(const world::WorldState& state, const world::BeaconSet& beac
 
 void fill_outcome(const world::BeaconSet& beacons, RunResult& r) {
   r.outcome.clear();
-  r.all_found = beacons.all_found();
-  double last = 0.0;
-  for (const auto& t : beacons.targets()) {
-    r.outcome.push_back({t.id, t.found, t.found_by, t.found_at_s, t.found_at_step});
-    if (t.found) last = std::max(last, t.found_at_s);
-  }
-  r.search_time_s = r.all_found ? last : r.sim_time_s;
   r.claims_accepted = beacons.counters().accepted;
   r.claims_rejected = beacons.counters().too_far + beacons.counters().unknown_target;
+  r.revisitable = beacons.regrow_steps() > 0;
+  r.finds = beacons.finds();
+  double last = 0.0;
+  for (const auto& t : beacons.targets()) {
+    r.outcome.push_back({t.id, t.found, t.found_by, t.found_at_s, t.found_at_step, t.finds});
+    if (t.found) last = std::max(last, t.found_at_s);
+  }
+  if (r.revisitable) {  // it ran to its limit; found means found at least once
+    r.all_found = std::all_of(r.outcome.begin(), r.outcome.end(), [](const TargetOutcome& t) { return t.finds > 0; });
+    r.search_time_s = r.sim_time_s;
+    return;
+  }
+  r.all_found = beacons.all_found();
+  r.search_time_s = r.all_found ? last : r.sim_time_s;
 }
 
 }  // namespace levyswarm::sim

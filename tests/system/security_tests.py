@@ -468,7 +468,8 @@ def test_killed_beacon_restores_targets(r):
             lines = f.read().splitlines()
         known = {}
         for line in lines[2:]:
-            tid, by, at_s, _ = line.split()
+            tid, by, at_s, _, now, finds = line.split()
+            check(now == "1" and finds == "1", f"state file: a found target's line {line!r}")
             known[int(tid)] = (int(by), float(at_s))
         check(len(known) >= 2, f"state file: {lines}")
         time.sleep(1.0)

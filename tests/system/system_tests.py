@@ -220,6 +220,9 @@ def test_actuation_delay_keeps_the_equality(r):
     trials = [(PAPER, seed, d, 60, []) for d in (0, 1, 3) for seed in (1, 2)]
     trials += [(PAPER, 4, 2, 40, ["--robots", "12", "--control-period", "2"]),
                (UNDERWATER, 1, 3, 60, [])]
+    # Revisitable targets: the beacon re-arms them at the steps the embedded lockstep does.
+    regrow = ["--set", "sensors.targets.regrow_s=30"]
+    trials += [(PAPER, 1, 0, 240, regrow), (PAPER, 2, 3, 240, regrow)]
     for scenario, seed, d, max_time, extra in trials:
         common = [scenario, "--seed", str(seed), "--max-time", str(max_time), "-q",
                   "--set", f"lockstep.actuation_delay_steps={d}", *extra]
@@ -231,6 +234,9 @@ def test_actuation_delay_keeps_the_equality(r):
         check(comparable(emb) == comparable(dist), f"{where}: distributed differs from embedded:\n{emb}\n{dist}")
         check(dist["complete"] is True and dist["held_commands"] == 0, f"{where}: held or incomplete: {dist}")
         check(dist.get("actuation_delay_steps", 0) == d, f"{where}: the result does not say d: {dist}")
+        if extra == regrow:
+            check(dist["revisit"]["finds"] > dist["targets"],
+                  f"{where}: no target was found twice, the regrowth untested: {dist['revisit']}")
         if scenario == PAPER and not extra:
             check(dist["claims_accepted"] > 0, f"{where}: no claim was judged, the beacon's rule untested")
             hashes.setdefault(seed, set()).add(dist["hash"])

@@ -240,10 +240,11 @@ world::BeaconSet beacons_from(const world::Scenario& sc, const levyswarm_msgs::m
     t.found_by = s.found_by();
     t.found_at_s = s.found_at();
     t.found_at_step = s.found_at_step();
+    t.finds = s.finds();
   }
   accepted = m.claims_accepted();
   rejected = m.claims_rejected();
-  return world::BeaconSet(targets, base.claim_distance());
+  return world::BeaconSet(targets, base.claim_distance(), base.regrow_steps());
 }
 
 levyswarm_msgs::msg::Obstacle obstacle_msg(const world::Obstacle& o) {

@@ -440,8 +440,9 @@ BeaconSet make_beacons(const Scenario& scenario) {
     targets.push_back(t);
   }
   // Targets on the floor are reached across it; in the water, at their depth too.
-  return BeaconSet(targets, scenario.config.underwater.enabled ? ClaimDistance::kSpatial
-                                                               : ClaimDistance::kHorizontal);
+  return BeaconSet(targets,
+                   scenario.config.underwater.enabled ? ClaimDistance::kSpatial : ClaimDistance::kHorizontal,
+                   regrow_steps(scenario.config));
 }
 
 }  // namespace levyswarm::world

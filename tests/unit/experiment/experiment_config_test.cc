@@ -272,6 +272,14 @@ TEST(ExperimentConfig, StrategySettingsGiveOneStrategyAScenarioOfItsOwn) {
   EXPECT_TRUE(has_derived_scenario(one, one.conditions[0], "levy"));
 }
 
+TEST(ExperimentConfig, TargetsThatRegrowMakeTheMeasureFindsPerHour) {
+  EXPECT_FALSE(parse_experiment(sweep(""), kDir / "sweep.yaml").revisitable);
+  const ExperimentSpec s =
+      parse_experiment(sweep("factors:\n  sensors.targets.regrow_s: [60, 600]\n"), kDir / "sweep.yaml");
+  EXPECT_TRUE(s.revisitable);
+  EXPECT_TRUE(load_experiment(kDir / "revisit.yaml").revisitable);
+}
+
 TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
   const std::pair<std::string, std::vector<std::string>> cases[] = {
       // line 6 is the first line after sweep()'s five
@@ -311,6 +319,13 @@ TEST(ExperimentConfig, ABadFactorIsOneLineAtItsValue) {
       {"factors:\n  controller.steps.alpha: [1, 1.5]\nstrategy_settings:\n  levy: {controller.steps: {alpha: 2}}\n",
        {"sweep.yaml:9: strategy_settings.levy.controller.steps: overlaps factors.controller.steps.alpha"}},
       {"strategy_settings:\n  levy: 5\n", {"sweep.yaml:7: strategy_settings.levy: expected a mapping"}},
+      // One measure per experiment: targets that regrow in some conditions only, or strategies.
+      {"factors:\n  sensors.targets.regrow_s: [0, 60]\n",
+       {"sweep.yaml:6: factors: sensors.targets.regrow_s:", "finds per hour", "not both"}},
+      {"strategy_settings:\n  levy: {sensors.targets.regrow_s: 60}\n",
+       {"sweep.yaml:6: strategy_settings: sensors.targets.regrow_s:", "the measure must be one"}},
+      {"factors:\n  sensors.targets.regrow_s: [0.001]\n",
+       {"sweep.yaml:7: factors.sensors.targets.regrow_s:", "dt_s"}},
   };
   for (const auto& [lines, parts] : cases) {
     std::string msg;

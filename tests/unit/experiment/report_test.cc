@@ -64,6 +64,50 @@ TEST(Report, CensoredTrialsAreCountedAtTheirLimitAndShown) {
   fs::remove_all(dir);
 }
 
+// Targets that regrow (measure finds_per_hour): levy+apf finds more than fixed in every one of
+// 6 seeds; every trial "censored" by all_found false, which a rate must ignore.
+TEST(Report, FindsPerHourAreComparedHigherIsBetterAndNeverCensored) {
+  const fs::path dir = fs::temp_directory_path() / ("report_rate_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "trials");
+  write(dir / "experiment.json", R"({"name":"r","description":"d","kind":"swarm","trials":6,
+    "first_seed":1,"x":"targets","strategies":["levy+apf","fixed"],"max_time_s":1800,
+    "measure":"finds_per_hour","analysis":{"declared":true,"alpha":0.05,"equivalence_margin":0.15},
+    "conditions":[{"id":"r2-t1","factors":{"robots":2,"targets":1}}]})");
+  const double lp[] = {60, 62, 70, 58, 66, 64};
+  const double fl[] = {40, 44, 50, 30, 46, 42};
+  for (int i = 0; i < 6; ++i)
+    for (const char* s : {"levy+apf", "fixed"}) {
+      const double v = std::string(s) == "fixed" ? fl[i] : lp[i];
+      nlohmann::json j = {{"experiment", "r"}, {"condition", "r2-t1"}, {"strategy", s}, {"seed", i + 1},
+                          {"censored", false},
+                          {"run", {{"all_found", false}, {"search_time_s", 1800}, {"revisit", {{"finds", v / 2},
+                                                                                            {"finds_per_hour", v}}}}}};
+      write(dir / "trials" / ("r2-t1-" + std::string(s) + "-s" + std::to_string(i + 1) + ".json"), j.dump());
+    }
+  const auto s = nlohmann::json::parse(summarize_dir(dir));
+  EXPECT_EQ(s["value"], "finds_per_hour");
+  const auto& g = s["conditions"][0]["groups"]["fixed"];
+  EXPECT_DOUBLE_EQ(g["mean"].get<double>(), 42.0);
+  EXPECT_EQ(g["censored"], 0);
+  EXPECT_FALSE(g.contains("rmst_s")) << "no survival statistics of a rate";
+  const auto& t = s["conditions"][0]["tests"][0];
+  EXPECT_EQ(t["test"], "paired-mean-permutation");
+  EXPECT_DOUBLE_EQ(t["difference"].get<double>(), 63.333333333333336 - 42.0);
+  EXPECT_EQ(t["a_higher_in"], 6);
+  EXPECT_NEAR(t["p"].get<double>(), 2.0 / 64.0, 1e-12);  // only all + and all - reach the sum
+  EXPECT_GT(t["difference_ci"][0].get<double>(), 0.0);
+  EXPECT_NEAR(t["equivalence"]["margin"].get<double>(), 0.15 * 42.0, 1e-9);
+  EXPECT_EQ(t["verdict"], "L+P finds more (Holm p = 0.031)");
+  EXPECT_FALSE(t.contains("logrank_p"));
+  const std::string md = markdown_report(summarize_dir(dir));
+  EXPECT_NE(md.find("mean A - B [95% CI] (finds/h)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| r2-t1 | levy+apf | fixed | paired mean, exact | 6 | 6/6 | 21.3 ["), std::string::npos) << md;
+  EXPECT_EQ(md.find("KM median"), std::string::npos) << md;
+  EXPECT_NE(md.find("% of B's mean"), std::string::npos) << md;
+  fs::remove_all(dir);
+}
+
 TEST(Report, TheMeansIntervalIsCutAtZeroAndSaysSo) {
   const fs::path dir = make_dir();
   const auto s = nlohmann::json::parse(summarize_dir(dir));

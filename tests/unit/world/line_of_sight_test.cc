@@ -308,6 +308,35 @@ TEST(Pheromone, RadiusFormula) {
   EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
+// --- Revisitable targets ----------------------------------------------------------------------
+
+TEST(Regrowth, ARegrownTargetIsSensedAsUnfoundAndItsPheromoneStops) {
+  // Robot 0 2 m from the target, robot 1 on it; regrowth 1 s = 31.25 steps of 32 ms: 31.
+  ScenarioConfig c = crafted({{5, 10, 0}, {7, 10.5, 0}}, {}, {{7, 10, 0}});
+  c.targets.regrow_s = 1.0;
+  EXPECT_EQ(regrow_steps(c), 31u);
+  const Scenario sc = build_scenario(c, 1);
+  BeaconSet beacons = make_beacons(sc);
+  EXPECT_EQ(beacons.regrow_steps(), 31u);
+  ASSERT_EQ(beacons.claim(1, 0, 7, 10.5, 0.0, 0, 0.0, 1.0), ClaimResult::kAccepted);
+  EXPECT_EQ(beacon_ids(read_all(c, &beacons, 0.5)[0], true).size(), 1u);  // its pheromone
+  beacons.rearm(31);
+  const auto frames = read_all(c, &beacons, 0.992);
+  EXPECT_EQ(beacon_ids(frames[0], true).size(), 0u);   // no pheromone
+  EXPECT_EQ(beacon_ids(frames[1], false).size(), 1u);  // robot 1 detects it again
+}
+
+TEST(Regrowth, ARegrowthShorterThanAStepIsRefused) {
+  ScenarioConfig c;
+  c.targets.regrow_s = 0.01;  // dt 32 ms
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.targets.regrow_s = -1.0;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.targets.regrow_s = 0.0;
+  EXPECT_EQ(regrow_steps(c), 0u);
+  EXPECT_NO_THROW(c.validate());
+}
+
 // --- Underwater -------------------------------------------------------------------------------
 
 ScenarioConfig wet(std::vector<Pose2> robots, std::vector<Obstacle> rocks,

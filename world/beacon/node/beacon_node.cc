@@ -47,8 +47,9 @@ struct PendingClaim {
   int32_t target;
 };
 
-// The persisted state: what was judged up to closed_step. Text, one target per line.
-constexpr const char* kStateMagic = "levyswarm-beacon-state-1";
+// The persisted state: what was judged up to closed_step. Text, one line per target found at
+// least once: id, last finder, its time and step, found now (0: re-armed), finds.
+constexpr const char* kStateMagic = "levyswarm-beacon-state-2";
 
 class Service {
  public:
@@ -82,17 +83,20 @@ class Service {
       int32_t id = -1, by = -1;
       double at_s = 0;
       uint64_t at_step = 0;
-      in >> id >> by >> at_s >> at_step;
-      if (!in || id < 0 || id >= static_cast<int32_t>(targets.size()))
+      int now = 0;
+      uint32_t finds = 0;
+      in >> id >> by >> at_s >> at_step >> now >> finds;
+      if (!in || id < 0 || id >= static_cast<int32_t>(targets.size()) || finds == 0)
         throw std::runtime_error("state file " + state_file_ + " is damaged (target line " +
                                  std::to_string(i + 1) + ")");
-      targets[id].found = true;
+      targets[id].found = now != 0;
       targets[id].found_by = by;
       targets[id].found_at_s = at_s;
       targets[id].found_at_step = at_step;
+      targets[id].finds = finds;
     }
     if (!in) throw std::runtime_error("state file " + state_file_ + " is damaged");
-    beacons_ = world::BeaconSet(targets, beacons_.claim_distance());
+    beacons_ = world::BeaconSet(targets, beacons_.claim_distance(), beacons_.regrow_steps());
     stats_ = st;
     stats_.restored = true;
     stats_.restored_found = beacons_.found_count();
@@ -154,6 +158,7 @@ class Service {
       s.found_at(t.found_at_s);
       s.found_at_step(t.found_at_step);
       s.repel_radius(t.repel_radius_m);
+      s.finds(t.finds);
       m.targets().push_back(s);
     }
     states_.write(m);
@@ -281,6 +286,9 @@ class Service {
         stats_.late += it->second.size();
         it = pending_.erase(it);
       }
+      // Revisitable targets regrow at this step before its claims are judged, as in the
+      // embedded lockstep (sim::Lockstep::step).
+      if (beacons_.rearm(next) > 0) judged = true;
       auto claims = pending_.find(next);
       if (claims != pending_.end()) {
         auto& list = claims->second;
@@ -318,11 +326,19 @@ class Service {
     std::ostringstream out;
     out << kStateMagic << ' ' << std::hex << run_hash_ << std::dec << '\n'
         << closed_step_ << ' ' << stats_.claims << ' ' << stats_.accepted << ' ' << stats_.rejected
-        << ' ' << stats_.late << ' ' << beacons_.found_count() << '\n';
+        << ' ' << stats_.late << ' ' << ever_found() << '\n';
     out.precision(17);
     for (const auto& t : beacons_.targets())
-      if (t.found) out << t.id << ' ' << t.found_by << ' ' << t.found_at_s << ' ' << t.found_at_step << '\n';
+      if (t.finds > 0)
+        out << t.id << ' ' << t.found_by << ' ' << t.found_at_s << ' ' << t.found_at_step << ' ' << t.found
+            << ' ' << t.finds << '\n';
     sim::write_file_atomically(state_file_, out.str());
+  }
+
+  std::size_t ever_found() const {
+    std::size_t n = 0;
+    for (const auto& t : beacons_.targets()) n += t.finds > 0;
+    return n;
   }
 
   const world::Scenario& sc_;

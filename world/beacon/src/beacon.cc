@@ -6,8 +6,8 @@
 
 namespace levyswarm::world {
 
-BeaconSet::BeaconSet(const std::vector<Target>& targets, ClaimDistance distance)
-    : targets_(targets), distance_(distance) {
+BeaconSet::BeaconSet(const std::vector<Target>& targets, ClaimDistance distance, uint64_t regrow_steps)
+    : targets_(targets), distance_(distance), regrow_steps_(regrow_steps) {
   for (size_t i = 0; i < targets_.size(); ++i) {
     Target& t = targets_[i];
     if (t.id != static_cast<int32_t>(i)) {
@@ -15,7 +15,21 @@ BeaconSet::BeaconSet(const std::vector<Target>& targets, ClaimDistance distance)
                                   std::to_string(t.id) + "; ids must be 0..n-1 in order");
     }
     if (t.found) ++found_count_;
+    if (t.found && t.finds == 0) t.finds = 1;
+    finds_ += t.finds;
   }
+}
+
+int BeaconSet::rearm(uint64_t step) {
+  if (regrow_steps_ == 0) return 0;
+  int rearmed = 0;
+  for (Target& t : targets_) {
+    if (!t.found || step < t.found_at_step || step - t.found_at_step < regrow_steps_) continue;
+    t.found = false;
+    --found_count_;
+    ++rearmed;
+  }
+  return rearmed;
 }
 
 ClaimResult BeaconSet::claim(int32_t robot_id, int32_t target_id, double robot_x_m,
@@ -43,6 +57,8 @@ ClaimResult BeaconSet::claim(int32_t robot_id, int32_t target_id, double robot_x
   t.found_by = robot_id;
   t.found_at_s = time_s;
   t.found_at_step = step;
+  ++t.finds;
+  ++finds_;
   ++found_count_;
   ++counters_.accepted;
   return ClaimResult::kAccepted;
@@ -58,6 +74,7 @@ uint64_t beacon_hash(const BeaconSet& beacons) {
     mix(static_cast<uint64_t>(t.found));
     mix(static_cast<uint64_t>(static_cast<uint32_t>(t.found_by)));
     mix(t.found_at_step);
+    if (beacons.regrow_steps() > 0) mix(t.finds);  // only there: every other hash is unchanged
   }
   return h;
 }

@@ -1,5 +1,6 @@
 #include "levyswarm/world/scenario_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -166,6 +167,8 @@ void ScenarioConfig::validate() const {
           "targets.pheromone_radius_m", targets.pheromone_radius_m, "must be in [0, 10000]");
   require(targets.pheromone_half_life_s >= 0.0 && std::isfinite(targets.pheromone_half_life_s),
           "targets.pheromone_half_life_s", targets.pheromone_half_life_s, "must be >= 0");
+  require(targets.regrow_s == 0.0 || (targets.regrow_s >= dt_s && targets.regrow_s <= 1e9),
+          "targets.regrow_s", targets.regrow_s, "must be 0 (targets do not regrow) or in [dt_s, 1e9]");
 
   require(robot_count >= 1 && robot_count <= 1000000, "robot_count", robot_count,
           "must be in [1, 1000000]");
@@ -256,6 +259,11 @@ VehicleConfig bluerov2_heavy() {
   v.quadratic_damping = {141.0, 217.0, 190.0, 1.19, 0.47, 1.5};
   v.thrusters = {80.0, 80.0, 20.0, 0.1, 4.0};
   return v;
+}
+
+uint64_t regrow_steps(const ScenarioConfig& config) {
+  if (!(config.targets.regrow_s > 0.0)) return 0;
+  return static_cast<uint64_t>(std::max(1.0, std::round(config.targets.regrow_s / config.dt_s)));
 }
 
 }  // namespace levyswarm::world

@@ -71,6 +71,17 @@ struct UnpairedRmst {
 UnpairedRmst unpaired_rmst(const Arm& a, const Arm& b, double tau, const ResampleSpec& spec,
                            const std::string& name);
 
+/// The paired difference of the means of a measure observed in every trial (finds per hour
+/// where targets regrow): paired_rmst with nothing censored and tau beyond every value, so its
+/// RMSTs are the arms' means, its interval the paired bootstrap of the mean pair difference and
+/// its p the sign-flip permutation's. Throws std::invalid_argument (sizes, a negative or
+/// non-finite value).
+PairedRmst paired_mean(const std::vector<double>& a, const std::vector<double>& b, const ResampleSpec& spec,
+                       const std::string& name);
+/// The unpaired difference of means, as unpaired_rmst with nothing censored.
+UnpairedRmst unpaired_mean(const std::vector<double>& a, const std::vector<double>& b, const ResampleSpec& spec,
+                           const std::string& name);
+
 /// Schuirmann's two one-sided paired t tests of H0: |mean difference| >= margin.
 struct Equivalence {
   bool tested = false;      ///< false: not enough information (see why_not); p = 1
@@ -91,9 +102,11 @@ std::vector<double> holm_adjust(const std::vector<double>& p);
 
 /// The verdict of one comparison from its Holm-adjusted p-values at family-wise level alpha:
 /// "<faster> faster (Holm p = P)" (or "Holm p < 0.001") if the difference is significant, else "equivalent within
-/// +/- M s" if the equivalence is, else "inconclusive". `faster` names the faster arm.
+/// +/- M s" if the equivalence is, else "inconclusive". `faster` names the better arm; `better`
+/// and `unit` are the words of another measure (e.g. "finds more", "finds/h").
 std::string verdict(const std::string& faster, double holm_p, bool equivalence_tested,
-                    double holm_p_equivalence, double margin_s, double alpha);
+                    double holm_p_equivalence, double margin_s, double alpha,
+                    const std::string& better = "faster", const std::string& unit = "s");
 
 /// p as the verdicts and tables print it: 2 significant digits, "<0.001" below 0.001.
 std::string p_text(double p);

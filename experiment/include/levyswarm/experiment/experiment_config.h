@@ -82,6 +82,9 @@ struct ExperimentSpec {
   /// tuned parameter), after the condition's; a trial of that strategy runs a scenario of its
   /// own. Keyed by strategy name, each in the file's order.
   std::map<std::string, std::vector<FactorSetting>> strategy_settings;
+  /// The scenario's targets regrow (sensors.targets.regrow_s > 0, in every condition): a trial
+  /// runs to max_time_s and its measure is finds per hour, not the search time.
+  bool revisitable = false;
 
   // Theory experiments: every param except mu and lambda/r_v, which the conditions set.
   TheoryParams theory;

@@ -34,14 +34,18 @@ class Lockstep {
   /// The trial's scenario at step 0 and its beacons; trial must outlive this.
   explicit Lockstep(const Trial& trial);
 
-  /// True when every target is found or the time limit is reached: no step is left.
-  bool finished() const { return beacons_.all_found() || state_.step >= max_steps_; }
+  /// True when every target is found (unless targets regrow: then a trial runs to its limit) or
+  /// the time limit is reached: no step is left.
+  bool finished() const {
+    return (beacons_.regrow_steps() == 0 && beacons_.all_found()) || state_.step >= max_steps_;
+  }
 
   /// True when the next step is a control step (sensors read, commands given).
   bool at_control_step() const { return is_control_step(state_.step, trial_.control_period_steps); }
 
-  /// One physics step: at a control step every body senses the current state and decide
-  /// answers; then the physics moves by dt with the latest commands.
+  /// One physics step: at a control step the targets due to regrow are re-armed, every body
+  /// senses the current state and decide answers; then the physics moves by dt with the latest
+  /// commands.
   void step(const Decide& decide);
 
   /// Control steps from a frame to the step its answer acts at (d).

@@ -21,6 +21,7 @@ struct TargetOutcome {
   int32_t found_by = -1;     ///< robot id, -1 if not found
   double found_at_s = -1.0;  ///< simulated time, in seconds, -1 if not found
   uint64_t found_at_step = 0;
+  uint32_t finds = 0;        ///< accepted claims (more than 1 only where targets regrow)
 };
 
 /// What a trial gives; printed as the run's JSON line.
@@ -49,8 +50,13 @@ struct RunResult {
   /// lockstep.actuation_delay_steps (control steps); written only when not 0.
   int actuation_delay_steps = 0;
   bool interrupted = false;  ///< stopped by SIGINT/SIGTERM before its end: not a result
+  /// Every target found (where targets regrow: every target found at least once).
   bool all_found = false;
-  double search_time_s = 0;  ///< time of the last find, or the time limit if not all found
+  /// Time of the last find, or the time limit if not all found; where targets regrow, the run's
+  /// length (it runs to its limit: its measure is finds per hour).
+  double search_time_s = 0;
+  bool revisitable = false;  ///< targets regrow (sensors.targets.regrow_s > 0)
+  uint64_t finds = 0;        ///< accepted claims over the run, every re-find included
   double sim_time_s = 0;     ///< simulated time at the end, in seconds
   uint64_t steps = 0;
   double wall_time_s = 0;    ///< wall-clock duration of the step loop (reporting only)

@@ -18,6 +18,8 @@ struct Target {
   double found_at_s = -1.0;     ///< simulated time of the accepted claim, in seconds
   uint64_t found_at_step = 0;   ///< step of the accepted claim
   double repel_radius_m = 3.0;  ///< pheromone radius, in metres
+  /// Accepted claims of this target: 0 or 1, unless it regrows (BeaconSet's regrow_steps).
+  uint32_t finds = 0;
 };
 
 /// What happened to a claim.
@@ -48,18 +50,31 @@ class BeaconSet {
   /// No targets.
   BeaconSet() = default;
   /// Targets at the given positions (x, y, z in metres), ids by index, each with
-  /// repel_radius_m; their claims judged by `distance`.
-  BeaconSet(const std::vector<Target>& targets, ClaimDistance distance);
+  /// repel_radius_m; their claims judged by `distance`. regrow_steps > 0: revisitable targets
+  /// (rearm()); 0: a target is found once and for all. A found target counts at least one find.
+  BeaconSet(const std::vector<Target>& targets, ClaimDistance distance, uint64_t regrow_steps = 0);
+
+  /// Revisitable targets: every found target whose accepted claim is regrow_steps or more steps
+  /// before `step` is unfound again (findable, its pheromone off); its last find (found_by,
+  /// found_at_*) and its count of finds are kept. Call it at each control step before the
+  /// beacons are sensed or claimed. Returns how many targets it re-armed; none when
+  /// regrow_steps is 0.
+  int rearm(uint64_t step);
 
   /// A claim by robot_id on target_id with the robot at (robot_x_m, robot_y_m, robot_z_m) in
   /// ground truth. Accepted only if its claim_distance() to the target is <= sensing_range_m;
-  /// the first accepted claim wins; later ones are kAlreadyFound. Rejections are counted.
+  /// the first accepted claim wins; later ones are kAlreadyFound until the target is re-armed.
+  /// Rejections are counted.
   ClaimResult claim(int32_t robot_id, int32_t target_id, double robot_x_m, double robot_y_m,
                     double robot_z_m, uint64_t step, double time_s, double sensing_range_m);
 
   const std::vector<Target>& targets() const { return targets_; }
   const ClaimCounters& counters() const { return counters_; }
+  /// Targets found now (a re-armed one is not).
   int found_count() const { return found_count_; }
+  /// Accepted claims over the run, re-finds of revisitable targets included.
+  uint64_t finds() const { return finds_; }
+  uint64_t regrow_steps() const { return regrow_steps_; }
   bool all_found() const { return found_count_ == static_cast<int>(targets_.size()); }
   /// The rule the set was made with (a set rebuilt from reported states keeps it).
   ClaimDistance claim_distance() const { return distance_; }
@@ -69,9 +84,12 @@ class BeaconSet {
   ClaimDistance distance_ = ClaimDistance::kHorizontal;
   ClaimCounters counters_;
   int found_count_ = 0;
+  uint64_t finds_ = 0;
+  uint64_t regrow_steps_ = 0;
 };
 
-/// Hash of every target's found state (found, found_by, found_at_step).
+/// Hash of every target's found state (found, found_by, found_at_step; and its finds where
+/// targets regrow).
 uint64_t beacon_hash(const BeaconSet& beacons);
 
 }  // namespace levyswarm::world

@@ -101,6 +101,10 @@ struct TargetSensorConfig {
   /// The pheromone's radius halves every half-life after the target is found:
   /// r(t) = pheromone_radius_m * 2^(-(t - found_at) / half_life), in seconds (0: never fades).
   double pheromone_half_life_s = 0.0;
+  /// Revisitable targets (Viswanathan's non-destructive search): a found target is findable
+  /// again regrow_s after its accepted claim, its pheromone off; every find counts and a trial
+  /// runs to max_time_s. In seconds, rounded to physics steps; 0: found once and for all.
+  double regrow_s = 0.0;
 };
 
 /// A robot's pose in the plane.
@@ -188,5 +192,8 @@ struct ScenarioConfig {
   /// Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
 };
+
+/// targets.regrow_s in physics steps (rounded to the nearest; 0: targets do not regrow).
+uint64_t regrow_steps(const ScenarioConfig& config);
 
 }  // namespace levyswarm::world

@@ -1,7 +1,11 @@
 // levyswarm-agent: one robot's brain (or several, with --ids) on the bus.
 
+#include <sys/resource.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -52,7 +56,16 @@ int main(int argc, char** argv) {
   app.add_option("--counters", counters_file,
                  "at the end, write each hosted robot's controller counters and time in each "
                  "mode to this JSON file (atomically; levyswarm run merges them into its result)");
+  int nice = 0;
+  app.add_option("--nice", nice,
+                 "lower this process's CPU priority by N (0-19) before any of its threads start: "
+                 "hundreds of agents then leave the world and the Discovery Server the CPU they "
+                 "need to discover them (levyswarm run --agent-nice N)")
+      ->check(CLI::Range(0, 19));
   if (const auto code = process::parse_command_line(app, argc, argv, "levyswarm-agent")) return *code;
+  // Threads inherit their creator's niceness: set here, before the bus or a brain starts one.
+  if (nice > 0 && ::setpriority(PRIO_PROCESS, 0, nice) != 0)
+    std::fprintf(stderr, "levyswarm-agent: cannot lower the CPU priority by %d: %s\n", nice, std::strerror(errno));
   const auto& stop = process::install_stop_signals();
   std::string who = id >= 0 ? "robot " + std::to_string(id) : "robots " + ids;
   return process::run_main("levyswarm-agent[" + who + "]", [&]() -> int {

@@ -541,6 +541,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
       else flags = {"--ids", std::to_string(first) + "-" + std::to_string(last)};
       if (!o.verbose_agents) flags.push_back("-q");
       flags.insert(flags.end(), {"--step-deadline", number_arg(o.step_deadline_s)});
+      if (o.agent_nice > 0) flags.insert(flags.end(), {"--nice", std::to_string(o.agent_nice)});
       if (counters_dir) {
         counter_files.push_back(std::string(counters_dir) + "/agent-" + std::to_string(first) + ".json");
         flags.insert(flags.end(), {"--counters", counter_files.back()});

@@ -29,6 +29,11 @@ struct LaunchOptions {
   /// starve the server of CPU and discovery collapses (bench/RESULTS.md).
   int start_wave = 25;
   double start_wave_timeout_s = 10.0;  ///< the longest wait for one wave, in seconds
+  /// Niceness of the agent processes (levyswarm-agent --nice, 0-19; 0: the launcher's own).
+  /// Hundreds of agents at the world's priority take CPU that its discovery and the Discovery
+  /// Server's need; lowering theirs moved where 300 processes stall, and did not make 400 or 500
+  /// start (bench/RESULTS.md, "Issue 23 item 6"), so it is not the default.
+  int agent_nice = 0;
   std::string trajectory_file;     ///< handed to the world process
   std::string scene_file;          ///< handed to the world process (--scene): the picture's scene
   int observers = 0;               ///< world: recorders/views to wait for before the first step

@@ -52,6 +52,11 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
                   "distributed: robots hosted by one agent process (1 = one process per robot)")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  sub->add_option("--agent-nice", l.agent_nice,
+                  "distributed: lower the agent processes' CPU priority by N (0-19) so that the world and the "
+                  "Discovery Server keep the CPU while hundreds of agents start (bench/RESULTS.md)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
   sub->add_option("--discovery-timeout", l.discovery_timeout_s,
                   "distributed: seconds the discovery barrier waits without any process newly matched "
                   "(with --security, default 20)")

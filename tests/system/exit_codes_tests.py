@@ -56,6 +56,12 @@ def test_usage_errors_exit_2(r):
     expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--id", "99", "--domain", d], "agent --id 99",
                  "robot 99")
     expect_usage(r, [r.exe("levyswarm"), "frobnicate"], "unknown subcommand", "frobnicate")
+    # A niceness out of 0-19, in the launcher and in the agent.
+    expect_usage(r, [r.exe("levyswarm"), "run", PAPER, "--domain", d, "--agent-nice", "20"], "run --agent-nice 20",
+                 "--agent-nice")
+    expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--id", "0", "--domain", d, "--nice", "-1"], "agent --nice -1",
+                 "--nice")
+    n += 2
     # Output files named with the wrong kind: refused as the flags are read, before anything runs.
     for args, what in ((["run", PAPER, "--embedded", "--picture", "x.jpg"], "x.jpg"),
                        (["run", PAPER, "--domain", d, "--record", "x.txt"], "x.txt"),

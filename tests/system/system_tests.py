@@ -290,9 +290,22 @@ def test_discovery_barrier_waits_while_robots_join(r):
     return 1
 
 
+def niceness_of_threads(pid):
+    """The niceness of every thread of pid (field 19 of /proc/PID/task/TID/stat)."""
+    out = set()
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{tid}/stat") as f:
+                out.add(int(f.read().rsplit(")", 1)[1].split()[16]))
+        except (OSError, IndexError, ValueError):
+            pass
+    return out
+
+
 def test_interrupt_stops_everything(r):
-    """Ctrl-C of a distributed run stops every child and leaves nothing behind."""
-    p = subprocess.Popen([r.exe("levyswarm"), "run", PAPER, "--domain", str(r.domain), "-q"],
+    """Ctrl-C of a distributed run stops every child and leaves nothing behind. The run's
+    --agent-nice reaches every thread of every agent, and no other process."""
+    p = subprocess.Popen([r.exe("levyswarm"), "run", PAPER, "--domain", str(r.domain), "-q", "--agent-nice", "7"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     r.started.append(p)
     deadline = time.monotonic() + 30
@@ -300,6 +313,12 @@ def test_interrupt_stops_everything(r):
         time.sleep(0.1)
     check(len(our_processes(f"--domain {r.domain}")) >= 12, "the run did not start its processes")
     time.sleep(1.0)
+    agents = [q for q in our_processes(f"--domain {r.domain}") if "levyswarm-agent" in " ".join(argv_of(q)[:1])]
+    check(len(agents) == 10, f"{len(agents)} agents, expected 10")
+    for q in agents:
+        check(niceness_of_threads(q) == {7}, f"agent {q}: thread niceness {niceness_of_threads(q)}, expected 7")
+    world = [q for q in our_processes(f"--domain {r.domain}") if "levyswarm-world" in " ".join(argv_of(q)[:1])]
+    check(world and niceness_of_threads(world[0]) == {0}, "the world's priority was lowered too")
     p.send_signal(signal.SIGINT)
     try:
         p.communicate(timeout=30)

@@ -99,12 +99,15 @@ std::string read_text(const fs::path& p) {
   return *text;
 }
 
-std::string seconds(const Json& v) {
+// A number as format prints it; "n.r." (not reached) where there is none.
+std::string number_text(const Json& v, const char* format) {
   if (!v.is_number()) return "n.r.";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f", v.get<double>());
+  std::snprintf(buf, sizeof buf, format, v.get<double>());
   return buf;
 }
+
+std::string seconds(const Json& v) { return number_text(v, "%.0f"); }
 
 std::string interval(const Json& ci) {
   if (!ci.is_array() || ci.size() != 2 || (ci[0].is_null() && ci[1].is_null())) return "[-]";
@@ -245,11 +248,7 @@ std::string swarm_block(const Json& s) {
       if (g.empty()) continue;
       if (rate) {
         row_start(c);
-        const auto tenth = [&g](const char* key) {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%.1f", g.value(key, 0.0));
-          return std::string(buf);
-        };
+        const auto tenth = [&g](const char* key) { return number_text(g.value(key, Json()), "%.1f"); };
         o << " " << strategy_label(st) << " | " << g.value("n", 0) << " | " << tenth("mean") << " [" << tenth("ci95_low")
           << ", " << tenth("ci95_high") << "] | " << tenth("median") << " | " << tenth("sd") << " |\n";
         continue;

@@ -447,6 +447,12 @@ LoadedTrials load_trials(const fs::path& dir, const Json& manifest, bool swarm) 
   return out;
 }
 
+std::vector<double> values_of(const std::vector<Trial>& trials) {
+  std::vector<double> v;
+  for (const auto& t : trials) v.push_back(t.value);
+  return v;
+}
+
 stats::Arm arm_of(const std::vector<Trial>& trials) {
   stats::Arm a;
   for (const auto& t : trials) {
@@ -522,10 +528,8 @@ Json rmst_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, b
     j["equivalence"] = equivalence_json(e, "margin_s", margin);
   } else {
     const stats::UnpairedRmst r = stats::unpaired_rmst(xa, xb, tau, an.resample, name);
-    std::vector<double> va;
-    std::vector<double> vb;
-    for (const auto& t : a) va.push_back(t.value);
-    for (const auto& t : b) vb.push_back(t.value);
+    const std::vector<double> va = values_of(a);
+    const std::vector<double> vb = values_of(b);
     j = test_json(stats::mann_whitney_u(va, vb));
     j["rmst_a_s"] = r.rmst_a;
     j["rmst_b_s"] = r.rmst_b;
@@ -544,10 +548,8 @@ Json rate_comparison(const std::vector<Trial>& a, const std::vector<Trial>& b, b
                      const Analysis& an, const std::string& name) {
   Json j;
   if (a.empty() || b.empty()) return no_comparison();
-  std::vector<double> va;
-  std::vector<double> vb;
-  for (const auto& t : a) va.push_back(t.value);
-  for (const auto& t : b) vb.push_back(t.value);
+  const std::vector<double> va = values_of(a);
+  const std::vector<double> vb = values_of(b);
   if (paired_design && same_seeds(a, b)) {
     const stats::PairedRmst r = stats::paired_mean(va, vb, an.resample, name);
     j["test"] = "paired-mean-permutation";
@@ -650,7 +652,8 @@ struct Totals {
 };
 
 Json condition_groups(const Groups& groups, const std::string& id, const std::vector<std::string>& strategies,
-                      const Json& manifest, bool swarm, Totals& totals) {
+                      const Json& manifest, bool swarm, const Analysis& an,
+                      Totals& totals) {
   Json jg;
   for (const auto& s : strategies) {
     std::vector<Trial> trials;
@@ -668,7 +671,7 @@ Json condition_groups(const Groups& groups, const std::string& id, const std::ve
     Json g = summary_json(stats::summarize(v, 0.95, 0.0));
     g["censored"] = censored;
     g["expected"] = manifest["trials"];
-    if (swarm && !analysis_of(manifest).rate) add_survival(g, trials, manifest["max_time_s"].get<double>());
+    if (swarm && !an.rate) add_survival(g, trials, manifest["max_time_s"].get<double>());
     jg[s.empty() ? "theory" : s] = g;
   }
   return jg;
@@ -909,7 +912,7 @@ std::string summarize_dir(const fs::path& dir) {
       const double ratio = factors["lambda_over_rv"];
       jc["mean_field_eta_lambda"] = mean_field_eta(factors["mu"], ratio, 1.0) * ratio;  // r_v = 1
     }
-    jc["groups"] = condition_groups(groups, id, strategies, manifest, swarm, totals);
+    jc["groups"] = condition_groups(groups, id, strategies, manifest, swarm, an, totals);
     jc["tests"] = strategy_tests(groups, manifest["name"], id, strategies, manifest, swarm, an);
     conditions.push_back(jc);
   }

@@ -12,6 +12,8 @@ set(LEVYSWARM_IDL
   levyswarm_msgs/msg/NeighbourReading
   levyswarm_msgs/msg/BeaconReading
   levyswarm_msgs/msg/Sensors
+  levyswarm_msgs/msg/SensorsBatch
+  levyswarm_msgs/msg/CommandBatch
   levyswarm_msgs/msg/Claim
   levyswarm_msgs/msg/ClaimAck
   levyswarm_msgs/msg/BeaconState

@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
     options.control_period_steps = run.control_period_steps;
     options.actuation_delay_steps = run.actuation_delay_steps;
     options.dt_ns = bus::step_stamp_ns(1, run.scenario.dt_s);
+    options.robots_per_topic = run.lockstep.robots_per_topic;
+    options.robots = run.scenario.robot_count;
+    agent_node::hosted_groups(options);  // a group hosted in part: refused before the bus starts
     // The brains' host outlives them: run_agents destroys them before it returns.
     python::BrainHost host(run.brain, config::controller_for(run),
                            {step_deadline_s, python::package_dir_beside_executable()});
@@ -105,6 +108,9 @@ int main(int argc, char** argv) {
     if (stats.rejected_frames)
       std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed sensor frames refused\n", who.c_str(),
                    static_cast<unsigned long long>(stats.rejected_frames));
+    if (stats.rejected_groups)
+      std::fprintf(stderr, "levyswarm-agent[%s]: %llu malformed group samples refused\n", who.c_str(),
+                   static_cast<unsigned long long>(stats.rejected_groups));
     return bus::kExitOk;
   });
 }

@@ -25,9 +25,11 @@
 #include "levyswarm/bus/topics.h"
 #include "levyswarm/codec/codec.h"
 #include "levyswarm_msgs/msg/ClaimAckPubSubTypes.h"
+#include "levyswarm_msgs/msg/CommandBatchPubSubTypes.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
 #include "levyswarm_msgs/msg/RobotStatePubSubTypes.h"
 #include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
+#include "levyswarm_msgs/msg/SensorsBatchPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
 
 namespace levyswarm::agent_node {
@@ -56,6 +58,7 @@ struct Brain {
   // best-effort reader drops a sample older than one it has from the same writer, so answers
   // to consecutive steps on one writer are lost where the link reorders them.
   std::vector<bus::Publisher<geometry_msgs::msg::TwistStampedPubSubType>> cmd;
+  int group = -1;  ///< with robots_per_topic > 1: its group's index in the node (commands go there)
   bus::Publisher<levyswarm_msgs::msg::RobotStatePubSubType> state_writer;  ///< rt/robot_<id>/state, for viewers
   int published_mode = -1;                  ///< the mode last written there; -1: none yet
   bool answered_any = false;
@@ -70,6 +73,14 @@ struct Brain {
   eprosima::fastrtps::rtps::GuidPrefix_t body;
 };
 
+// Robots whose frames and commands share topics (lockstep.robots_per_topic > 1). Commands given
+// while a sample is handled go out together, one sample per step in flight.
+struct Group {
+  bus::RobotGroup range;
+  std::vector<bus::Publisher<levyswarm_msgs::msg::CommandBatchPubSubType>> cmd;  // one per step in flight
+  std::vector<levyswarm_msgs::msg::CommandBatch> out;                            // not yet written, per slot
+};
+
 // The robots' brains. Each reader's own listener (bus::Participant::subscribe) takes its
 // samples, under mutex_; nothing else takes them (see bus::OnData).
 class Node {
@@ -81,6 +92,11 @@ class Node {
   bus::OtherRuns& others() { return others_; }
 
   // Before the brain's reader exists: its listener may run as soon as it does.
+  Group& add_group(std::unique_ptr<Group> g) {
+    std::lock_guard lock(mutex_);
+    groups_.push_back(std::move(g));
+    return *groups_.back();
+  }
   Brain& add(std::unique_ptr<Brain> b) {
     std::lock_guard lock(mutex_);
     by_id_[b->id] = b.get();
@@ -105,21 +121,29 @@ class Node {
         ++stats_.other_run;
         continue;
       }
-      // A malformed frame never reaches the controller: unanswered, the body is held still.
-      if (!bus::check_sensors(sensors_msg_)) {
-        ++stats_.rejected_frames;
+      take_checked(b, sensors_msg_, info);
+    }
+  }
+
+  // A group's sample: each frame as if on its robot's own topic, the answers in one sample.
+  void on_group_sensors(Group& g, dds::DataReader* r) {
+    std::lock_guard lock(mutex_);
+    dds::SampleInfo info;
+    while (r->take_next_sample(&batch_msg_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (others_.from_other_run(info)) {
+        ++stats_.other_run;
         continue;
       }
-      // The body is its participant: the world writes a robot's frames on several writers.
-      const auto body = info.sample_identity.writer_guid().guidPrefix;
-      if (body != b.body) {
-        b.body = body;
-        b.answered_any = false;
-        b.ahead.clear();
-        b.answers.clear();
+      if (!bus::check_group_ids(batch_msg_.robot_ids(), batch_msg_.frames().size(), g.range)) {
+        ++stats_.rejected_groups;
+        continue;
       }
-      take_frame(b, sensors_msg_);
+      for (std::size_t j = 0; j < batch_msg_.frames().size(); ++j)
+        if (auto it = by_id_.find(batch_msg_.robot_ids()[j]); it != by_id_.end())
+          take_checked(*it->second, batch_msg_.frames()[j], info);
     }
+    flush();
   }
 
   void on_acks(dds::DataReader* r) {
@@ -135,6 +159,7 @@ class Node {
               ans.pending = false;
             }
         });
+    flush();
   }
 
   void on_status(dds::DataReader* r) {
@@ -156,6 +181,7 @@ class Node {
           write(*b, a);
           a.pending = false;
         }
+    flush();
   }
 
   // Waits for the run's end, a new held command, or the next held command's timeout, at most
@@ -192,6 +218,23 @@ class Node {
   // (hw_bridge) in wall time, and its lost frames are never sent again.
   bool lockstep_frame(const levyswarm_msgs::msg::Sensors& m) const {
     return bus::stamp_ns(m.header().stamp()) == static_cast<int64_t>(m.step()) * dt_ns_;
+  }
+
+  void take_checked(Brain& b, const levyswarm_msgs::msg::Sensors& m, const dds::SampleInfo& info) {
+    // A malformed frame never reaches the controller: unanswered, the body is held still.
+    if (!bus::check_sensors(m)) {
+      ++stats_.rejected_frames;
+      return;
+    }
+    // The body is its participant: the world writes a robot's frames on several writers.
+    const auto body = info.sample_identity.writer_guid().guidPrefix;
+    if (body != b.body) {
+      b.body = body;
+      b.answered_any = false;
+      b.ahead.clear();
+      b.answers.clear();
+    }
+    take_frame(b, m);
   }
 
   // Answers frames in step order. A lockstep frame ahead of the next one to answer waits for
@@ -283,7 +326,26 @@ class Node {
   }
 
   void write(Brain& b, const Answer& a) {
-    b.cmd[static_cast<std::size_t>((a.step / period_) % b.cmd.size())].write(a.cmd);
+    if (b.group < 0) {
+      b.cmd[static_cast<std::size_t>((a.step / period_) % b.cmd.size())].write(a.cmd);
+      return;
+    }
+    Group& g = *groups_[static_cast<std::size_t>(b.group)];
+    auto& out = g.out[static_cast<std::size_t>((a.step / period_) % g.out.size())];
+    out.robot_ids().push_back(b.id);
+    out.commands().push_back(a.cmd);
+  }
+
+  // Writes the groups' commands given since the last flush (nothing without groups).
+  void flush() {
+    for (auto& g : groups_)
+      for (std::size_t w = 0; w < g->out.size(); ++w) {
+        auto& out = g->out[w];
+        if (out.robot_ids().empty()) continue;
+        g->cmd[w].write(out);
+        out.robot_ids().clear();
+        out.commands().clear();
+      }
   }
 
   // The controller's mode, for viewers and recorders: after the command (the world waits for
@@ -308,6 +370,7 @@ class Node {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::unique_ptr<Brain>> brains_;
+  std::vector<std::unique_ptr<Group>> groups_;
   std::unordered_map<int32_t, Brain*> by_id_;
   bus::Session* session_ = nullptr;
   bus::Publisher<levyswarm_msgs::msg::ClaimPubSubType> claims_;
@@ -316,11 +379,35 @@ class Node {
   std::string error_;
   AgentStats stats_;
   levyswarm_msgs::msg::Sensors sensors_msg_;
+  levyswarm_msgs::msg::SensorsBatch batch_msg_;
   agents::SensorFrame frame_;  // the decoded sample, under mutex_ (keeps its capacity)
   levyswarm_msgs::msg::RobotState state_msg_;
 };
 
 }  // namespace
+
+std::vector<bus::RobotGroup> hosted_groups(const AgentNodeOptions& o) {
+  if (o.robots_per_topic <= 1) return {};
+  std::vector<int32_t> ids = o.robot_ids;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<bus::RobotGroup> hosted;
+  std::size_t j = 0;
+  for (const bus::RobotGroup& g : bus::robot_groups(o.robots, o.robots_per_topic)) {
+    const std::size_t start = j;
+    while (j < ids.size() && ids[j] <= g.last) ++j;
+    if (j == start) continue;
+    if (j - start != static_cast<std::size_t>(g.last - g.first + 1))
+      throw std::invalid_argument("robots " + std::to_string(g.first) + "-" + std::to_string(g.last) +
+                                  " share their topics (lockstep.robots_per_topic = " +
+                                  std::to_string(o.robots_per_topic) + "): one agent process must host all of them");
+    hosted.push_back(g);
+  }
+  if (j != ids.size())
+    throw std::invalid_argument("robot " + std::to_string(ids[j]) + " does not exist: the run has " +
+                                std::to_string(o.robots) + " robots");
+  return hosted;
+}
 
 AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
                       const AgentNodeOptions& o, const std::atomic<bool>& stop) {
@@ -337,18 +424,35 @@ AgentStats run_agents(const agents::BrainFactory& brains, uint64_t run_hash,
       bus::kClaimAcksTopic, "events", [&node](dds::DataReader* r) { node.on_acks(r); }));
   readers.push_back(session.subscribe<levyswarm_msgs::msg::RunStatusPubSubType>(
       bus::kStatusTopic, "state", [&node](dds::DataReader* r) { node.on_status(r); }));
+  const int window = std::max(o.actuation_delay_steps, 0) + 1;
+  const std::vector<bus::RobotGroup> groups = hosted_groups(o);
   for (int32_t id : o.robot_ids) {
     auto b = std::make_unique<Brain>();
     b->id = id;
     b->frame_id = "robot_" + std::to_string(id);
     b->brain = brains(id, o.seed);
-    for (int w = 0; w <= std::max(o.actuation_delay_steps, 0); ++w)
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (groups[g].first <= id && id <= groups[g].last) b->group = static_cast<int>(g);
+    for (int w = 0; w < window && groups.empty(); ++w)
       b->cmd.push_back(session.publish<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(id), "lockstep"));
     b->state_writer = session.publish<levyswarm_msgs::msg::RobotStatePubSubType>(bus::robot_state_topic(id), "state");
     Brain& brain = node.add(std::move(b));
-    readers.push_back(session.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(
-        bus::sensors_topic(id), "lockstep",
-        [&node, &brain](dds::DataReader* r) { node.on_sensors(brain, r); }));
+    if (groups.empty())
+      readers.push_back(session.subscribe<levyswarm_msgs::msg::SensorsPubSubType>(
+          bus::sensors_topic(id), "lockstep",
+          [&node, &brain](dds::DataReader* r) { node.on_sensors(brain, r); }));
+  }
+  // A group's reader last: its listener may answer for any of the group's brains.
+  for (const bus::RobotGroup& range : groups) {
+    auto g = std::make_unique<Group>();
+    g->range = range;
+    g->out.resize(static_cast<std::size_t>(window));
+    for (int w = 0; w < window; ++w)
+      g->cmd.push_back(session.publish<levyswarm_msgs::msg::CommandBatchPubSubType>(bus::group_cmd_motion_topic(range), "lockstep"));
+    Group& group = node.add_group(std::move(g));
+    readers.push_back(session.subscribe<levyswarm_msgs::msg::SensorsBatchPubSubType>(
+        bus::group_sensors_topic(range), "lockstep",
+        [&node, &group](dds::DataReader* r) { node.on_group_sensors(group, r); }));
   }
   while (!node.wait_done(stop, o.claim_ack_timeout_s, std::chrono::milliseconds(200))) {
     if (stop) break;

@@ -13,6 +13,7 @@
 #include "levyswarm/agents/brain.h"
 #include "levyswarm/agents/controller.h"
 #include "levyswarm/bus/participant.h"
+#include "levyswarm/bus/topics.h"
 
 namespace levyswarm::agent_node {
 
@@ -33,12 +34,18 @@ struct AgentNodeOptions {
   int control_period_steps = 1;
   int actuation_delay_steps = 0;
   int64_t dt_ns = 0;
+  /// lockstep.robots_per_topic and the run's robot count: with K > 1 the hosted robots' frames
+  /// and commands travel per group (bus::robot_groups(robots, K)), and this process must host
+  /// whole groups.
+  int robots_per_topic = 1;
+  int robots = 0;
 };
 
 struct AgentStats {
   uint64_t frames = 0;            ///< sensor frames answered
   uint64_t duplicate_frames = 0;  ///< frames of a step already answered (its command repeated)
   uint64_t rejected_frames = 0;   ///< malformed frames (bus::check_sensors), never answered
+  uint64_t rejected_groups = 0;   ///< a group's samples whose ids do not pair with their frames
   uint64_t claims = 0;
   uint64_t ack_timeouts = 0;
   uint64_t superseded = 0;        ///< held commands dropped for a newer frame (real-time bodies)
@@ -55,6 +62,10 @@ struct AgentStats {
   };
   std::vector<Fault> faults;
 };
+
+/// The robot groups the options' robots fill (none when robots_per_topic is 1). Throws
+/// std::invalid_argument with one line when a group is hosted in part, or an id is past the run.
+std::vector<bus::RobotGroup> hosted_groups(const AgentNodeOptions& o);
 
 /// Serves until the world reports the run finished or failed, or stop is set. Throws
 /// std::runtime_error when the world runs another configuration (run_hash differs). A brain

@@ -1,6 +1,7 @@
 #include "levyswarm/bus/sample_check.h"
 
 #include <cmath>
+#include <vector>
 
 #include "levyswarm/bus/sim_time.h"
 
@@ -42,6 +43,16 @@ bool check_sensors(const levyswarm_msgs::msg::Sensors& m) {
       return false;
   // Clearances are "large" in 2D, but never NaN.
   return !std::isnan(m.clearance_below()) && !std::isnan(m.clearance_above());
+}
+
+bool check_group_ids(const std::vector<int32_t>& ids, std::size_t entries, const RobotGroup& g) {
+  if (ids.size() != entries || g.last < g.first) return false;
+  std::vector<bool> given(static_cast<std::size_t>(g.last - g.first) + 1, false);
+  for (int32_t id : ids) {
+    if (id < g.first || id > g.last || given[static_cast<std::size_t>(id - g.first)]) return false;
+    given[static_cast<std::size_t>(id - g.first)] = true;
+  }
+  return true;
 }
 
 }  // namespace levyswarm::bus

@@ -18,6 +18,21 @@ std::string robot_state_topic(int32_t robot_id) {
   return "rt/robot_" + std::to_string(robot_id) + "/state";
 }
 
+std::vector<RobotGroup> robot_groups(int32_t robots, int32_t per_topic) {
+  std::vector<RobotGroup> groups;
+  const int32_t k = std::max<int32_t>(per_topic, 1);
+  for (int32_t first = 0; first < robots; first += k) groups.push_back({first, std::min(robots, first + k) - 1});
+  return groups;
+}
+
+std::string group_sensors_topic(const RobotGroup& g) {
+  return "rt/swarm/robots_" + std::to_string(g.first) + "_" + std::to_string(g.last) + "/sensors";
+}
+
+std::string group_cmd_motion_topic(const RobotGroup& g) {
+  return "rt/swarm/robots_" + std::to_string(g.first) + "_" + std::to_string(g.last) + "/cmd_motion";
+}
+
 std::string agent_participant_name(int32_t first, int32_t last) {
   return "agent_" + std::to_string(first) + (last > first ? "-" + std::to_string(last) : "");
 }

@@ -386,6 +386,7 @@ RunConfig read_run(const YAML::Node& doc, const std::shared_ptr<const std::strin
   lock.read("step_deadline_s", run.lockstep.step_deadline_s, left_open(0.0, 3600.0));
   lock.read("beacon_timeout_s", run.lockstep.beacon_timeout_s, left_open(0.0, 3600.0));
   lock.read("resend_after_s", run.lockstep.resend_after_s, left_open(0.0, 60.0));
+  lock.read("robots_per_topic", run.lockstep.robots_per_topic, closed(1, 100000));
   lock.read("actuation_delay_steps", run.actuation_delay_steps, closed(0, kMaxActuationDelaySteps));
   lock.finish();
   read_controller(root.child("controller"), run);

@@ -472,6 +472,19 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const int robots = run.scenario.robot_count;
   bus::BusOptions bo = o.bus;
   const int group = std::max(1, o.robots_per_agent_process);
+  // Robots that share their topics (lockstep.robots_per_topic) share an agent process.
+  if (const int k = run.lockstep.robots_per_topic; k > 1) {
+    if (group % k != 0 && group < robots) {
+      std::fprintf(stderr, "levyswarm: --robots-per-process %d must be a multiple of lockstep.robots_per_topic "
+                           "(%d): robots that share their topics share an agent process\n", group, k);
+      return bus::kExitUsage;
+    }
+    if (!bus::resolve_security_dir(bo.security_dir).empty()) {
+      std::fprintf(stderr, "levyswarm: lockstep.robots_per_topic > 1 cannot run with --security: the "
+                           "keystore's permissions grant each robot's own topics (levyswarm keys init)\n");
+      return bus::kExitUsage;
+    }
+  }
   // An agent's participant id is kFirstAgentParticipantId + its first robot's id.
   const int max_participant_id = bus::kFirstAgentParticipantId + (robots - 1) / group * group;
   DomainLocks given_domain_locks;  // a --domain run holds its domains' locks until it ends

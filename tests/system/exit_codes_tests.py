@@ -62,6 +62,18 @@ def test_usage_errors_exit_2(r):
     expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--id", "0", "--domain", d, "--nice", "-1"], "agent --nice -1",
                  "--nice")
     n += 2
+    # Robots that share their topics (lockstep.robots_per_topic) share an agent process, are all
+    # simulated by one world, and need a keystore that grants their topics.
+    groups = ["--set", "lockstep.robots_per_topic=4"]
+    expect_usage(r, [r.exe("levyswarm"), "run", PAPER, "--domain", d, "--robots-per-process", "3", *groups],
+                 "run --robots-per-process 3 with groups of 4", "multiple of lockstep.robots_per_topic")
+    expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--ids", "0-2", "--domain", d, *groups],
+                 "agent --ids 0-2 with groups of 4", "robots 0-3 share their topics")
+    expect_usage(r, [r.exe("levyswarm-world"), PAPER, "--domain", d, "--simulate", "0-7", *groups],
+                 "world --simulate 0-7 with groups of 4", "simulates every robot")
+    expect_usage(r, [r.exe("levyswarm"), "run", PAPER, "--embedded", "--set", "lockstep.robots_per_topic=0"],
+                 "lockstep.robots_per_topic=0", "robots_per_topic")
+    n += 4
     # Output files named with the wrong kind: refused as the flags are read, before anything runs.
     for args, what in ((["run", PAPER, "--embedded", "--picture", "x.jpg"], "x.jpg"),
                        (["run", PAPER, "--domain", d, "--record", "x.txt"], "x.txt"),

@@ -9,6 +9,7 @@ set(levyswarm_observe_tests
   view_says_a_run_finished
   truncated_recording_is_refused
   observers_find_the_swarm
+  robot_groups_are_recorded
 )
 math(EXPR observe_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 20")
 foreach(t ${levyswarm_observe_tests})

@@ -139,6 +139,45 @@ def test_run_records_the_bus(r):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def test_robot_groups_are_recorded(r):
+    """lockstep.robots_per_topic = 4 on 10 robots: the bus carries a group's frames and commands
+    on rt/swarm/robots_<first>_<last>/ (0-3, 4-7 and the shorter 8-9), one sample per step, and
+    no robot's own sensors or cmd_motion topic exists; the independent reader decodes them all
+    (their schemas travel in the recording) and the run equals the embedded one."""
+    npm_ready()
+    tmp = tempfile.mkdtemp(prefix="levyswarm-rec-")
+    try:
+        rec = os.path.join(tmp, "groups.mcap")
+        trial_args = [PAPER, "--seed", "3", "--robots", "10", "--max-time", "20", "-q",
+                      "--set", "lockstep.robots_per_topic=4"]
+        res = r.run_json([r.exe("levyswarm"), "run", *trial_args, "--domain", str(r.domain),
+                          "--robots-per-process", "4", "--record", rec], timeout=300)
+        emb = r.run_json([r.exe("levyswarm"), "run", *trial_args, "--embedded"])
+        check(res["hash"] == emb["hash"] and res["complete"], f"groups: {res} vs embedded {emb['hash']}")
+        rep = mcap_check(r, rec)
+        check_readable(rep, "groups")
+        ch = rep["channels"]
+        for first, last in ((0, 3), (4, 7), (8, 9)):
+            ids = list(range(first, last + 1))
+            sensors, cmd = ch.get(f"rt/swarm/robots_{first}_{last}/sensors"), ch.get(f"rt/swarm/robots_{first}_{last}/cmd_motion")
+            check(sensors and cmd, f"group {first}-{last} not on the bus: {sorted(ch)}")
+            check(sensors["schema"] == "levyswarm_msgs/msg/SensorsBatch" and cmd["schema"] == "levyswarm_msgs/msg/CommandBatch",
+                  f"group {first}-{last}: schemas {sensors['schema']}, {cmd['schema']}")
+            # A sample per control step (a resend adds one of the silent robots only).
+            check(sensors["count"] >= res["steps"], f"group {first}-{last}: {sensors['count']} samples for {res['steps']} steps")
+            last_frames = sensors["last"]
+            check(last_frames["robot_ids"] == ids and len(last_frames["frames"]) == len(ids),
+                  f"group {first}-{last}: last sample has ids {last_frames['robot_ids']}")
+            check(set(cmd["last"]["robot_ids"]) <= set(ids) and cmd["last"]["robot_ids"],
+                  f"group {first}-{last}: commands of {cmd['last']['robot_ids']}")
+        own = [t for t in ch if t.startswith("rt/robot_") and not t.endswith("/state")]
+        check(not own, f"robots' own lockstep topics exist beside the groups': {own}")
+        check(all(f"rt/robot_{i}/state" in ch for i in range(10)), f"a robot's state topic is missing: {sorted(ch)}")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return 3
+
+
 def test_recorder_joins_a_running_swarm(r):
     """levyswarm-recorder, started on its own beside a run, records it and stops by itself at
     the world's 'finished'."""

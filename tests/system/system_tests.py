@@ -246,6 +246,28 @@ def test_actuation_delay_keeps_the_equality(r):
     return n
 
 
+def test_robots_share_topics(r):
+    """lockstep.robots_per_topic = K: a group of K robots' frames and commands travel in one
+    sample per step (thousands of robots), and the run still equals the embedded one, hash
+    included: groups that fill agent processes or not (10 robots in groups of 4: 0-3, 4-7 and
+    8-9), with steps in flight and a control period, in 2D and 3D."""
+    n = 0
+    trials = [(PAPER, 2, 0, 60, 4, 4, []), (PAPER, 1, 2, 40, 4, 8, ["--control-period", "2"]),
+              (UNDERWATER, 3, 0, 40, 3, 6, [])]  # seed 3 finds a target at 35.2 s
+    for scenario, seed, d, max_time, k, per_process, extra in trials:
+        common = [scenario, "--seed", str(seed), "--max-time", str(max_time), "-q",
+                  "--set", f"lockstep.actuation_delay_steps={d}", "--set", f"lockstep.robots_per_topic={k}", *extra]
+        emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded"])
+        dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain),
+                           "--robots-per-process", str(per_process)], timeout=240)
+        where = f"{os.path.basename(scenario)} seed {seed} d={d} groups of {k} {' '.join(extra)}"
+        check(comparable(emb) == comparable(dist), f"{where}: distributed differs from embedded:\n{emb}\n{dist}")
+        check(dist["complete"] is True and dist["held_commands"] == 0, f"{where}: held or incomplete: {dist}")
+        check(dist["claims_accepted"] > 0, f"{where}: no claim was judged, the claims' path untested")
+        n += 1
+    return n
+
+
 def test_discovery_barrier_names_the_missing(r):
     """A world alone waits for its robots, then names them and exits non-zero."""
     t0 = time.monotonic()

@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
     options.step_deadline_s = step_deadline.value_or(run.lockstep.step_deadline_s);
     options.beacon_timeout_s = run.lockstep.beacon_timeout_s;
     options.resend_after_s = run.lockstep.resend_after_s;
+    options.robots_per_topic = run.lockstep.robots_per_topic;
+    world_node::simulated_units(options.simulated_ids, run.scenario.robot_count, options.robots_per_topic);
     if (!quiet) {
       std::fprintf(stderr, "levyswarm-world: %d robots, %d targets, domain %d; waiting for discovery\n",
                    run.scenario.robot_count, run.scenario.target_count, options.bus.domain);
@@ -89,14 +91,14 @@ int main(int argc, char** argv) {
     }
     // Refused commands go to the log (the JSON has their total, rejected_commands).
     options.on_commands = [quiet](const world_node::CommandCounts& c) {
-      if (quiet && c.bad_stamp + c.non_finite + c.out_of_range + c.stale == 0) return;
+      if (quiet && c.bad_stamp + c.non_finite + c.out_of_range + c.stale + c.bad_group == 0) return;
       std::fprintf(stderr,
                    "levyswarm-world: commands refused: %llu bad stamp, %llu non-finite, %llu out of "
-                   "range, %llu stale or duplicate\n",
+                   "range, %llu stale or duplicate, %llu malformed group samples\n",
                    static_cast<unsigned long long>(c.bad_stamp),
                    static_cast<unsigned long long>(c.non_finite),
                    static_cast<unsigned long long>(c.out_of_range),
-                   static_cast<unsigned long long>(c.stale));
+                   static_cast<unsigned long long>(c.stale), static_cast<unsigned long long>(c.bad_group));
     };
     // Not silenced by --quiet: a peer that never delivers is what a user must hear of.
     options.on_notice = [](const std::string& line) {

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -32,8 +33,10 @@
 #include "peer_notice.h"
 #include "levyswarm_msgs/msg/ArenaPubSubTypes.h"
 #include "levyswarm_msgs/msg/BeaconStatesPubSubTypes.h"
+#include "levyswarm_msgs/msg/CommandBatchPubSubTypes.h"
 #include "levyswarm_msgs/msg/GroundTruthPubSubTypes.h"
 #include "levyswarm_msgs/msg/RunStatusPubSubTypes.h"
+#include "levyswarm_msgs/msg/SensorsBatchPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
 
@@ -96,18 +99,20 @@ class SeenParticipants : public bus::OtherRuns {
   std::set<std::string> other_run_names_;
 };
 
-// Hands what the bus's threads receive to the lockstep inbox: a robot's endpoints by pointer.
+// Hands what the bus's threads receive to the lockstep inbox. A robot's endpoints are its
+// unit's: one robot's own topics, or a group's (lockstep.robots_per_topic > 1), found by pointer.
 class InboxListener : public dds::DataReaderListener, public dds::DataWriterListener {
  public:
   using Notice = std::function<void(const std::string&)>;
-  InboxListener(LockstepInbox& inbox, SeenParticipants& seen, int64_t dt_ns, Notice notice)
-      : inbox_(inbox), seen_(seen), dt_ns_(dt_ns), notice_(std::move(notice)) {}
+  InboxListener(LockstepInbox& inbox, SeenParticipants& seen, int64_t dt_ns, Notice notice,
+                const std::vector<bus::RobotGroup>& units, bool batched)
+      : inbox_(inbox), seen_(seen), dt_ns_(dt_ns), notice_(std::move(notice)), units_(units), batched_(batched) {}
 
-  void index_reader(dds::DataReader* r, int robot) { reader_robot_[r] = robot; }
-  // A robot's sensors writer for one step in flight (slot), of window.
-  void index_writer(dds::DataWriter* w, int robot, int slot, int window) {
-    writer_robot_[w] = {robot, slot};
-    sensors_counts_[robot].assign(static_cast<std::size_t>(window), 0);
+  void index_reader(dds::DataReader* r, int unit) { reader_unit_[r] = unit; }
+  // A unit's sensors writer for one step in flight (slot), of window.
+  void index_writer(dds::DataWriter* w, int unit, int slot, int window) {
+    writer_unit_[w] = {unit, slot};
+    sensors_counts_[unit].assign(static_cast<std::size_t>(window), 0);
   }
 
   // A robot's endpoints matched with a participant of another run (an agent started with other
@@ -115,69 +120,67 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
   // could pass on an agent that is about to refuse the run (seen under load: exit 4, not 3).
   void on_subscription_matched(dds::DataReader* r,
                                const dds::SubscriptionMatchedStatus& s) override {
-    if (auto it = reader_robot_.find(r); it != reader_robot_.end())
-      inbox_.set_cmd_matched(it->second, own_run(foreign_writers_, it->second, s.last_publication_handle,
-                                                 s.current_count_change, s.current_count));
+    if (auto it = reader_unit_.find(r); it != reader_unit_.end()) {
+      const int count = own_run(foreign_writers_, it->second, s.last_publication_handle, s.current_count_change,
+                                s.current_count);
+      for (int robot : robots_of(it->second)) inbox_.set_cmd_matched(robot, count);
+    }
   }
   void on_publication_matched(dds::DataWriter* w, const dds::PublicationMatchedStatus& s) override {
-    if (auto it = writer_robot_.find(w); it != writer_robot_.end())
-      inbox_.set_sensors_matched(it->second.robot, sensors_matched(w, own_run(foreign_readers_, sensor_key(w),
-                                                                        s.last_subscription_handle,
-                                                                        s.current_count_change, s.current_count)));
+    if (auto it = writer_unit_.find(w); it != writer_unit_.end()) {
+      const int count = sensors_matched(w, own_run(foreign_readers_, sensor_key(w), s.last_subscription_handle,
+                                                   s.current_count_change, s.current_count));
+      for (int robot : robots_of(it->second.unit)) inbox_.set_sensors_matched(robot, count);
+    }
   }
-  // The readers a robot's frames reach: the fewest of any of its writers (one per step in flight).
+  // The readers a unit's frames reach: the fewest of any of its writers (one per step in flight).
   int sensors_matched(dds::DataWriter* w, int count) {
     std::lock_guard lock(foreign_mutex_);
-    const SensorsWriter& of = writer_robot_.at(w);
-    auto& counts = sensors_counts_[of.robot];
+    const SensorsWriter& of = writer_unit_.at(w);
+    auto& counts = sensors_counts_[of.unit];
     counts[static_cast<std::size_t>(of.slot)] = count;
     return *std::min_element(counts.begin(), counts.end());
   }
   int sensor_key(dds::DataWriter* w) const {
-    const SensorsWriter& of = writer_robot_.at(w);
-    return of.robot * (config::kMaxActuationDelaySteps + 1) + of.slot;
+    const SensorsWriter& of = writer_unit_.at(w);
+    return of.unit * (config::kMaxActuationDelaySteps + 1) + of.slot;
   }
-  // A match count less the matches of robot's endpoint with another run's (counted in foreign).
-  int own_run(std::map<int, int>& foreign, int robot, const dds::InstanceHandle_t& remote, int change,
-              int count) {
+  // A match count less the matches of a unit's endpoint with another run's (counted in foreign).
+  int own_run(std::map<int, int>& foreign, int key, const dds::InstanceHandle_t& remote, int change, int count) {
     std::lock_guard lock(foreign_mutex_);
-    int& f = foreign[robot];
+    int& f = foreign[key];
     if (change != 0 && seen_.of_other_run(eprosima::fastrtps::rtps::iHandle2GUID(remote).guidPrefix))
       f = std::max(0, f + change);
     return std::max(0, count - f);
   }
   // A reader that can never match a robot's sensors (a ROS 2 tool asking for reliable, say):
-  // named once per robot and policy, with what it asked for.
+  // named once per unit and policy, with what it asked for.
   void on_offered_incompatible_qos(dds::DataWriter* w, const dds::OfferedIncompatibleQosStatus& s) override {
-    auto it = writer_robot_.find(w);
-    if (it == writer_robot_.end() || !notice_ || s.total_count == 0) return;
+    auto it = writer_unit_.find(w);
+    if (it == writer_unit_.end() || !notice_ || s.total_count == 0) return;
+    const int robot = units_[static_cast<std::size_t>(it->second.unit)].first;
     {
       std::lock_guard lock(noticed_mutex_);
-      if (!noticed_.insert({it->second.robot, s.last_policy_id}).second) return;
+      if (!noticed_.insert({robot, s.last_policy_id}).second) return;
     }
     const dds::DataWriterQos& q = w->get_qos();
-    notice_(incompatible_reader_notice(it->second.robot, w->get_topic()->get_name(), s.last_policy_id,
+    notice_(incompatible_reader_notice(robot, w->get_topic()->get_name(), s.last_policy_id,
                                        q.reliability().kind == dds::RELIABLE_RELIABILITY_QOS,
                                        q.durability().kind != dds::VOLATILE_DURABILITY_QOS));
   }
 
   void on_data_available(dds::DataReader* r) override {
-    auto it = reader_robot_.find(r);
-    if (it == reader_robot_.end()) return;
+    auto it = reader_unit_.find(r);
+    if (it == reader_unit_.end()) return;
+    if (batched_) return take_group(r, units_[static_cast<std::size_t>(it->second)]);
     geometry_msgs::msg::TwistStamped msg;
     dds::SampleInfo info;
-    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      // Never acted on: a brain of another run (its participant announced another run hash).
-      if (seen_.from_other_run(info)) {
-        inbox_.offer_other_run();
-        continue;
-      }
-      uint64_t k = 0;
-      const bus::CommandVerdict verdict = bus::check_command(msg, dt_ns_, k);
-      inbox_.offer(it->second, verdict, k, codec::from_msg(msg));
-    }
+    while (r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) offer(units_[static_cast<std::size_t>(it->second)].first, msg, info);
   }
+
+  // Samples of a group whose ids do not pair with its commands (none of them applied).
+  uint64_t bad_groups() const { return bad_groups_; }
 
   void take_beacons(dds::DataReader* r) {
     levyswarm_msgs::msg::BeaconStates msg;
@@ -193,39 +196,76 @@ class InboxListener : public dds::DataReaderListener, public dds::DataWriterList
     }
   }
 
-  // Takes the robot's current match counts from its endpoints (matches made before the
+  // Takes the unit's current match counts from its endpoints (matches made before the
   // listener was set were never called back).
-  void sync_matches(dds::DataWriter* sensors, dds::DataReader* cmd, int robot) {
+  void sync_matches(dds::DataWriter* sensors, dds::DataReader* cmd, int unit) {
     dds::PublicationMatchedStatus p;
     dds::SubscriptionMatchedStatus s;
     sensors->get_publication_matched_status(p);
     cmd->get_subscription_matched_status(s);
-    inbox_.set_matches(robot,
-                       sensors_matched(sensors, own_run(foreign_readers_, sensor_key(sensors),
-                                                        p.last_subscription_handle, 0, p.current_count)),
-                       own_run(foreign_writers_, robot, s.last_publication_handle, 0, s.current_count));
+    const int sensors_count =
+        sensors_matched(sensors, own_run(foreign_readers_, sensor_key(sensors), p.last_subscription_handle, 0,
+                                         p.current_count));
+    const int cmd_count = own_run(foreign_writers_, unit, s.last_publication_handle, 0, s.current_count);
+    for (int robot : robots_of(unit)) inbox_.set_matches(robot, sensors_count, cmd_count);
     dds::OfferedIncompatibleQosStatus q;
     sensors->get_offered_incompatible_qos_status(q);
     on_offered_incompatible_qos(sensors, q);
   }
 
  private:
+  std::vector<int> robots_of(int unit) const {
+    const bus::RobotGroup& g = units_[static_cast<std::size_t>(unit)];
+    std::vector<int> robots;
+    for (int i = g.first; i <= g.last; ++i) robots.push_back(i);
+    return robots;
+  }
+
+  void offer(int robot, const geometry_msgs::msg::TwistStamped& msg, const dds::SampleInfo& info) {
+    // Never acted on: a brain of another run (its participant announced another run hash).
+    if (seen_.from_other_run(info)) {
+      inbox_.offer_other_run();
+      return;
+    }
+    uint64_t k = 0;
+    const bus::CommandVerdict verdict = bus::check_command(msg, dt_ns_, k);
+    inbox_.offer(robot, verdict, k, codec::from_msg(msg));
+  }
+
+  // One sample answers for robots of the group: each command as if on its robot's own topic.
+  void take_group(dds::DataReader* r, const bus::RobotGroup& g) {
+    // Its own buffer: the transports' threads may call two groups' readers at once.
+    levyswarm_msgs::msg::CommandBatch batch;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&batch, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (!bus::check_group_ids(batch.robot_ids(), batch.commands().size(), g)) {
+        ++bad_groups_;
+        continue;
+      }
+      for (std::size_t j = 0; j < batch.commands().size(); ++j) offer(batch.robot_ids()[j], batch.commands()[j], info);
+    }
+  }
+
   LockstepInbox& inbox_;
   SeenParticipants& seen_;
   const int64_t dt_ns_;
   const Notice notice_;
+  const std::vector<bus::RobotGroup>& units_;
+  const bool batched_;
   std::mutex noticed_mutex_;
   std::set<std::pair<int, uint32_t>> noticed_;  // (robot, QoS policy id) already named
   std::mutex foreign_mutex_;
-  std::map<int, int> foreign_writers_;  // by robot: its cmd reader's matches with another run
+  std::map<int, int> foreign_writers_;  // by unit: its cmd reader's matches with another run
   std::map<int, int> foreign_readers_;  // by sensor_key: a sensors writer's matches with another run
-  std::unordered_map<dds::DataReader*, int> reader_robot_;
+  std::unordered_map<dds::DataReader*, int> reader_unit_;
   struct SensorsWriter {
-    int robot = 0;
+    int unit = 0;
     int slot = 0;  // the step in flight it writes
   };
-  std::unordered_map<dds::DataWriter*, SensorsWriter> writer_robot_;
-  std::map<int, std::vector<int>> sensors_counts_;  // by robot, by slot: own-run readers matched
+  std::unordered_map<dds::DataWriter*, SensorsWriter> writer_unit_;
+  std::map<int, std::vector<int>> sensors_counts_;  // by unit, by slot: own-run readers matched
+  std::atomic<uint64_t> bad_groups_{0};
 };
 
 // The beacon set as the beacon service reports it; ids and positions are the scenario's.
@@ -306,6 +346,8 @@ class WorldRun {
   // The beacon's verdict on the last control step's claims; false on a stop.
   bool take_verdict(uint64_t k);
   std::size_t slot_of(uint64_t k) const;
+  // Step k's frames of robots to the brains again, on their units' writers of k's slot.
+  void resend(uint64_t k, const std::vector<int>& robots);
 
   const sim::Trial& trial_;
   const world::Scenario& sc_;
@@ -317,12 +359,15 @@ class WorldRun {
   const int window_;  // control steps in flight: the actuation delay + 1
   const Clock::time_point node_start_ = Clock::now();
   std::vector<bool> simulated_;
+  const bool batched_;                 // lockstep.robots_per_topic > 1: a group's frames in one sample
+  std::vector<bus::RobotGroup> units_;  // the simulated robots, by the topics they share
+  std::vector<int> unit_of_;            // by robot: its unit, -1 if not simulated
   LockstepInbox inbox_;
   SeenParticipants seen_;
   InboxListener listener_;
   std::unique_ptr<bus::Session> session_;
-  std::vector<std::vector<dds::DataWriter*>> sensors_;  // [slot][robot]: one writer per step in flight
-  std::vector<dds::DataReader*> commands_;
+  std::vector<std::vector<dds::DataWriter*>> sensors_;  // [slot][unit]: one writer per step in flight
+  std::vector<dds::DataReader*> commands_;               // [unit]
   std::vector<std::string> frame_ids_;
   bus::Publisher<rosgraph_msgs::msg::ClockPubSubType> clock_;
   bus::Publisher<levyswarm_msgs::msg::GroundTruthPubSubType> truth_;
@@ -337,7 +382,9 @@ class WorldRun {
   uint64_t claims_accepted_ = 0, claims_rejected_ = 0;
   // One message per robot and step in flight, kept until the step's answers are in: a silent
   // robot gets the very same frame again. Their sequences keep their capacity.
-  std::vector<std::vector<levyswarm_msgs::msg::Sensors>> sensors_msgs_;  // [slot][robot]
+  std::vector<std::vector<levyswarm_msgs::msg::Sensors>> sensors_msgs_;  // [slot][robot], one robot per unit
+  std::vector<std::vector<levyswarm_msgs::msg::SensorsBatch>> batch_msgs_;  // [slot][unit], groups
+  levyswarm_msgs::msg::SensorsBatch resend_msg_;  // a group's silent robots' frames
   levyswarm_msgs::msg::GroundTruth truth_msg_;
   levyswarm_msgs::msg::BeaconStates beacon_msg_;
   rosgraph_msgs::msg::Clock clock_msg_;
@@ -381,11 +428,17 @@ WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOp
       period_(trial.control_period_steps),
       window_(trial.actuation_delay_steps + 1),
       simulated_(simulated_robots(o.simulated_ids, n_)),
+      batched_(o.robots_per_topic > 1),
+      units_(simulated_units(o.simulated_ids, n_, o.robots_per_topic)),
+      unit_of_(static_cast<std::size_t>(n_), -1),
       inbox_(simulated_, period_, kSilentAfterMisses, window_),
       seen_(run_hash),
-      listener_(inbox_, seen_, whole_dt_ns(trial.scenario.config.dt_s), o.on_notice),
+      listener_(inbox_, seen_, whole_dt_ns(trial.scenario.config.dt_s), o.on_notice, units_, batched_),
       core_(trial),
-      sensors_msgs_(static_cast<std::size_t>(window_), std::vector<levyswarm_msgs::msg::Sensors>(n_)) {
+      sensors_msgs_(static_cast<std::size_t>(window_),
+                    std::vector<levyswarm_msgs::msg::Sensors>(batched_ ? 0 : static_cast<std::size_t>(n_))),
+      batch_msgs_(static_cast<std::size_t>(window_),
+                  std::vector<levyswarm_msgs::msg::SensorsBatch>(batched_ ? units_.size() : 0)) {
   session_ = std::make_unique<bus::Session>(o.bus, bus::identity_of(bus::Role::kWorld), run_hash, seen_);
   open_robot_endpoints();
   // Heard from the reader's first moment: the beacon's first state may be waiting for it.
@@ -400,12 +453,15 @@ WorldRun::WorldRun(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOp
 }
 
 void WorldRun::open_robot_endpoints() {
-  sensors_.assign(static_cast<std::size_t>(window_), std::vector<dds::DataWriter*>(n_, nullptr));
-  commands_.assign(static_cast<std::size_t>(n_), nullptr);
+  const std::size_t units = units_.size();
+  sensors_.assign(static_cast<std::size_t>(window_), std::vector<dds::DataWriter*>(units, nullptr));
+  commands_.assign(units, nullptr);
   frame_ids_.resize(static_cast<std::size_t>(n_));
-  for (int i = 0; i < n_; ++i) {
-    frame_ids_[i] = "robot_" + std::to_string(i);
-    if (!simulated_[static_cast<std::size_t>(i)]) continue;  // its body is a bridge's
+  for (int i = 0; i < n_; ++i) frame_ids_[i] = "robot_" + std::to_string(i);
+  auto& p = session_->participant();
+  for (std::size_t u = 0; u < units; ++u) {
+    const bus::RobotGroup& g = units_[u];
+    for (int i = g.first; i <= g.last; ++i) unit_of_[static_cast<std::size_t>(i)] = static_cast<int>(u);
     // No listener yet: a robot matched while the inbox's maps are still filling would be
     // looked up in a map being written to, not found, and its match never counted (one robot
     // in three runs was then "missing" for good when the agents started with the world).
@@ -414,20 +470,23 @@ void WorldRun::open_robot_endpoints() {
     // of consecutive steps on one writer would be lost (measured: d = 1 through 20 +/- 5 ms
     // went from 47 to 565 ms per step).
     for (int w = 0; w < window_; ++w) {
-      sensors_[w][i] = session_->participant().writer<levyswarm_msgs::msg::SensorsPubSubType>(
-          bus::sensors_topic(i), "lockstep");
-      listener_.index_writer(sensors_[w][i], i, w, window_);
+      sensors_[w][u] = batched_ ? p.writer<levyswarm_msgs::msg::SensorsBatchPubSubType>(bus::group_sensors_topic(g), "lockstep")
+                                : p.writer<levyswarm_msgs::msg::SensorsPubSubType>(bus::sensors_topic(g.first), "lockstep");
+      listener_.index_writer(sensors_[w][u], static_cast<int>(u), w, window_);
+      if (!batched_) continue;
+      auto& batch = batch_msgs_[static_cast<std::size_t>(w)][u];
+      for (int i = g.first; i <= g.last; ++i) batch.robot_ids().push_back(i);
+      batch.frames().resize(batch.robot_ids().size());
     }
-    commands_[i] = session_->participant().reader<geometry_msgs::msg::TwistStampedPubSubType>(
-        bus::cmd_motion_topic(i), "lockstep");
-    listener_.index_reader(commands_[i], i);
+    commands_[u] = batched_ ? p.reader<levyswarm_msgs::msg::CommandBatchPubSubType>(bus::group_cmd_motion_topic(g), "lockstep")
+                            : p.reader<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(g.first), "lockstep");
+    listener_.index_reader(commands_[u], static_cast<int>(u));
   }
-  for (int i = 0; i < n_; ++i) {
-    if (!simulated_[static_cast<std::size_t>(i)]) continue;
-    for (int w = 0; w < window_; ++w) sensors_[w][i]->set_listener(&listener_);
-    commands_[i]->set_listener(&listener_);
+  for (std::size_t u = 0; u < units; ++u) {
+    for (int w = 0; w < window_; ++w) sensors_[w][u]->set_listener(&listener_);
+    commands_[u]->set_listener(&listener_);
     for (int w = 0; w < window_; ++w)
-      listener_.sync_matches(sensors_[w][i], commands_[i], i);  // what matched before the listener
+      listener_.sync_matches(sensors_[w][u], commands_[u], static_cast<int>(u));  // what matched before the listener
   }
 }
 
@@ -521,22 +580,25 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
     b.yaw(state.bodies[i].yaw_rad);
   }
   truth_.write(truth_msg_);
-  auto& msgs = sensors_msgs_[slot_of(k)];
+  const auto stamp = bus::step_stamp(k, cfg.dt_s);
   const auto& writers = sensors_[slot_of(k)];
-  for (int i = 0; i < n_; ++i) {
-    if (!simulated_[static_cast<std::size_t>(i)]) continue;
-    codec::to_msg(frames[i], bus::step_stamp(k, cfg.dt_s), frame_ids_[i], msgs[i]);
-    writers[i]->write(&msgs[i]);
+  for (std::size_t u = 0; u < units_.size(); ++u) {
+    const bus::RobotGroup& g = units_[u];
+    if (batched_) {
+      auto& batch = batch_msgs_[slot_of(k)][u];
+      for (int i = g.first; i <= g.last; ++i) codec::to_msg(frames[i], stamp, frame_ids_[i], batch.frames()[i - g.first]);
+      writers[u]->write(&batch);
+    } else {
+      auto& msg = sensors_msgs_[slot_of(k)][static_cast<std::size_t>(g.first)];
+      codec::to_msg(frames[g.first], stamp, frame_ids_[g.first], msg);
+      writers[u]->write(&msg);
+    }
   }
   // With an actuation delay the answers that act now are to frames sent d control steps ago
   // (sim::Lockstep's rule); until the first of them, the bodies stand still.
   const std::optional<uint64_t> answered = core_.answered_step();
   if (!answered) return;
-  const auto resend = [this](uint64_t step, const std::vector<int>& silent) {
-    auto& asked = sensors_msgs_[slot_of(step)];
-    const auto& resent_on = sensors_[slot_of(step)];
-    for (int i : silent) resent_on[i]->write(&asked[i]);
-  };
+  const auto resend = [this](uint64_t step, const std::vector<int>& silent) { this->resend(step, silent); };
   held_ += inbox_.collect(Clock::now() + seconds(o_.step_deadline_s), seconds(o_.resend_after_s), resend,
                           body_commands, stop_);
   for (const PeerChange& c : inbox_.take_peer_changes())
@@ -550,6 +612,29 @@ void WorldRun::ask(const std::vector<agents::SensorFrame>& frames, std::vector<a
   }
   last_control_ = k;
   any_control_ = true;
+}
+
+void WorldRun::resend(uint64_t k, const std::vector<int>& robots) {
+  const auto& writers = sensors_[slot_of(k)];
+  if (!batched_) {
+    for (int i : robots)
+      writers[static_cast<std::size_t>(unit_of_[i])]->write(&sensors_msgs_[slot_of(k)][static_cast<std::size_t>(i)]);
+    return;
+  }
+  // A group's silent robots only, consecutive ones in one sample: the others have answered,
+  // and their brains would only repeat themselves.
+  for (std::size_t j = 0; j < robots.size();) {
+    const int u = unit_of_[robots[j]];
+    const bus::RobotGroup& g = units_[static_cast<std::size_t>(u)];
+    const auto& asked = batch_msgs_[slot_of(k)][static_cast<std::size_t>(u)];
+    resend_msg_.robot_ids().clear();
+    resend_msg_.frames().clear();
+    for (; j < robots.size() && unit_of_[robots[j]] == u; ++j) {
+      resend_msg_.robot_ids().push_back(robots[j]);
+      resend_msg_.frames().push_back(asked.frames()[static_cast<std::size_t>(robots[j] - g.first)]);
+    }
+    writers[static_cast<std::size_t>(u)]->write(&resend_msg_);
+  }
 }
 
 bool WorldRun::take_verdict(uint64_t k) {
@@ -615,7 +700,7 @@ sim::RunResult WorldRun::finish() {
   r.claims_accepted = claims_accepted_;
   r.claims_rejected = claims_rejected_;
   r.held_commands = held_;
-  r.rejected_commands = inbox_.rejected();
+  r.rejected_commands = inbox_.rejected() + listener_.bad_groups();
   RunLosses losses{held_, {}, r.rejected_commands, inbox_.foreign(), inbox_.conflicting(), inbox_.other_run(),
                    inbox_.other_run_beacons()};
   losses.late_claims = inbox_.latest_beacons().claims_late();
@@ -630,12 +715,28 @@ sim::RunResult WorldRun::finish() {
     const auto by = inbox_.rejected_by();
     o_.on_commands({by[static_cast<std::size_t>(bus::CommandVerdict::kBadStamp)],
                     by[static_cast<std::size_t>(bus::CommandVerdict::kNonFinite)],
-                    by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox_.stale()});
+                    by[static_cast<std::size_t>(bus::CommandVerdict::kOutOfRange)], inbox_.stale(),
+                    listener_.bad_groups()});
   }
   return r;
 }
 
 }  // namespace
+
+std::vector<bus::RobotGroup> simulated_units(const std::vector<int32_t>& simulated_ids, int robots,
+                                             int robots_per_topic) {
+  const std::vector<bool> simulated = simulated_robots(simulated_ids, robots);
+  if (robots_per_topic > 1) {
+    if (!simulated_ids.empty())
+      throw std::invalid_argument("lockstep.robots_per_topic > 1 needs a world that simulates every robot: "
+                                  "a real robot's bridge speaks rt/robot_<id>/ topics");
+    return bus::robot_groups(robots, robots_per_topic);
+  }
+  std::vector<bus::RobotGroup> units;
+  for (int i = 0; i < robots; ++i)
+    if (simulated[static_cast<std::size_t>(i)]) units.push_back({i, i});
+  return units;
+}
 
 sim::RunResult run_world(const sim::Trial& trial, uint64_t run_hash, const WorldNodeOptions& o,
                          const std::atomic<bool>& stop) {

@@ -12,6 +12,7 @@
 #include "levyswarm/sim/embedded_run.h"
 #include "levyswarm/bus/exit_codes.h"
 #include "levyswarm/bus/participant.h"
+#include "levyswarm/bus/topics.h"
 
 namespace levyswarm::world_node {
 
@@ -40,6 +41,7 @@ struct CommandCounts {
   uint64_t non_finite = 0;    ///< NaN or Inf
   uint64_t out_of_range = 0;  ///< beyond bus::kMaxCommandSpeedMps / kMaxCommandTurnRadps
   uint64_t stale = 0;         ///< for a step that is not open, or a second one for a step
+  uint64_t bad_group = 0;     ///< a group's samples whose ids do not pair with their commands
 };
 
 struct WorldNodeOptions {
@@ -55,6 +57,9 @@ struct WorldNodeOptions {
   /// seconds, or the robot's measured round trip (smoothed, plus four deviations) when longer;
   /// doubles at each resend up to 1 s (sensors and commands travel best effort).
   double resend_after_s = 0.05;
+  /// lockstep.robots_per_topic: 1, a pair of topics per robot; K > 1, per group of K robots
+  /// (bus::robot_groups), which needs every robot simulated here.
+  int robots_per_topic = 1;
   /// At most this many simulated seconds per wall-clock second, so that a person can watch
   /// (0: as fast as it goes). Only waits: nothing simulated depends on it.
   double pace = 0.0;
@@ -73,6 +78,12 @@ struct WorldNodeOptions {
   /// QoS never matches), one line each time; may be called from the bus's threads.
   std::function<void(const std::string&)> on_notice;
 };
+
+/// The simulated robots by the topics they share: one robot each, or the groups of
+/// lockstep.robots_per_topic (bus::robot_groups), which only a world simulating every robot has.
+/// Throws std::invalid_argument with one line for an id past the run or a group with a bridge.
+std::vector<bus::RobotGroup> simulated_units(const std::vector<int32_t>& simulated_ids, int robots,
+                                             int robots_per_topic);
 
 /// Runs one trial as the world process. Returns the same result as sim::run_embedded for the
 /// same trial when every robot answers in time. Throws DiscoveryFailed with one line when a

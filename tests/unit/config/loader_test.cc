@@ -47,6 +47,15 @@ TEST(Loader, LockstepLimitsAreRead) {
   EXPECT_DOUBLE_EQ(parse_run_config("{}", "empty.yaml").lockstep.resend_after_s, 0.05);
 }
 
+TEST(Loader, RobotsPerTopicIsReadAndChangesTheRunHash) {
+  const RunConfig one = parse_run_config("{}", "a.yaml");
+  EXPECT_EQ(one.lockstep.robots_per_topic, 1);
+  const RunConfig thirty = parse_run_config("{}", "a.yaml", {parse_key_setting("lockstep.robots_per_topic=30")});
+  EXPECT_EQ(thirty.lockstep.robots_per_topic, 30);
+  // Processes of one run must agree on it: their topics differ.
+  EXPECT_NE(run_hash(thirty), run_hash(one));
+}
+
 TEST(Loader, TheActuationDelayIsReadCheckedAndInTheRunHashOnlyWhenSet) {
   const RunConfig none = parse_run_config("{}", "a.yaml");
   EXPECT_EQ(none.actuation_delay_steps, 0);
@@ -237,6 +246,8 @@ TEST(Loader, EachBadFileGivesOneClearLine) {
       {"controller: {speed_mps: 5}\n", {"bad.yaml", "speed_mps", "max_speed_mps"}},
       {"seed: -3\n", {"seed", "non-negative integer", "-3"}},
       {"lockstep: {resend_after_s: 0}\n", {"lockstep.resend_after_s", "(0, 60]", "0"}},
+      {"lockstep: {robots_per_topic: 0}\n", {"bad.yaml", "lockstep.robots_per_topic", "[1, 100000]"}},
+      {"lockstep: {robots_per_topic: 2.5}\n", {"bad.yaml", "lockstep.robots_per_topic", "2.5"}},
   };
   for (const BadCase& c : cases) {
     const std::string msg = error_of(c.yaml);

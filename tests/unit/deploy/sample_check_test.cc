@@ -81,6 +81,29 @@ TEST(SampleCheck, SensorFramesMustBeFiniteAndInRange) {
   EXPECT_FALSE(check_sensors(m));
 }
 
+TEST(RobotGroups, RobotsAreCutIntoGroupsTheLastOneShorter) {
+  EXPECT_EQ(robot_groups(10, 4), (std::vector<RobotGroup>{{0, 3}, {4, 7}, {8, 9}}));
+  EXPECT_EQ(robot_groups(3, 1), (std::vector<RobotGroup>{{0, 0}, {1, 1}, {2, 2}}));
+  EXPECT_EQ(robot_groups(3, 100), (std::vector<RobotGroup>{{0, 2}}));
+  EXPECT_TRUE(robot_groups(0, 4).empty());
+  EXPECT_EQ(group_sensors_topic({8, 9}), "rt/swarm/robots_8_9/sensors");
+  EXPECT_EQ(group_cmd_motion_topic({0, 29}), "rt/swarm/robots_0_29/cmd_motion");
+}
+
+TEST(RobotGroups, AGroupsSampleMustPairEachIdOfItsGroupOnce) {
+  const RobotGroup g{4, 7};
+  EXPECT_TRUE(check_group_ids({4, 5, 6, 7}, 4, g));
+  EXPECT_TRUE(check_group_ids({6}, 1, g));  // a resend of one silent robot's frame
+  EXPECT_TRUE(check_group_ids({}, 0, g));
+  EXPECT_FALSE(check_group_ids({4, 5}, 3, g));  // an entry with no id
+  EXPECT_FALSE(check_group_ids({4, 5, 6}, 2, g));
+  EXPECT_FALSE(check_group_ids({3}, 1, g));      // another group's robot
+  EXPECT_FALSE(check_group_ids({8}, 1, g));
+  EXPECT_FALSE(check_group_ids({-1}, 1, g));
+  EXPECT_FALSE(check_group_ids({5, 5}, 2, g));   // a robot twice
+  EXPECT_FALSE(check_group_ids({5}, 1, {7, 4}));  // no such group
+}
+
 TEST(RunUserData, ARunHashSurvivesTheParticipantsUserData) {
   const auto data = run_user_data(0x0123456789abcdefull);
   EXPECT_EQ(std::string(data.begin(), data.end()), "levyswarm-run 0123456789abcdef");

@@ -4,8 +4,10 @@
 // rejected and counted, never applied, and never throws.
 
 #include <cstdint>
+#include <vector>
 
 #include "geometry_msgs/msg/TwistStamped.h"
+#include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/Sensors.h"
 
 namespace levyswarm::bus {
@@ -32,5 +34,10 @@ inline constexpr std::size_t kMaxFrameEntries = 100000;
 /// True if a sensor frame is fit for a controller: finite numbers, ranges in [0, max], sane
 /// sizes, a positive control period. The step itself is the caller's to judge.
 bool check_sensors(const levyswarm_msgs::msg::Sensors& m);
+
+/// True if a group's sample (SensorsBatch, CommandBatch) pairs every id with one entry, and
+/// every id is of the group g and given once: an entry for another robot, or a second one,
+/// would act for a robot its sender does not host. Each entry is then checked on its own.
+bool check_group_ids(const std::vector<int32_t>& ids, std::size_t entries, const RobotGroup& g);
 
 }  // namespace levyswarm::bus

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace levyswarm::bus {
 
@@ -23,6 +24,19 @@ std::string sensors_topic(int32_t robot_id);
 std::string cmd_motion_topic(int32_t robot_id);
 /// rt/robot_<id>/state: brain -> recorder, viewers (the controller's mode).
 std::string robot_state_topic(int32_t robot_id);
+
+/// A group of robots first..last whose lockstep topics are shared (lockstep.robots_per_topic).
+struct RobotGroup {
+  int32_t first = 0;
+  int32_t last = 0;
+  bool operator==(const RobotGroup&) const = default;
+};
+/// Robots 0..robots-1 in groups of per_topic (the last may be smaller); per_topic 1: one each.
+std::vector<RobotGroup> robot_groups(int32_t robots, int32_t per_topic);
+/// rt/swarm/robots_<first>_<last>/sensors (levyswarm_msgs/SensorsBatch): body -> brains.
+std::string group_sensors_topic(const RobotGroup& g);
+/// rt/swarm/robots_<first>_<last>/cmd_motion (levyswarm_msgs/CommandBatch): brains -> body.
+std::string group_cmd_motion_topic(const RobotGroup& g);
 
 /// The participant name of an agent process hosting robots first..last (not every id between
 /// need be hosted): "agent_<first>", or "agent_<first>-<last>" when last > first. The world reads

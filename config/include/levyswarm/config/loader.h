@@ -53,6 +53,12 @@ struct LockstepConfig {
   /// sensors again to a robot that has not answered after this long, in seconds (doubling up to
   /// 1 s), and the robot repeats the command it gave.
   double resend_after_s = 0.05;
+  /// Robots whose sensor frames (and commands) travel in one sample per step: 1 is one pair of
+  /// topics per robot (rt/robot_<id>/..., what ROS 2 tools read); K > 1 groups robots
+  /// 0..K-1, K..2K-1, ... on rt/swarm/robots_<first>_<last>/... (bus::robot_groups), so that a
+  /// step is a sample per group instead of per robot (thousands of robots; docs/distributed.md).
+  /// An agent process then hosts whole groups. It never changes a result.
+  int robots_per_topic = 1;
 };
 
 /// The largest lockstep.actuation_delay_steps: the world keeps this many steps in flight.

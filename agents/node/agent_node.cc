@@ -77,6 +77,7 @@ struct Brain {
 // while a sample is handled go out together, one sample per step in flight.
 struct Group {
   bus::RobotGroup range;
+  std::vector<Brain*> brains;  // by id - range.first (a group is hosted whole)
   std::vector<bus::Publisher<levyswarm_msgs::msg::CommandBatchPubSubType>> cmd;  // one per step in flight
   std::vector<levyswarm_msgs::msg::CommandBatch> out;                            // not yet written, per slot
 };
@@ -94,6 +95,7 @@ class Node {
   // Before the brain's reader exists: its listener may run as soon as it does.
   Group& add_group(std::unique_ptr<Group> g) {
     std::lock_guard lock(mutex_);
+    for (int32_t id = g->range.first; id <= g->range.last; ++id) g->brains.push_back(by_id_.at(id));
     groups_.push_back(std::move(g));
     return *groups_.back();
   }
@@ -140,8 +142,8 @@ class Node {
         continue;
       }
       for (std::size_t j = 0; j < batch_msg_.frames().size(); ++j)
-        if (auto it = by_id_.find(batch_msg_.robot_ids()[j]); it != by_id_.end())
-          take_checked(*it->second, batch_msg_.frames()[j], info);
+        take_checked(*g.brains[static_cast<std::size_t>(batch_msg_.robot_ids()[j] - g.range.first)],
+                     batch_msg_.frames()[j], info);
     }
     flush();
   }

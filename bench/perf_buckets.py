@@ -33,6 +33,8 @@ def bucket(comm, dso, sym):
         return kind, "Fast DDS (history, send and receive paths, listeners)"
     if re.search(r"levyswarm::codec::", sym):
         return kind, "message <-> frame copies (codec)"
+    if re.search(r"agent_node::|check_sensors|check_group_ids|_Hashtable", sym):
+        return kind, "node bookkeeping (checks, lookups, frames in order, answers kept)"
     if dso.startswith("libc.") or "libstdc++" in dso:
         return kind, "libc, libstdc++ (memcpy, malloc, locks)"
     if kind == "world":

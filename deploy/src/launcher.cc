@@ -471,7 +471,7 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   const config::RunConfig run = config::resolve_run_config(o.scenario_file, o.overrides);
   const int robots = run.scenario.robot_count;
   bus::BusOptions bo = o.bus;
-  const int group = std::max(1, o.robots_per_agent_process);
+  const int group = o.robots_per_agent_process > 0 ? o.robots_per_agent_process : run.lockstep.robots_per_topic;
   // Robots that share their topics (lockstep.robots_per_topic) share an agent process.
   if (const int k = run.lockstep.robots_per_topic; k > 1) {
     if (group % k != 0 && group < robots) {

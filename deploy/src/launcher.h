@@ -17,7 +17,8 @@ struct LaunchOptions {
   std::string scenario_file;
   config::RunOverrides overrides;
   bus::BusOptions bus;             ///< domain < 0: choose a free one on this host
-  int robots_per_agent_process = 1;  ///< 1 = one process per robot (the default)
+  /// Robots per agent process; 0: lockstep.robots_per_topic (1 unless set: one process per robot).
+  int robots_per_agent_process = 0;
   double discovery_timeout_s = 60.0;
   double step_deadline_s = 5.0;
   bool discovery_server = true;    ///< run a Discovery Server here (else multicast discovery)

@@ -49,9 +49,9 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
   sub->add_flag("--multicast", o.multicast,
                 "distributed: discover by multicast instead of a Discovery Server in this process");
   sub->add_option("--robots-per-process", l.robots_per_agent_process,
-                  "distributed: robots hosted by one agent process (1 = one process per robot)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+                  "distributed: robots hosted by one agent process (default: lockstep.robots_per_topic, which is 1, "
+                  "one process per robot, unless set; docs/distributed.md, \"Thousands of robots\")")
+      ->check(CLI::Range(1, 100000));
   sub->add_option("--agent-nice", l.agent_nice,
                   "distributed: lower the agent processes' CPU priority by N (0-19) so that the world and the "
                   "Discovery Server keep the CPU while hundreds of agents start (bench/RESULTS.md)")

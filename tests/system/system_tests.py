@@ -250,7 +250,8 @@ def test_robots_share_topics(r):
     """lockstep.robots_per_topic = K: a group of K robots' frames and commands travel in one
     sample per step (thousands of robots), and the run still equals the embedded one, hash
     included: groups that fill agent processes or not (10 robots in groups of 4: 0-3, 4-7 and
-    8-9), with steps in flight and a control period, in 2D and 3D."""
+    8-9), with steps in flight and a control period, in 2D and 3D; an agent process hosts one
+    group unless --robots-per-process says more."""
     n = 0
     trials = [(PAPER, 2, 0, 60, 4, 4, []), (PAPER, 1, 2, 40, 4, 8, ["--control-period", "2"]),
               (UNDERWATER, 3, 0, 40, 3, 6, [])]  # seed 3 finds a target at 35.2 s
@@ -258,8 +259,10 @@ def test_robots_share_topics(r):
         common = [scenario, "--seed", str(seed), "--max-time", str(max_time), "-q",
                   "--set", f"lockstep.actuation_delay_steps={d}", "--set", f"lockstep.robots_per_topic={k}", *extra]
         emb = r.run_json([r.exe("levyswarm"), "run", *common, "--embedded"])
-        dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain),
-                           "--robots-per-process", str(per_process)], timeout=240)
+        # Without --robots-per-process an agent process hosts one group.
+        per_process_flag = [] if per_process == k else ["--robots-per-process", str(per_process)]
+        dist = r.run_json([r.exe("levyswarm"), "run", *common, "--domain", str(r.domain), *per_process_flag],
+                          timeout=240)
         where = f"{os.path.basename(scenario)} seed {seed} d={d} groups of {k} {' '.join(extra)}"
         check(comparable(emb) == comparable(dist), f"{where}: distributed differs from embedded:\n{emb}\n{dist}")
         check(dist["complete"] is True and dist["held_commands"] == 0, f"{where}: held or incomplete: {dist}")

@@ -116,15 +116,8 @@ class Node {
     dds::SampleInfo info;
     // One sample buffer for the node (under mutex_): its sequences keep their capacity, so a
     // step allocates nothing here.
-    while (r->take_next_sample(&sensors_msg_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      // Another run's world on this domain: its frames would advance this brain's stream.
-      if (others_.from_other_run(info)) {
-        ++stats_.other_run;
-        continue;
-      }
-      take_checked(b, sensors_msg_, info);
-    }
+    while (r->take_next_sample(&sensors_msg_, &info) == ReturnCode_t::RETCODE_OK)
+      if (ours(info)) take_checked(b, sensors_msg_, info);
   }
 
   // A group's sample: each frame as if on its robot's own topic, the answers in one sample.
@@ -132,11 +125,7 @@ class Node {
     std::lock_guard lock(mutex_);
     dds::SampleInfo info;
     while (r->take_next_sample(&batch_msg_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (others_.from_other_run(info)) {
-        ++stats_.other_run;
-        continue;
-      }
+      if (!ours(info)) continue;
       if (!bus::check_group_ids(batch_msg_.robot_ids(), batch_msg_.frames().size(), g.range)) {
         ++stats_.rejected_groups;
         continue;
@@ -220,6 +209,15 @@ class Node {
   // (hw_bridge) in wall time, and its lost frames are never sent again.
   bool lockstep_frame(const levyswarm_msgs::msg::Sensors& m) const {
     return bus::stamp_ns(m.header().stamp()) == static_cast<int64_t>(m.step()) * dt_ns_;
+  }
+
+  // A sample with data from this run's world. Another run's world on this domain is counted
+  // and ignored: its frames would advance a brain's stream.
+  bool ours(const dds::SampleInfo& info) {
+    if (!info.valid_data) return false;
+    if (!others_.from_other_run(info)) return true;
+    ++stats_.other_run;
+    return false;
   }
 
   void take_checked(Brain& b, const levyswarm_msgs::msg::Sensors& m, const dds::SampleInfo& info) {

@@ -1,7 +1,6 @@
 #include "levyswarm/bus/sample_check.h"
 
 #include <cmath>
-#include <vector>
 
 #include "levyswarm/bus/sim_time.h"
 
@@ -47,11 +46,8 @@ bool check_sensors(const levyswarm_msgs::msg::Sensors& m) {
 
 bool check_group_ids(const std::vector<int32_t>& ids, std::size_t entries, const RobotGroup& g) {
   if (ids.size() != entries || g.last < g.first) return false;
-  std::vector<bool> given(static_cast<std::size_t>(g.last - g.first) + 1, false);
-  for (int32_t id : ids) {
-    if (id < g.first || id > g.last || given[static_cast<std::size_t>(id - g.first)]) return false;
-    given[static_cast<std::size_t>(id - g.first)] = true;
-  }
+  for (int32_t id : ids)
+    if (id < g.first || id > g.last) return false;
   return true;
 }
 

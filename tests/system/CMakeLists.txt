@@ -22,9 +22,9 @@ set(levyswarm_system_tests
   barrier_waits_for_every_agents_claims
 )
 # Two build trees testing at once on one host give each its own base (cmake
-# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+57 are used (base+49 .. base+52:
+# -DLEVYSWARM_TEST_DOMAIN_BASE=...); domains base .. base+58 are used (base+49 .. base+52:
 # foxglove.cmake; base+53 .. base+55: python_brain.cmake; base+56: the actuation delay;
-# base+57: robots sharing topics).
+# base+57, base+58: robots sharing topics).
 set(LEVYSWARM_TEST_DOMAIN_BASE 150 CACHE STRING "First DDS domain id of the system tests")
 set(domain ${LEVYSWARM_TEST_DOMAIN_BASE})
 foreach(t ${levyswarm_system_tests})
@@ -49,6 +49,12 @@ add_test(NAME system.robots_share_topics
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system_tests.py robots_share_topics
                  --bin ${PROJECT_BINARY_DIR}/bin --domain ${groups_domain})
 set_tests_properties(system.robots_share_topics PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
+# A bad sender on a group's command topic (base+58).
+math(EXPR bad_groups_domain "${LEVYSWARM_TEST_DOMAIN_BASE} + 58")
+add_test(NAME system.bad_group_samples_are_refused
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/system_tests.py bad_group_samples_are_refused
+                 --bin ${PROJECT_BINARY_DIR}/bin --domain ${bad_groups_domain})
+set_tests_properties(system.bad_group_samples_are_refused PROPERTIES LABELS system RESOURCE_LOCK dds TIMEOUT 600)
 include(netns.cmake)
 include(experiment.cmake)
 include(observe.cmake)

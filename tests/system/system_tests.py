@@ -15,6 +15,8 @@ import tempfile
 import threading
 import time
 
+from trajectory_csv import read_trajectory
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER = os.path.join(ROOT, "config", "paper.yaml")
 UNDERWATER = os.path.join(ROOT, "config", "underwater.yaml")
@@ -269,6 +271,51 @@ def test_robots_share_topics(r):
         check(dist["claims_accepted"] > 0, f"{where}: no claim was judged, the claims' path untested")
         n += 1
     return n
+
+
+def test_bad_group_samples_are_refused(r):
+    """A sender on a group's command topic whose samples do not pair ids with commands, or name a
+    robot of another group: every such sample is refused whole and counted, the group's robots
+    never move on them and are held, the other group runs on, and the run says it is incomplete."""
+    with tempfile.TemporaryDirectory() as d:
+        csv = os.path.join(d, "run.csv")
+        # A Discovery Server of its own, as the launcher runs one: multicast discovery on one host
+        # leaves a robot unmatched now and then.
+        server = f"127.0.0.1:{7400 + 250 * r.domain + 2}"
+        r.start([r.exe("levyswarm"), "discovery-server", "--listen", server, "--domain", str(r.domain)])
+        common = [PAPER, "--seed", "1", "--robots", "8", "--max-time", "4", "--domain", str(r.domain),
+                  "--discovery-server", server, "--set", "lockstep.robots_per_topic=4"]
+        world = r.start([r.exe("levyswarm-world"), *common, "--step-deadline", "0.5", "--trajectory", csv])
+        r.start([r.exe("levyswarm-beacon"), *common, "-q"])
+        r.start([r.exe("levyswarm-agent"), *common, "--ids", "0-3", "-q"])
+        probe = r.start([r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--discovery-server", server,
+                         "--group", "4-7", "--bad", "--seconds", "200"])
+        try:
+            out, err = world.communicate(timeout=240)
+        except subprocess.TimeoutExpired:
+            raise Failure("the world did not end within 240 s")
+        probe.send_signal(signal.SIGINT)
+        pout, perr = probe.communicate(timeout=30)
+        pj = json.loads(pout.strip().splitlines()[-1])
+        check(pj["frames"] > 3 and pj["forged"] > 3, f"the bad sender sent little: {pj} {perr[-500:]}")
+        check(world.returncode == 4, f"the world exited {world.returncode}, expected 4 (incomplete): {err[-1500:]}")
+        m = re.search(r"(\d+) malformed group samples", err)
+        check(m and int(m.group(1)) >= pj["forged"] - 2,
+              f"malformed group samples not counted ({pj['forged']} sent): {err[-1000:]}")
+        res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
+        check(res["rejected_commands"] >= int(m.group(1)), f"rejected_commands {res['rejected_commands']}")
+        check("malformed group sample" in res["incomplete_reason"], res["incomplete_reason"])
+        held = {h["id"] for h in res["held_robots"]}
+        check(held == {4, 5, 6, 7}, f"held robots {sorted(held)}, expected 4-7")
+        rows = read_trajectory(csv)
+        for robot in (4, 5, 6, 7):
+            x0, y0 = rows[robot][0][2], rows[robot][0][3]
+            drift = max(abs(p[2] - x0) + abs(p[3] - y0) for p in rows[robot])
+            check(drift < 1e-3, f"robot {robot} moved {drift} m on refused samples")
+        moved = rows[0]
+        check(max(abs(p[2] - moved[0][2]) + abs(p[3] - moved[0][3]) for p in moved) > 0.1,
+              "robot 0 did not move either: the test proves nothing")
+    return 1
 
 
 def test_discovery_barrier_names_the_missing(r):

@@ -75,7 +75,8 @@ std::string incomplete_reason(const RunLosses& l) {
     add(std::to_string(l.held) + " commands missing, their robots held still (robot" +
         (l.held_ids.size() == 1 ? " " : "s ") + ids + ": silent, stopped, killed or late)");
   }
-  if (l.rejected) add(std::to_string(l.rejected) + " commands refused (bad stamp, non-finite or out of range)");
+  if (l.rejected)
+    add(std::to_string(l.rejected) + " commands refused (bad stamp, non-finite, out of range, or in a malformed group sample)");
   if (l.foreign)
     add(std::to_string(l.foreign) + " commands for steps this run never opened (another run on this domain?)");
   if (l.conflicting)

@@ -2,7 +2,8 @@
 // joins a domain (with or without an identity), tries to read robot R's sensors and to command
 // robot R, answering every sensor frame it sees with a forged command of the same step, and
 // prints one JSON line with what it achieved. With --silent it is a peer that matches and never
-// answers; with --reliable-sensors, a reader whose QoS never matches.
+// answers; with --reliable-sensors, a reader whose QoS never matches. With --group A-B it reads
+// and commands the group of robots A..B instead (lockstep.robots_per_topic).
 
 #include <atomic>
 #include <chrono>
@@ -23,6 +24,8 @@
 #include "levyswarm/bus/participant.h"
 #include "levyswarm/bus/topics.h"
 #include "levyswarm_msgs/msg/ClaimPubSubTypes.h"
+#include "levyswarm_msgs/msg/CommandBatchPubSubTypes.h"
+#include "levyswarm_msgs/msg/SensorsBatchPubSubTypes.h"
 #include "levyswarm_msgs/msg/SensorsPubSubTypes.h"
 #include "levyswarm/process/process_flags.h"
 
@@ -88,6 +91,35 @@ class Probe : public dds::DataReaderListener, public dds::DataWriterListener {
   dds::DataWriter* cmd = nullptr;
 };
 
+// The same intruder for a group's topics: every SensorsBatch answered with one CommandBatch of
+// forged commands; with --bad, a malformed one in turn: an id short, or a robot of another group.
+class GroupProbe : public Probe {
+ public:
+  void on_data_available(dds::DataReader* r) override {
+    if (!grouped) return Probe::on_data_available(r);
+    levyswarm_msgs::msg::SensorsBatch m;
+    dds::SampleInfo info;
+    while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || m.frames().empty()) continue;
+      ++frames;
+      if (!cmd || silent) continue;
+      levyswarm_msgs::msg::CommandBatch out;
+      for (std::size_t j = 0; j < m.frames().size(); ++j) {
+        geometry_msgs::msg::TwistStamped t;
+        t.header().stamp(m.frames()[j].header().stamp());
+        t.twist().linear().x(0.3);
+        out.robot_ids().push_back(m.robot_ids()[j]);
+        out.commands().push_back(t);
+      }
+      if (bad && frames % 2 == 0) out.robot_ids().pop_back();
+      if (bad && frames % 2 == 1) out.robot_ids().back() = group.last + 1;
+      if (cmd->write(&out)) ++forged;
+    }
+  }
+  bus::RobotGroup group;
+  bool grouped = false;
+};
+
 std::string quoted(std::string s) {
   for (auto& c : s)
     if (c == '"' || c == '\\') c = '\'';
@@ -105,7 +137,7 @@ int main(int argc, char** argv) {
   int robot = 0;
   double seconds = 10;
   bo.name = "intruder";
-  Probe probe;
+  GroupProbe probe;
   process::add_bus_flags(app, bo);
   app.add_option("--enclave", bo.name, "participant name (the enclave used with --security)");
   app.add_option("--participant-id", bo.participant_id,
@@ -125,7 +157,15 @@ int main(int argc, char** argv) {
   app.add_flag("--bad", probe.bad,
                "send only bad commands (NaN, Inf, huge, bad stamp, stale) and claims for an "
                "unknown robot");
+  std::string group;
+  app.add_option("--group", group, "A-B: read and command the group of robots A..B (lockstep.robots_per_topic) "
+                                   "instead of --robot");
   CLI11_PARSE(app, argc, argv);
+  if (!group.empty() && std::sscanf(group.c_str(), "%d-%d", &probe.group.first, &probe.group.last) != 2) {
+    std::fprintf(stderr, "levyswarm-bus-probe: --group %s: give A-B\n", group.c_str());
+    return 2;
+  }
+  probe.grouped = !group.empty();
   const auto& stop = process::install_stop_signals();
   std::string participant = "created", writer = "created", reader = "created";
   std::unique_ptr<bus::Participant> p;
@@ -138,14 +178,19 @@ int main(int argc, char** argv) {
   }
   if (p) {
     try {
-      probe.cmd = p->writer<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(robot),
-                                                                       "lockstep", &probe);
+      probe.cmd = group.empty() ? p->writer<geometry_msgs::msg::TwistStampedPubSubType>(bus::cmd_motion_topic(robot),
+                                                                                         "lockstep", &probe)
+                                : p->writer<levyswarm_msgs::msg::CommandBatchPubSubType>(
+                                      bus::group_cmd_motion_topic(probe.group), "lockstep", &probe);
     } catch (const std::exception& e) {
       writer = std::string("refused: ") + e.what();
     }
     if (probe.bad) probe.claims = p->writer<levyswarm_msgs::msg::ClaimPubSubType>(bus::kClaimsTopic, "events");
     try {
-      if (reliable_sensors) {
+      if (!group.empty()) {
+        p->reader<levyswarm_msgs::msg::SensorsBatchPubSubType>(bus::group_sensors_topic(probe.group), "lockstep",
+                                                               &probe);
+      } else if (reliable_sensors) {
         eprosima::fastdds::dds::DataReaderQos qos;
         p->subscriber()->get_datareader_qos_from_profile("lockstep", qos);
         qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;

@@ -90,7 +90,7 @@ TEST(RobotGroups, RobotsAreCutIntoGroupsTheLastOneShorter) {
   EXPECT_EQ(group_cmd_motion_topic({0, 29}), "rt/swarm/robots_0_29/cmd_motion");
 }
 
-TEST(RobotGroups, AGroupsSampleMustPairEachIdOfItsGroupOnce) {
+TEST(RobotGroups, AGroupsSampleMustPairEachIdWithAnEntryOfItsGroup) {
   const RobotGroup g{4, 7};
   EXPECT_TRUE(check_group_ids({4, 5, 6, 7}, 4, g));
   EXPECT_TRUE(check_group_ids({6}, 1, g));  // a resend of one silent robot's frame
@@ -100,7 +100,8 @@ TEST(RobotGroups, AGroupsSampleMustPairEachIdOfItsGroupOnce) {
   EXPECT_FALSE(check_group_ids({3}, 1, g));      // another group's robot
   EXPECT_FALSE(check_group_ids({8}, 1, g));
   EXPECT_FALSE(check_group_ids({-1}, 1, g));
-  EXPECT_FALSE(check_group_ids({5, 5}, 2, g));   // a robot twice
+  // A robot twice: a resent frame's repeated answer and the next step's, in one sample.
+  EXPECT_TRUE(check_group_ids({5, 5}, 2, g));
   EXPECT_FALSE(check_group_ids({5}, 1, {7, 4}));  // no such group
 }
 

@@ -35,9 +35,10 @@ inline constexpr std::size_t kMaxFrameEntries = 100000;
 /// sizes, a positive control period. The step itself is the caller's to judge.
 bool check_sensors(const levyswarm_msgs::msg::Sensors& m);
 
-/// True if a group's sample (SensorsBatch, CommandBatch) pairs every id with one entry, and
-/// every id is of the group g and given once: an entry for another robot, or a second one,
-/// would act for a robot its sender does not host. Each entry is then checked on its own.
+/// True if a group's sample (SensorsBatch, CommandBatch) pairs every id with one entry and
+/// every id is of the group g: an entry for another robot would act for a robot its sender does
+/// not host. A robot may appear twice (an agent that handled a resent frame and the next step's
+/// together answers both in one sample): each entry is then judged on its own, by its step.
 bool check_group_ids(const std::vector<int32_t>& ids, std::size_t entries, const RobotGroup& g);
 
 }  // namespace levyswarm::bus

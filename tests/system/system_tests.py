@@ -273,6 +273,18 @@ def test_robots_share_topics(r):
     return n
 
 
+def world_then_probe(world, probe, timeout=240):
+    """Waits for a world started by hand to end, then stops a levyswarm-bus-probe beside it:
+    the world's stdout and stderr, the probe's JSON line and its stderr."""
+    try:
+        out, err = world.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise Failure(f"the world did not end within {timeout} s")
+    probe.send_signal(signal.SIGINT)
+    probe_out, probe_err = probe.communicate(timeout=30)
+    return out, err, json.loads(probe_out.strip().splitlines()[-1]), probe_err
+
+
 def test_bad_group_samples_are_refused(r):
     """A sender on a group's command topic whose samples do not pair ids with commands, or name a
     robot of another group: every such sample is refused whole and counted, the group's robots
@@ -290,13 +302,7 @@ def test_bad_group_samples_are_refused(r):
         r.start([r.exe("levyswarm-agent"), *common, "--ids", "0-3", "-q"])
         probe = r.start([r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--discovery-server", server,
                          "--group", "4-7", "--bad", "--seconds", "200"])
-        try:
-            out, err = world.communicate(timeout=240)
-        except subprocess.TimeoutExpired:
-            raise Failure("the world did not end within 240 s")
-        probe.send_signal(signal.SIGINT)
-        pout, perr = probe.communicate(timeout=30)
-        pj = json.loads(pout.strip().splitlines()[-1])
+        out, err, pj, perr = world_then_probe(world, probe)
         check(pj["frames"] > 3 and pj["forged"] > 3, f"the bad sender sent little: {pj} {perr[-500:]}")
         check(world.returncode == 4, f"the world exited {world.returncode}, expected 4 (incomplete): {err[-1500:]}")
         m = re.search(r"(\d+) malformed group samples", err)
@@ -578,13 +584,8 @@ def test_another_runs_commands_are_never_used(r):
         r.start([r.exe("levyswarm-agent"), *bus, "--id", str(i), "-q"])
     intruder = r.start([r.exe("levyswarm-bus-probe"), "--domain", str(r.domain), "--robot", "2",
                         "--run-hash", "0123456789abcdef", "--seconds", "200"])
-    try:
-        out, err = world.communicate(timeout=240)
-    except subprocess.TimeoutExpired:
-        raise Failure("the world did not end within 240 s")
-    intruder.send_signal(signal.SIGINT)
-    probe_out, _ = intruder.communicate(timeout=30)
-    forged = json.loads(probe_out.strip().splitlines()[-1])["forged"]
+    out, err, probe_json, _ = world_then_probe(world, intruder)
+    forged = probe_json["forged"]
     res = json.loads([l for l in out.splitlines() if l.startswith("{")][0])
     # (the world alone has no "controller": levyswarm run adds it from the agents' files)
     same = {k: v for k, v in comparable(res).items() if k not in ("complete", "incomplete_reason")}

@@ -535,13 +535,23 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   auto start = [&](const std::string& name, const std::vector<std::string>& args, int out_fd) {
     children.push_back({name, spawn(args, out_fd)});
   };
+  // The gap before the next start; false once stopped or the world has exited (bad input).
+  auto gap = [&] {
+    const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(o.start_gap_s));
+    while (Clock::now() < until && !stop && !reap(children[0]))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return !stop && !children[0].exited;
+  };
   try {
     start("the world", commands.of("levyswarm-world", world_flags(o)), pipe_fds[1]);
     ::close(pipe_fds[1]);
-    start("the beacon", commands.of("levyswarm-beacon", {"-q"}), -1);
+    const bool spaced = o.start_gap_s > 0;
+    if (!spaced || gap()) start("the beacon", commands.of("levyswarm-beacon", {"-q"}), -1);
     const int wave = std::max(1, o.start_wave);
     int started_agents = 0;
-    for (int first = 0; first < robots; first += group) {
+    for (int first = 0; first < robots && children.size() > 1; first += group) {
+      if (spaced && !gap()) break;
       if (server && started_agents > 0 && started_agents % wave == 0) {
         // A world that has already exited (bad input) ends the waiting: watch() reports it.
         await_wave(o, joined, server_port, started_agents, wave, children[0], stop);

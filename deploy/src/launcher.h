@@ -35,6 +35,10 @@ struct LaunchOptions {
   /// Server's need; lowering theirs moved where 300 processes stall, and did not make 400 or 500
   /// start (bench/RESULTS.md, "Issue 23 item 6"), so it is not the default.
   int agent_nice = 0;
+  /// Seconds between the starts of the beacon and of each agent process (0: all at once). A
+  /// secure start does one authentication handshake per pair of participants, and with all of
+  /// them at once Fast DDS 2.9 left a pair's endpoints unmatched far more often (docs/security.md).
+  double start_gap_s = 0;
   std::string trajectory_file;     ///< handed to the world process
   std::string scene_file;          ///< handed to the world process (--scene): the picture's scene
   int observers = 0;               ///< world: recorders/views to wait for before the first step

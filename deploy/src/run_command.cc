@@ -63,6 +63,12 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
       ->check(CLI::PositiveNumber)
       ->each([&o](const std::string&) { o.discovery_timeout_given = true; })
       ->capture_default_str();
+  sub->add_option("--start-gap", l.start_gap_s,
+                  "distributed: seconds between the starts of the beacon and of each agent process "
+                  "(with --security, default 0.2: secure discovery misses far less; docs/security.md)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->each([&o](const std::string&) { o.start_gap_given = true; })
+      ->capture_default_str();
   sub->add_option("--step-deadline", l.step_deadline_s,
                   "seconds a robot may take to answer before it is held still (distributed), and a "
                   "Python brain's step before the brain fails")
@@ -98,6 +104,9 @@ namespace {
 // so secure runs get a shorter barrier (a good start matches in 1-3 s) and more starts.
 constexpr int kSecureStarts = 5;
 constexpr double kSecureDiscoveryTimeoutS = 20.0;
+// Started 0.2 s apart, the processes of a secure run missed in 3 of 15 starts, where all at
+// once missed in 11 of 16 (docs/security.md).
+constexpr double kSecureStartGapS = 0.2;
 
 class ProgressLine {
  public:
@@ -180,6 +189,7 @@ int run_command(const RunOptions& o, const std::atomic<bool>& stop) {
   const bool secure = !bus::resolve_security_dir(l.bus.security_dir).empty();
   l.discovery_server = !o.multicast && !secure;  // (and none given: launch() checks that)
   if (secure && !o.discovery_timeout_given) l.discovery_timeout_s = kSecureDiscoveryTimeoutS;
+  if (secure && !o.start_gap_given) l.start_gap_s = kSecureStartGapS;
   if (secure && !o.multicast && !o.launch.quiet)
     std::cerr << "levyswarm run: security on: discovery by multicast (Fast DDS 2.9 cannot secure a "
                  "Discovery Server)\n";

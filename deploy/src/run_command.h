@@ -24,6 +24,7 @@ struct RunOptions {
   /// programs, recorders of one's own) the world waits for before step 0, beside --record/--view.
   int observers = 0;
   bool discovery_timeout_given = false;  ///< --discovery-timeout was on the command line
+  bool start_gap_given = false;          ///< --start-gap was on the command line
 };
 
 CLI::App* add_run(CLI::App& app, RunOptions& options);

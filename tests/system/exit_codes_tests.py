@@ -61,7 +61,9 @@ def test_usage_errors_exit_2(r):
                  "--agent-nice")
     expect_usage(r, [r.exe("levyswarm-agent"), PAPER, "--id", "0", "--domain", d, "--nice", "-1"], "agent --nice -1",
                  "--nice")
-    n += 2
+    expect_usage(r, [r.exe("levyswarm"), "run", PAPER, "--domain", d, "--start-gap", "-1"], "run --start-gap -1",
+                 "--start-gap")
+    n += 3
     # Robots that share their topics (lockstep.robots_per_topic) share an agent process, are all
     # simulated by one world, and need a keystore that grants their topics.
     groups = ["--set", "lockstep.robots_per_topic=4"]

@@ -17,7 +17,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from system_tests import PAPER, Failure, check, comparable, run_main  # noqa: E402
+from system_tests import PAPER, Failure, argv_of, check, comparable, our_processes, run_main  # noqa: E402
 from trajectory_csv import read_trajectory  # noqa: E402
 
 # A small trial with robots 3 and 5 (the least-privilege tests) that finds targets early.
@@ -243,9 +243,31 @@ def report_restarts(p):
             print(line)
 
 
-def run_json_of(r, args, env=None):
-    """A run's JSON (the launcher's own restarts allowed, and printed)."""
+def start_times(r, p):
+    """Polls while p runs; returns (start in s since boot, executable) of each world, beacon and
+    agent process on r.domain, earliest first (the kernel's start time, 10 ms ticks)."""
+    tick = os.sysconf("SC_CLK_TCK")
+    seen = {}
+    while p.p.poll() is None:
+        for pid in our_processes(f"--domain {r.domain}"):
+            exe = os.path.basename((argv_of(pid) or [""])[0])
+            if pid in seen or exe not in ("levyswarm-world", "levyswarm-beacon", "levyswarm-agent"):
+                continue
+            try:
+                with open(f"/proc/{pid}/stat") as f:
+                    seen[pid] = (int(f.read().rsplit(")", 1)[1].split()[19]) / tick, exe)
+            except (OSError, IndexError, ValueError):
+                pass
+        time.sleep(0.02)
+    return sorted(seen.values())
+
+
+def run_json_of(r, args, env=None, starts=None):
+    """A run's JSON (the launcher's own restarts allowed, and printed); starts, if a list, gets
+    start_times of its processes."""
     p = Background(r, args + ["--discovery-timeout", "30"], env=env)
+    if starts is not None:
+        starts.extend(start_times(r, p))
     rc = p.wait(400)
     report_restarts(p)
     check(rc == 0, f"the run failed (exit {rc}): {p.stderr()[-2000:]}")
@@ -342,9 +364,18 @@ def test_secure_equals_insecure(r):
         # The reference through the launcher's Discovery Server; the secure runs discover by
         # multicast, which the launcher chooses by itself (Fast DDS 2.9 cannot secure a server).
         ref = r.run_json([r.exe("levyswarm"), "run", PAPER, *SMALL, "-q", "--domain", str(r.domain)])
+        starts = []
         sec = run_json_of(r, [r.exe("levyswarm"), "run", PAPER, *SMALL, "-q", "--domain", str(r.domain),
-                               "--security", ks])
+                               "--security", ks], starts=starts)
         check(comparable(sec) == comparable(ref), f"secure differs from insecure:\n{sec}\n{ref}")
+        # A secure start spaces its processes 0.2 s apart (all at once, Fast DDS 2.9 missed an
+        # endpoint in most starts): the first start's beacon and agents, each after the last.
+        worlds = [t for t, exe in starts if exe == "levyswarm-world"]
+        first = [(t, exe) for t, exe in starts if len(worlds) < 2 or t < worlds[1]]
+        check([exe for _, exe in first][:2] == ["levyswarm-world", "levyswarm-beacon"] and len(first) == 8,
+              f"the first start's processes: {first}")
+        gaps = [round(b[0] - a[0], 2) for a, b in zip(first, first[1:])]
+        check(min(gaps) >= 0.15, f"a secure start's processes started {gaps} s apart, expected 0.2")
         env_res = run_json_of(r, [r.exe("levyswarm"), "run", PAPER, *SMALL, "-q", "--domain",
                                    str(r.domain)], env=dict(os.environ, LEVYSWARM_SECURITY=ks))
         check(comparable(env_res) == comparable(ref), f"LEVYSWARM_SECURITY run differs:\n{env_res}\n{ref}")

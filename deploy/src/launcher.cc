@@ -546,12 +546,14 @@ int launch(const LaunchOptions& o, const std::atomic<bool>& stop, std::string& j
   try {
     start("the world", commands.of("levyswarm-world", world_flags(o)), pipe_fds[1]);
     ::close(pipe_fds[1]);
+    // Spaced starts end early on a stop or the world's exit: watch() reports either.
     const bool spaced = o.start_gap_s > 0;
-    if (!spaced || gap()) start("the beacon", commands.of("levyswarm-beacon", {"-q"}), -1);
+    bool going = !spaced || gap();
+    if (going) start("the beacon", commands.of("levyswarm-beacon", {"-q"}), -1);
     const int wave = std::max(1, o.start_wave);
     int started_agents = 0;
-    for (int first = 0; first < robots && children.size() > 1; first += group) {
-      if (spaced && !gap()) break;
+    for (int first = 0; going && first < robots; first += group) {
+      if (spaced && !(going = gap())) break;
       if (server && started_agents > 0 && started_agents % wave == 0) {
         // A world that has already exited (bad input) ends the waiting: watch() reports it.
         await_wave(o, joined, server_port, started_agents, wave, children[0], stop);

@@ -99,13 +99,12 @@ CLI::App* add_run(CLI::App& app, RunOptions& o) {
 
 namespace {
 
-// Secure simple discovery in Fast DDS 2.9 leaves an endpoint unmatched in about one start in
-// four on a loaded host (docs/security.md, measured): a start that misses waits out the barrier,
-// so secure runs get a shorter barrier (a good start matches in 1-3 s) and more starts.
+// Secure simple discovery in Fast DDS 2.9 leaves an endpoint unmatched now and then
+// (docs/security.md, measured): a start that misses waits out the barrier, so secure runs get a
+// shorter barrier (a good start matches in 1-3 s) and more starts. Their processes start 0.2 s
+// apart: all at once, 16 of 25 starts missed; spaced, 2 of 12 (bench/secure_starts.sh).
 constexpr int kSecureStarts = 5;
 constexpr double kSecureDiscoveryTimeoutS = 20.0;
-// Started 0.2 s apart, the processes of a secure run missed in 3 of 15 starts, where all at
-// once missed in 11 of 16 (docs/security.md).
 constexpr double kSecureStartGapS = 0.2;
 
 class ProgressLine {

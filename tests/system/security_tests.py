@@ -17,7 +17,8 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from system_tests import PAPER, Failure, argv_of, check, comparable, our_processes, run_main  # noqa: E402
+from system_tests import (PAPER, Failure, argv_of, check, comparable, our_processes, run_main,  # noqa: E402
+                          stat_field)
 from trajectory_csv import read_trajectory  # noqa: E402
 
 # A small trial with robots 3 and 5 (the least-privilege tests) that finds targets early.
@@ -253,11 +254,9 @@ def start_times(r, p):
             exe = os.path.basename((argv_of(pid) or [""])[0])
             if pid in seen or exe not in ("levyswarm-world", "levyswarm-beacon", "levyswarm-agent"):
                 continue
-            try:
-                with open(f"/proc/{pid}/stat") as f:
-                    seen[pid] = (int(f.read().rsplit(")", 1)[1].split()[19]) / tick, exe)
-            except (OSError, IndexError, ValueError):
-                pass
+            start = stat_field(f"/proc/{pid}/stat", 22)  # starttime, in clock ticks since boot
+            if start is not None:
+                seen[pid] = (start / tick, exe)
         time.sleep(0.02)
     return sorted(seen.values())
 

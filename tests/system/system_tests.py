@@ -368,16 +368,20 @@ def test_discovery_barrier_waits_while_robots_join(r):
     return 1
 
 
+def stat_field(path, n):
+    """Field n (1-based, as proc(5) numbers them) of a /proc stat file, as an int; None if the
+    process is gone. The command name (field 2) may hold spaces, so fields count from its ')'."""
+    try:
+        with open(path) as f:
+            return int(f.read().rsplit(")", 1)[1].split()[n - 3])
+    except (OSError, IndexError, ValueError):
+        return None
+
+
 def niceness_of_threads(pid):
     """The niceness of every thread of pid (field 19 of /proc/PID/task/TID/stat)."""
-    out = set()
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        try:
-            with open(f"/proc/{pid}/task/{tid}/stat") as f:
-                out.add(int(f.read().rsplit(")", 1)[1].split()[16]))
-        except (OSError, IndexError, ValueError):
-            pass
-    return out
+    out = {stat_field(f"/proc/{pid}/task/{tid}/stat", 19) for tid in os.listdir(f"/proc/{pid}/task")}
+    return out - {None}
 
 
 def test_interrupt_stops_everything(r):
